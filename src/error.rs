@@ -1,0 +1,86 @@
+//! The one error type of `lapsim`.
+//!
+//! Every message names what failed and where: the file, the key or line, and what was
+//! expected, on one line, so a shell script or a CI log shows the cause at a glance.
+//! [`Error::exit_code`] maps bad input to exit code 2 and everything else to 1.
+
+use std::path::PathBuf;
+
+/// Shorthand for results carrying [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in `lapsim`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {action}: {source}")]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// What was being done ("cannot read", "cannot create folder", ...).
+        action: &'static str,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A file is not valid for its format (TOML syntax, an unknown key, a wrong type).
+    #[error("{path}:{}{message}", line.map(|l| format!(" line {l}: ")).unwrap_or_else(|| " ".into()))]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line, where the parser gives one.
+        line: Option<usize>,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// A value parsed but is physically or logically impossible.
+    #[error("{path}:{} key `{key}`: {message}", line.map(|l| format!(" line {l}:")).unwrap_or_default())]
+    InvalidValue {
+        /// The file.
+        path: PathBuf,
+        /// Dotted key, e.g. `powertrain.efficiency`.
+        key: String,
+        /// 1-based line of the key, where it could be found.
+        line: Option<usize>,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// A track that cannot be simulated (too short, folded back, not closing, ...).
+    #[error("{source_name}: {message}")]
+    Track {
+        /// The track's file (or name for tracks built in code).
+        source_name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A command-line value that is out of range.
+    #[error("--{flag}: {message}")]
+    Usage {
+        /// The flag without its dashes.
+        flag: &'static str,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// The car cannot complete the lap (no drive force, a corner it cannot take at any speed).
+    #[error("the car cannot complete the lap: {message}")]
+    Unfinishable {
+        /// Where and why.
+        message: String,
+    },
+    /// A bug: an invariant of the solver did not hold. Never caused by input alone.
+    #[error("internal error (please report): {message}")]
+    Internal {
+        /// What did not hold.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Process exit code: 2 for bad input or usage, 1 for anything else.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Internal { .. } => 1,
+            _ => 2,
+        }
+    }
+}

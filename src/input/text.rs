@@ -1,0 +1,114 @@
+//! Reading TOML text files with errors that name the file and line.
+
+use crate::car::InvalidKey;
+use crate::error::{Error, Result};
+use serde::de::DeserializeOwned;
+use std::path::Path;
+
+/// Read a whole file as UTF-8 text.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.into(),
+        action: "cannot read",
+        source,
+    })?;
+    let parse = |message: &str| Error::Parse {
+        path: path.into(),
+        line: None,
+        message: message.into(),
+    };
+    if bytes.starts_with(b"\xEF\xBB\xBF") {
+        return Err(parse(
+            "starts with a UTF-8 byte-order mark: save it as UTF-8 without BOM",
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        Error::Parse {
+            path: path.into(),
+            line: Some(line),
+            message: "is not UTF-8 text".into(),
+        }
+    })
+}
+
+/// Parse TOML text into `T`, refusing unknown keys, with the line of the problem.
+pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| Error::Parse {
+        path: path.into(),
+        line: e.span().map(|s| line_of(text, s.start)),
+        message: e.message().trim().replace('\n', "; "),
+    })
+}
+
+/// The error for a value that failed validation, with the key's line where it is found.
+pub fn invalid(path: &Path, text: &str, bad: InvalidKey) -> Error {
+    let line = key_line(text, &bad.key);
+    Error::InvalidValue {
+        path: path.into(),
+        key: bad.key,
+        line,
+        message: bad.message,
+    }
+}
+
+fn line_of(text: &str, byte: usize) -> usize {
+    1 + text.as_bytes()[..byte.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+}
+
+/// 1-based line where a dotted key (`tire.mu`, `piece[3].radius_m`, counting array
+/// tables from 1) is set, found by scanning table headers; `None` if not found.
+fn key_line(text: &str, dotted: &str) -> Option<usize> {
+    let (table, key) = match dotted.rsplit_once('.') {
+        Some((t, k)) => (t, k),
+        None => ("", dotted),
+    };
+    let (table_name, index) = match table.split_once('[') {
+        Some((name, rest)) => (name, rest.trim_end_matches(']').parse::<usize>().ok()),
+        None => (table, None),
+    };
+    let mut current = String::new();
+    let mut count = 0usize;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(h) = line.strip_prefix("[[").and_then(|l| l.split_once("]]")) {
+            current = h.0.trim().to_string();
+            if current == table_name {
+                count += 1;
+            }
+            continue;
+        }
+        if let Some(h) = line.strip_prefix('[').and_then(|l| l.split_once(']')) {
+            current = h.0.trim().to_string();
+            continue;
+        }
+        let in_table = current == table_name && index.is_none_or(|n| n == count);
+        let sets_key = line
+            .strip_prefix(key)
+            .is_some_and(|rest| rest.trim_start().starts_with('='));
+        if in_table && sets_key {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::key_line;
+
+    #[test]
+    fn keys_are_found_in_their_tables_and_array_entries() {
+        let text = "name = \"x\"\nmass_kg = 1\n[tire]\nmu = 2\n[[piece]]\nlength_m = 1\n[[piece]]\nlength_m = 2\n";
+        assert_eq!(key_line(text, "mass_kg"), Some(2));
+        assert_eq!(key_line(text, "tire.mu"), Some(4));
+        assert_eq!(key_line(text, "piece[2].length_m"), Some(8));
+        assert_eq!(key_line(text, "aero.cda_m2"), None);
+    }
+}

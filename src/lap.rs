@@ -1,0 +1,148 @@
+//! The solved lap: what the car does at every element, and the summary (thesis §2.7 and
+//! objective 1: "maximum speed, maximum power, and total power consumed"; MODEL.md §5).
+//!
+//! Pure: built from the track, the solved [`Profile`] and the vehicle model.
+
+use crate::segment::Segment;
+use crate::solver::{Mode, Profile, SolveStats};
+use crate::track::Track;
+use crate::vehicle::VehicleModel;
+
+/// What the car does over one element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementResult {
+    /// Element index, from 0.
+    pub element: usize,
+    /// Segment index, from 0.
+    pub segment: usize,
+    /// The solver mode that set this element.
+    pub mode: Mode,
+    /// Position of the element's end, m.
+    pub x_m: f64,
+    /// Position of the element's end, m.
+    pub y_m: f64,
+    /// Distance from the start to the element's end, m.
+    pub distance_m: f64,
+    /// Turn radius, m (∞ on a straight).
+    pub radius_m: f64,
+    /// Speed entering the element, m/s.
+    pub v_in_mps: f64,
+    /// Average speed, (v_in + v_out)/2, m/s.
+    pub v_ave_mps: f64,
+    /// Speed leaving the element, m/s.
+    pub v_out_mps: f64,
+    /// Time from the start to the element's end, s.
+    pub time_s: f64,
+    /// Longitudinal acceleration, (v_out² − v_in²)/(2d), m/s² (drag included).
+    pub a_long_mps2: f64,
+    /// Lateral acceleration v_ave²/R, m/s², positive turning left.
+    pub a_lat_mps2: f64,
+    /// Longitudinal tyre force, m·a_long + drag, N: positive drives, negative brakes.
+    pub force_n: f64,
+    /// Power at the motor, kW (0 when braking).
+    pub power_kw: f64,
+    /// Energy drawn by the motor from the start to the element's end, kJ.
+    pub energy_kj: f64,
+}
+
+/// The headline numbers of a lap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Lap time, s.
+    pub lap_time_s: f64,
+    /// Lap length, m.
+    pub distance_m: f64,
+    /// Highest speed anywhere, m/s.
+    pub max_speed_mps: f64,
+    /// Lowest element-average speed, m/s (element averages, so a standing start does not
+    /// report 0: it reports the first element's average).
+    pub min_speed_mps: f64,
+    /// Distance over lap time, m/s.
+    pub mean_speed_mps: f64,
+    /// Highest power at the motor, kW.
+    pub max_power_kw: f64,
+    /// Energy drawn by the motor over the lap, kWh.
+    pub energy_kwh: f64,
+    /// Number of segments.
+    pub segments: usize,
+    /// Number of elements.
+    pub elements: usize,
+}
+
+/// A solved lap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lap {
+    /// One row per element, in driving order.
+    pub elements: Vec<ElementResult>,
+    /// Headline numbers.
+    pub summary: Summary,
+    /// The segments with their apexes.
+    pub segments: Vec<Segment>,
+    /// Work the solver did.
+    pub stats: SolveStats,
+}
+
+impl Lap {
+    /// Assemble the per-element results from a solved profile.
+    pub fn new<V: VehicleModel + ?Sized>(
+        track: &Track,
+        segments: Vec<Segment>,
+        profile: &Profile,
+        vehicle: &V,
+    ) -> Lap {
+        let mut rows = Vec::with_capacity(track.elements.len());
+        let (mut time_s, mut energy_kj) = (0.0, 0.0);
+        for (si, seg) in segments.iter().enumerate() {
+            for e in seg.elements() {
+                let el = &track.elements[e];
+                let (v_in, v_out) = (profile.v_mps[e], profile.v_mps[e + 1]);
+                let v_ave = 0.5 * (v_in + v_out);
+                let dt = el.length_m / v_ave;
+                let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
+                let force_n = vehicle.tyre_force_n(v_ave, a_long);
+                let power_kw = vehicle.motor_power_w(v_ave, force_n) / 1000.0;
+                time_s += dt;
+                energy_kj += power_kw * dt;
+                rows.push(ElementResult {
+                    element: e,
+                    segment: si,
+                    mode: profile.mode[e],
+                    x_m: el.end.x,
+                    y_m: el.end.y,
+                    distance_m: el.end_distance_m,
+                    radius_m: el.radius_m(),
+                    v_in_mps: v_in,
+                    v_ave_mps: v_ave,
+                    v_out_mps: v_out,
+                    time_s,
+                    a_long_mps2: a_long,
+                    a_lat_mps2: v_ave * v_ave * el.curvature_1pm,
+                    force_n,
+                    power_kw,
+                    energy_kj,
+                });
+            }
+        }
+        let fold = |f: fn(f64, f64) -> f64, init: f64, get: fn(&ElementResult) -> f64| {
+            rows.iter().map(get).fold(init, f)
+        };
+        let distance_m = track.length_m();
+        let summary = Summary {
+            lap_time_s: time_s,
+            distance_m,
+            max_speed_mps: profile.v_mps.iter().copied().fold(0.0, f64::max),
+            min_speed_mps: fold(f64::min, f64::INFINITY, |r| r.v_ave_mps),
+            mean_speed_mps: distance_m / time_s,
+            max_power_kw: fold(f64::max, 0.0, |r| r.power_kw),
+            energy_kwh: energy_kj / 3600.0,
+            segments: segments.len(),
+            elements: rows.len(),
+        };
+        Lap {
+            elements: rows,
+            summary,
+            segments,
+            stats: profile.stats,
+        }
+    }
+}

@@ -1,0 +1,266 @@
+//! Solver stage: the four-mode distance-step velocity solver (thesis §2.6.5; MODEL.md §5).
+//!
+//! Segments are solved in order. In each: the max-speed vector ([`max_speed`]), the apex
+//! speed ([`start`]), braking steps back from the apex ([`backward`]), accelerating steps
+//! on from it ([`forward`]), and braking repairs ([`backward_only`]) wherever a segment
+//! begins slower than the previous one ended, or a turn after the apex needs a lower speed
+//! than the car would reach. Speeds live on the nodes between elements, so
+//! v_out(n) = v_in(n + 1) holds by construction.
+//!
+//! Where the thesis departs from physics, MODEL.md decides: an element the car would
+//! reach too fast becomes a constraint reached by braking, and every speed is capped by
+//! the element's apex speed and the rpm limit. The result is the greatest profile the car
+//! can drive, so it does not depend on where the segments are cut. No I/O here.
+
+mod backward;
+mod backward_only;
+mod forward;
+mod max_speed;
+mod periodic;
+mod start;
+pub mod step;
+
+use crate::error::{Error, Result};
+use crate::segment::Segment;
+use crate::track::Track;
+use crate::vehicle::VehicleModel;
+pub use step::StepStats;
+
+/// Default tolerance on the distance-step remainder, m/s (the thesis used 0.1).
+pub const DEFAULT_TOLERANCE_MPS: f64 = 1e-3;
+
+/// An element driven slower than this on average (0.5 m would take 50 s) means the car
+/// has effectively stopped: the lap is reported as one it cannot complete.
+pub const MIN_SPEED_MPS: f64 = 0.01;
+
+/// How the lap begins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// From rest at the first point.
+    Standing,
+    /// Already moving: on a circuit the speed at the line is the same at both ends of
+    /// the lap; on an open track the car crosses the line as fast as it can be there.
+    Flying,
+}
+
+/// Options of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    /// Remainder below which a distance step counts as solved, m/s.
+    pub tolerance_mps: f64,
+    /// Standing or flying start.
+    pub start: Start,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            tolerance_mps: DEFAULT_TOLERANCE_MPS,
+            start: Start::Standing,
+        }
+    }
+}
+
+/// The solver mode that last set an element's speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// The apex element, in pure lateral acceleration.
+    Start,
+    /// Braking towards the apex.
+    Backward,
+    /// Accelerating away from the apex (or along a straight).
+    Forward,
+    /// Braking repair overwriting a faster, earlier solution.
+    BackwardOnly,
+}
+
+impl Mode {
+    /// Name as written in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Start => "start",
+            Mode::Backward => "backward",
+            Mode::Forward => "forward",
+            Mode::BackwardOnly => "backward_only",
+        }
+    }
+}
+
+/// Counts of the solver's work.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolveStats {
+    /// Distance steps and force evaluations.
+    pub step: StepStats,
+    /// Elements rewritten by backward-only repairs.
+    pub repaired_elements: u64,
+    /// Passes over the lap (more than one only for a flying lap on a circuit).
+    pub passes: u32,
+}
+
+/// The solved speeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Speed at each node, m/s: node `i` is where element `i` begins, node `n` where the
+    /// last element ends. Element `i` has v_in = `v_mps[i]`, v_out = `v_mps[i + 1]`.
+    pub v_mps: Vec<f64>,
+    /// The mode that set each element.
+    pub mode: Vec<Mode>,
+    /// Work done.
+    pub stats: SolveStats,
+}
+
+/// Solve the velocity profile of `track` split into `segments` (with apexes marked).
+/// Segments must cover the elements in order, each once.
+pub fn solve<V: VehicleModel + ?Sized>(
+    track: &Track,
+    segments: &[Segment],
+    vehicle: &V,
+    opts: &SolverOptions,
+) -> Result<Profile> {
+    check_segments(track, segments)?;
+    let mut s = Solver::new(track, vehicle, opts.tolerance_mps);
+    match (opts.start, track.closed) {
+        (Start::Standing, _) => s.solve_open(segments, 0.0),
+        (Start::Flying, false) => s.solve_open(segments, s.node_cap[0]),
+        (Start::Flying, true) => s.solve_periodic(segments),
+    }
+    s.check_moving()?;
+    Ok(Profile {
+        v_mps: s.v,
+        mode: s.mode,
+        stats: s.stats,
+    })
+}
+
+fn check_segments(track: &Track, segments: &[Segment]) -> Result<()> {
+    let n = track.elements.len();
+    let mut next = 0;
+    for seg in segments {
+        let apex_ok = seg.apex.is_none_or(|a| seg.elements().contains(&a));
+        if seg.first != next || seg.last < seg.first || seg.last >= n || !apex_ok {
+            return Err(Error::Internal {
+                message: format!("bad segment {seg:?} (expected to start at {next})"),
+            });
+        }
+        next = seg.last + 1;
+    }
+    if next != n {
+        return Err(Error::Internal {
+            message: format!("segments end at element {next} of {n}"),
+        });
+    }
+    Ok(())
+}
+
+/// Working state of one solve.
+struct Solver<'a, V: ?Sized> {
+    track: &'a Track,
+    vehicle: &'a V,
+    tol: f64,
+    /// Speed limit of each element: min(apex speed, rpm cap).
+    element_cap: Vec<f64>,
+    /// Speed limit of each node: the lower of its two elements' limits.
+    node_cap: Vec<f64>,
+    /// Node speeds being solved.
+    v: Vec<f64>,
+    /// Max-speed vector of the current segment, by node index.
+    max_speed: Vec<f64>,
+    mode: Vec<Mode>,
+    stats: SolveStats,
+}
+
+impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
+    fn new(track: &'a Track, vehicle: &'a V, tol: f64) -> Self {
+        let n = track.elements.len();
+        let element_cap: Vec<f64> = track
+            .elements
+            .iter()
+            .map(|e| vehicle.element_cap_mps(e.curvature_1pm))
+            .collect();
+        let mut node_cap = vec![vehicle.speed_cap_mps(); n + 1];
+        for (e, &c) in element_cap.iter().enumerate() {
+            node_cap[e] = node_cap[e].min(c);
+            node_cap[e + 1] = node_cap[e + 1].min(c);
+        }
+        if track.closed {
+            let wrap = node_cap[0].min(node_cap[n]);
+            node_cap[0] = wrap;
+            node_cap[n] = wrap;
+        }
+        Solver {
+            track,
+            vehicle,
+            tol,
+            element_cap,
+            node_cap,
+            v: vec![0.0; n + 1],
+            max_speed: vec![0.0; n + 1],
+            mode: vec![Mode::Forward; n],
+            stats: SolveStats::default(),
+        }
+    }
+
+    /// One pass over the lap from `v_start_mps` at the first node.
+    fn solve_open(&mut self, segments: &[Segment], v_start_mps: f64) {
+        self.stats.passes += 1;
+        self.v[0] = v_start_mps.min(self.node_cap[0]);
+        for seg in segments {
+            self.solve_segment(seg);
+        }
+    }
+
+    /// The four modes on one segment whose entry speed (its first node) is already set.
+    fn solve_segment(&mut self, seg: &Segment) {
+        self.fill_max_speed(seg);
+        match seg.apex {
+            Some(apex) => {
+                self.start(seg, apex);
+                self.backward(seg, apex);
+                self.forward(apex + 1, seg.last);
+            }
+            None => self.forward(seg.first, seg.last),
+        }
+    }
+
+    /// Accelerating step over element `e` from `v_in_mps`.
+    fn step_forward(&mut self, e: usize, v_in_mps: f64) -> f64 {
+        let el = &self.track.elements[e];
+        let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
+        step::solve(v_in_mps, el.length_m, self.tol, &mut self.stats.step, |v| {
+            vehicle.accel_force_n(v, k) / m
+        })
+    }
+
+    /// Braking step over element `e` backwards from `v_out_mps`.
+    fn step_backward(&mut self, e: usize, v_out_mps: f64) -> f64 {
+        let el = &self.track.elements[e];
+        let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
+        step::solve(
+            v_out_mps,
+            el.length_m,
+            self.tol,
+            &mut self.stats.step,
+            |v| vehicle.brake_force_n(v, k) / m,
+        )
+    }
+
+    /// A standstill anywhere means the lap never ends.
+    fn check_moving(&self) -> Result<()> {
+        for e in 0..self.mode.len() {
+            if 0.5 * (self.v[e] + self.v[e + 1]) < MIN_SPEED_MPS {
+                let el = &self.track.elements[e];
+                let why = if e == 0 {
+                    "it has no drive force from standstill (check max_power_kw and torque_curve_nm)"
+                        .to_string()
+                } else {
+                    format!(
+                        "it comes to a stop at element {} ({:.1} m): drag outgrows the drive force",
+                        e, el.end_distance_m
+                    )
+                };
+                return Err(Error::Unfinishable { message: why });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,340 @@
+//! Generated tracks, the thesis' "debugging map creator" (thesis §2.6.2; MODEL.md §2):
+//! straights, constant-radius arcs and half-sine variable-radius turns laid end to end
+//! from the origin heading along +x, or a typed-in list of points.
+//!
+//! Pieces are sampled straight from their exact geometry at a uniform spacing, so that
+//! three-point radii (thesis eq. 2.4–2.6) reproduce each arc's radius exactly.
+
+use super::resample::resample;
+use crate::car::InvalidKey;
+use nalgebra::{Point2, Vector2};
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+/// Which way a turn goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Turn {
+    /// Counter-clockwise.
+    Left,
+    /// Clockwise.
+    Right,
+}
+
+impl Turn {
+    fn sign(self) -> f64 {
+        match self {
+            Turn::Left => 1.0,
+            Turn::Right => -1.0,
+        }
+    }
+}
+
+/// One piece of a generated track.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Piece {
+    /// A straight line.
+    Straight {
+        /// Length, m.
+        length_m: f64,
+    },
+    /// A constant-radius turn.
+    Arc {
+        /// Radius of the driven line, m.
+        radius_m: f64,
+        /// Heading change, degrees (> 0).
+        angle_deg: f64,
+        /// Direction.
+        turn: Turn,
+    },
+    /// A turn whose curvature rises and falls as a half sine over its length: the
+    /// tightest radius, mid-turn, is 2·length / (π · angle in rad).
+    Sine {
+        /// Arc length of the turn, m.
+        length_m: f64,
+        /// Heading change, degrees (> 0).
+        angle_deg: f64,
+        /// Direction.
+        turn: Turn,
+    },
+}
+
+/// A generated-track file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSpec {
+    /// Display name.
+    pub name: String,
+    /// A circuit: the pieces must end where they began.
+    #[serde(default)]
+    pub closed: bool,
+    /// Pieces in driving order (`[[piece]]` tables).
+    #[serde(default)]
+    pub piece: Vec<Piece>,
+    /// Alternatively, the centre line as `[x, y]` points in metres; resampled.
+    #[serde(default)]
+    pub points_m: Option<Vec<[f64; 2]>>,
+}
+
+/// Largest gap, m, between the end of a closed piece list and its start.
+pub const MAX_CLOSING_GAP_M: f64 = 1.0;
+
+fn bad(key: String, message: String) -> InvalidKey {
+    InvalidKey { key, message }
+}
+
+impl Piece {
+    fn length_m(&self) -> f64 {
+        match *self {
+            Piece::Straight { length_m } | Piece::Sine { length_m, .. } => length_m,
+            Piece::Arc {
+                radius_m,
+                angle_deg,
+                ..
+            } => radius_m * angle_deg.to_radians(),
+        }
+    }
+
+    fn validate(&self, index: usize) -> Result<(), InvalidKey> {
+        let key = |name: &str| format!("piece[{index}].{name}");
+        let positive = |name: &str, v: f64, max: f64| {
+            if v.is_finite() && v > 0.0 && v <= max {
+                Ok(())
+            } else {
+                Err(bad(
+                    key(name),
+                    format!("must be > 0 and at most {max} (got {v})"),
+                ))
+            }
+        };
+        match *self {
+            Piece::Straight { length_m } => positive("length_m", length_m, 1.0e6),
+            Piece::Arc {
+                radius_m,
+                angle_deg,
+                ..
+            } => {
+                positive("radius_m", radius_m, 1.0e6)?;
+                positive("angle_deg", angle_deg, 3600.0)
+            }
+            Piece::Sine {
+                length_m,
+                angle_deg,
+                ..
+            } => {
+                positive("length_m", length_m, 1.0e6)?;
+                positive("angle_deg", angle_deg, 3600.0)
+            }
+        }
+    }
+
+    /// Position and heading `s` metres into the piece from `(p0, heading0)`. Sine turns
+    /// are integrated (composite Simpson) from `from = (s_from, p_from)`, a point already
+    /// known on this piece, so sampling a piece costs O(its length).
+    fn at(&self, p0: Point2<f64>, h0: f64, s: f64, from: (f64, Point2<f64>)) -> (Point2<f64>, f64) {
+        match *self {
+            Piece::Straight { .. } => (p0 + s * Vector2::new(h0.cos(), h0.sin()), h0),
+            Piece::Arc { radius_m, turn, .. } => {
+                let sg = turn.sign();
+                let h = h0 + sg * s / radius_m;
+                let p = p0 + sg * radius_m * Vector2::new(h.sin() - h0.sin(), h0.cos() - h.cos());
+                (p, h)
+            }
+            Piece::Sine {
+                length_m,
+                angle_deg,
+                turn,
+            } => {
+                let k_max = PI * angle_deg.to_radians() / (2.0 * length_m);
+                let heading = |u: f64| {
+                    h0 + turn.sign() * k_max * length_m / PI * (1.0 - (PI * u / length_m).cos())
+                };
+                let (s_from, p_from) = from;
+                let span = s - s_from;
+                let n = (((span / 0.01).ceil() as usize).max(2) + 1) & !1;
+                let du = span / n as f64;
+                let mut sum = Vector2::zeros();
+                for i in 0..=n {
+                    let w = if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    let h = heading(s_from + i as f64 * du);
+                    sum += w * Vector2::new(h.cos(), h.sin());
+                }
+                (p_from + sum * (du / 3.0), heading(s))
+            }
+        }
+    }
+}
+
+impl TrackSpec {
+    /// Check every piece; keys are reported as `piece[N].key` counting from 1.
+    pub fn validate(&self) -> Result<(), InvalidKey> {
+        match (&self.points_m, self.piece.is_empty()) {
+            (Some(_), false) => {
+                return Err(bad(
+                    "points_m".into(),
+                    "give either [[piece]] tables or points_m, not both".into(),
+                ))
+            }
+            (None, true) => {
+                return Err(bad(
+                    "piece".into(),
+                    "the track has no pieces: add [[piece]] tables (or a points_m list)".into(),
+                ))
+            }
+            _ => {}
+        }
+        for (i, piece) in self.piece.iter().enumerate() {
+            piece.validate(i + 1)?;
+        }
+        Ok(())
+    }
+
+    /// Total length of the pieces, m.
+    pub fn length_m(&self) -> f64 {
+        self.piece.iter().map(Piece::length_m).sum()
+    }
+
+    /// The centre line sampled every `element_length_m` (as near as divides the length).
+    /// Closed tracks do not repeat the start point. Call [`TrackSpec::validate`] first.
+    pub fn points(&self, element_length_m: f64) -> Result<Vec<Point2<f64>>, InvalidKey> {
+        if let Some(points) = &self.points_m {
+            let pts: Vec<_> = points.iter().map(|&[x, y]| Point2::new(x, y)).collect();
+            return Ok(resample(&pts, self.closed, element_length_m));
+        }
+        let total = self.length_m();
+        let n = ((total / element_length_m).round() as usize).max(1);
+        if n > super::MAX_ELEMENTS {
+            return Err(bad(
+                "piece".into(),
+                format!(
+                    "{total:.0} m at {element_length_m} m per element is more than {} elements",
+                    super::MAX_ELEMENTS
+                ),
+            ));
+        }
+        let step = total / n as f64;
+        let mut out = Vec::with_capacity(n + 1);
+        let (mut p0, mut h0, mut s0) = (Point2::origin(), 0.0_f64, 0.0);
+        let mut k = 0;
+        for piece in &self.piece {
+            let len = piece.length_m();
+            let mut from = (0.0, p0);
+            while k < n && (k as f64 * step) < s0 + len {
+                let s = k as f64 * step - s0;
+                let (p, _) = piece.at(p0, h0, s, from);
+                from = (s, p);
+                out.push(p);
+                k += 1;
+            }
+            let (p_end, h_end) = piece.at(p0, h0, len, from);
+            (p0, h0, s0) = (p_end, h_end, s0 + len);
+        }
+        if self.closed {
+            let gap = (p0 - out[0]).norm();
+            if gap > MAX_CLOSING_GAP_M {
+                return Err(bad(
+                    "closed".into(),
+                    format!(
+                        "the pieces end {gap:.2} m from the start (at x = {:.2}, y = {:.2} m), more than \
+                         {MAX_CLOSING_GAP_M} m: a circuit must end where it began",
+                        p0.x, p0.y
+                    ),
+                ));
+            }
+        } else {
+            out.push(p0);
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> TrackSpec {
+        let spec: TrackSpec = toml::from_str(text).unwrap();
+        spec.validate().unwrap();
+        spec
+    }
+
+    #[test]
+    fn a_circle_of_four_quarter_arcs_closes_on_itself() {
+        let s = spec(
+            r#"name = "c"
+            closed = true
+            [[piece]]
+            kind = "arc"
+            radius_m = 10.0
+            angle_deg = 270.0
+            turn = "left"
+            [[piece]]
+            kind = "arc"
+            radius_m = 10.0
+            angle_deg = 90.0
+            turn = "left""#,
+        );
+        let pts = s.points(0.5).unwrap();
+        assert_eq!(pts.len(), (20.0 * PI / 0.5).round() as usize);
+        for p in &pts {
+            assert!((p - Point2::new(0.0, 10.0)).norm() - 10.0 < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_sine_turn_turns_by_its_angle_with_the_tightest_radius_mid_way() {
+        let s = spec(
+            r#"name = "s"
+            [[piece]]
+            kind = "sine"
+            length_m = 45.0
+            angle_deg = 180.0
+            turn = "right""#,
+        );
+        let pts = s.points(0.5).unwrap();
+        let n = pts.len() - 1;
+        let end_dir = pts[n] - pts[n - 1];
+        assert!(
+            end_dir.x < 0.0 && (end_dir.y / end_dir.norm()).abs() < 1e-3,
+            "heads back along -x"
+        );
+        // Tightest radius 2L/(π·π) = 9.119 m for 45 m and 180°.
+        let mid = n / 2;
+        let r = 1.0 / crate::track::curvature(pts[mid - 1], pts[mid], pts[mid + 1]);
+        assert!((r + 2.0 * 45.0 / (PI * PI)).abs() < 0.01, "{r}");
+    }
+
+    #[test]
+    fn unknown_piece_keys_and_kinds_are_refused() {
+        let extra = r#"name = "x"
+            [[piece]]
+            kind = "straight"
+            length_m = 5.0
+            radius_m = 3.0"#;
+        assert!(toml::from_str::<TrackSpec>(extra).is_err());
+        let kind = r#"name = "x"
+            [[piece]]
+            kind = "spiral"
+            length_m = 5.0"#;
+        assert!(toml::from_str::<TrackSpec>(kind).is_err());
+    }
+
+    #[test]
+    fn a_circuit_that_does_not_close_is_refused_by_key() {
+        let s = spec(
+            r#"name = "x"
+            closed = true
+            [[piece]]
+            kind = "straight"
+            length_m = 50.0"#,
+        );
+        assert_eq!(s.points(0.5).unwrap_err().key, "closed");
+    }
+}

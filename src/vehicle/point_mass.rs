@@ -1,0 +1,163 @@
+//! The thesis' single-mass model (thesis §2.1, §2.6.5 start mode eq. 2.8–2.9; MODEL.md §1):
+//! a friction circle whose radius grows with downforce, drag, and a motor limit.
+
+use super::{Powertrain, VehicleModel};
+use crate::car::CarSpec;
+
+/// A single mass on one imaginary tyre with constant μ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointMass {
+    mass_kg: f64,
+    gravity_mps2: f64,
+    mu: f64,
+    /// ½ ρ CdA, N/(m/s)².
+    k_drag: f64,
+    /// ½ ρ ClA, N/(m/s)².
+    k_lift: f64,
+    powertrain: Powertrain,
+}
+
+impl PointMass {
+    /// Build from a car spec; call [`CarSpec::validate`] first.
+    pub fn new(car: &CarSpec) -> Self {
+        let half_rho = 0.5 * car.aero.air_density_kgpm3;
+        PointMass {
+            mass_kg: car.mass_kg,
+            gravity_mps2: car.gravity_mps2,
+            mu: car.tire.mu,
+            k_drag: half_rho * car.aero.cda_m2,
+            k_lift: half_rho * car.aero.cla_m2,
+            powertrain: Powertrain::new(&car.powertrain, car.tire.radius_m),
+        }
+    }
+
+    /// Grip left for the longitudinal direction after turning, √(F_t² − F_c²), N (0 when
+    /// the turn alone needs more than the tyres have).
+    fn longitudinal_grip_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
+        let total = self.grip_n(v_mps);
+        let lateral = self.mass_kg * v_mps * v_mps * curvature_1pm.abs();
+        (total * total - lateral * lateral).max(0.0).sqrt()
+    }
+}
+
+impl VehicleModel for PointMass {
+    fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+
+    fn drag_n(&self, v_mps: f64) -> f64 {
+        self.k_drag * v_mps * v_mps
+    }
+
+    fn grip_n(&self, v_mps: f64) -> f64 {
+        (self.mu * (self.mass_kg * self.gravity_mps2 + self.k_lift * v_mps * v_mps)).max(0.0)
+    }
+
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
+        let drive = self.longitudinal_grip_n(v_mps, curvature_1pm);
+        drive.min(self.powertrain.drive_force_n(v_mps)) - self.drag_n(v_mps)
+    }
+
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
+        // The brakes can always lock the tyres (thesis assumption 4): grip-limited only.
+        self.longitudinal_grip_n(v_mps, curvature_1pm) + self.drag_n(v_mps)
+    }
+
+    fn apex_speed_mps(&self, curvature_1pm: f64) -> f64 {
+        // F_t² = F_c² + F_drag² with N = m g + k_L v² has the closed form
+        // v² = μ m g / (√((m κ)² + k_D²) − μ k_L)  (MODEL.md §1).
+        let m_k = self.mass_kg * curvature_1pm.abs();
+        let denominator = m_k.hypot(self.k_drag) - self.mu * self.k_lift;
+        if denominator <= 0.0 {
+            return f64::INFINITY;
+        }
+        (self.mu * self.mass_kg * self.gravity_mps2 / denominator).sqrt()
+    }
+
+    fn speed_cap_mps(&self) -> f64 {
+        self.powertrain.speed_cap_mps()
+    }
+
+    fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64 {
+        (tyre_force_n * v_mps).max(0.0) / self.powertrain.efficiency()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::car::{AeroSpec, PowertrainSpec, TireSpec};
+
+    fn my20() -> PointMass {
+        PointMass::new(&CarSpec {
+            name: "MY20".into(),
+            mass_kg: 287.0,
+            gravity_mps2: 9.8,
+            aero: AeroSpec {
+                cda_m2: 1.4877,
+                cla_m2: 3.005,
+                air_density_kgpm3: 1.1455,
+            },
+            tire: TireSpec {
+                mu: 1.3,
+                radius_m: 0.2286,
+            },
+            powertrain: PowertrainSpec {
+                gear_ratio: 3.933,
+                efficiency: 0.99,
+                max_power_kw: 80.0,
+                max_rpm: 5500.0,
+                torque_curve_nm: vec![[0.0, 200.0], [5500.0, 200.0]],
+            },
+        })
+    }
+
+    #[test]
+    fn skidpad_apex_speed_is_the_thesis_number() {
+        // MODEL.md §6: R = 9.125 m gives 11.185 m/s.
+        let v = my20().apex_speed_mps(1.0 / 9.125);
+        assert!((v - 11.185).abs() < 0.005, "{v}");
+    }
+
+    #[test]
+    fn at_the_apex_speed_grip_balances_turning_and_drag_exactly() {
+        let car = my20();
+        for r in [4.5, 9.125, 25.0, 60.0] {
+            let v = car.apex_speed_mps(1.0 / r);
+            let lateral = car.mass_kg * v * v / r;
+            let need = lateral.hypot(car.drag_n(v));
+            assert!((need - car.grip_n(v)).abs() < 1e-6 * need, "R={r}");
+            // So full throttle just holds the speed there.
+            assert!(car.accel_force_n(v, 1.0 / r).abs() < 1e-6 * need, "R={r}");
+        }
+    }
+
+    #[test]
+    fn downforce_outgrowing_the_turn_gives_no_apex_limit() {
+        // μ k_L = 2.24 > √((m/R)² + k_D²) once R ≳ 139 m for this car.
+        let car = my20();
+        assert!(car.apex_speed_mps(1.0 / 200.0).is_infinite());
+        assert!(car.apex_speed_mps(0.0).is_infinite());
+        assert!(car.apex_speed_mps(1.0 / 100.0).is_finite());
+    }
+
+    #[test]
+    fn braking_is_stronger_than_accelerating() {
+        let car = my20();
+        for v in [1.0, 10.0, 20.0, 30.0] {
+            assert!(
+                car.brake_force_n(v, 0.0) > car.accel_force_n(v, 0.0),
+                "v={v}"
+            );
+        }
+    }
+
+    #[test]
+    fn motor_power_never_exceeds_the_limit_at_full_throttle() {
+        let car = my20();
+        for v in [1.0, 10.0, 23.0, 25.0, 33.0] {
+            let f = car.accel_force_n(v, 0.0) + car.drag_n(v);
+            assert!(car.motor_power_w(v, f) <= 80_000.0 * (1.0 + 1e-12), "v={v}");
+        }
+    }
+}

@@ -1,0 +1,185 @@
+//! Physical invariants of every solved profile (MODEL.md §5): continuity, the friction
+//! circle, the rpm cap, and the shapes the thesis checks by eye (§3.3.2).
+
+use crate::common::{my20, random_track, shipped, Rng, SHIPPED_TRACKS};
+use lapsim::lap::Lap;
+use lapsim::solver::{Mode, SolverOptions, Start};
+use lapsim::track::Track;
+use lapsim::vehicle::{PointMass, VehicleModel};
+use lapsim::RunOptions;
+
+fn solve(track: &Track, start: Start) -> Lap {
+    let opts = RunOptions {
+        solver: SolverOptions {
+            start,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    lapsim::simulate(&my20(), track, &opts).unwrap()
+}
+
+/// Every check that must hold on any lap.
+fn assert_physical(name: &str, track: &Track, lap: &Lap) {
+    let car = PointMass::new(&my20());
+    let cap = car.speed_cap_mps();
+    let tol = 1e-3;
+    for w in lap.elements.windows(2) {
+        assert_eq!(
+            w[0].v_out_mps, w[1].v_in_mps,
+            "{name}: continuity at element {}",
+            w[1].element
+        );
+    }
+    if track.closed {
+        let (first, last) = (lap.elements[0], *lap.elements.last().unwrap());
+        if first.v_in_mps > 0.0 {
+            assert!(
+                (first.v_in_mps - last.v_out_mps).abs() < tol,
+                "{name}: periodic lap"
+            );
+        }
+    }
+    for r in &lap.elements {
+        assert!(
+            r.v_in_mps <= cap + 1e-9 && r.v_out_mps <= cap + 1e-9,
+            "{name}: rpm cap at {}",
+            r.element
+        );
+        // Tyre forces inside the friction circle: longitudinal m·a + drag, lateral m·v²/R.
+        let lateral = car.mass_kg() * r.a_lat_mps2;
+        let used = r.force_n.hypot(lateral);
+        let grip = car.grip_n(r.v_ave_mps);
+        assert!(
+            used <= grip * (1.0 + 1e-3) + 1.0,
+            "{name}: element {} uses {used} N of {grip} N",
+            r.element
+        );
+        // Never faster than the steady apex speed of the element's radius.
+        let v_apex = car.apex_speed_mps(1.0 / r.radius_m);
+        assert!(
+            r.v_ave_mps <= v_apex + tol,
+            "{name}: element {} at {} > apex {v_apex}",
+            r.element,
+            r.v_ave_mps
+        );
+        assert!(
+            r.power_kw <= 80.0 * (1.0 + 1e-3),
+            "{name}: power {} kW",
+            r.power_kw
+        );
+    }
+}
+
+#[test]
+fn every_shipped_track_gives_a_physical_profile() {
+    for name in SHIPPED_TRACKS {
+        let track = shipped(name);
+        for start in [Start::Standing, Start::Flying] {
+            assert_physical(name, &track, &solve(&track, start));
+        }
+    }
+}
+
+#[test]
+fn random_tracks_give_physical_profiles() {
+    let mut rng = Rng::new(7);
+    for i in 0..30 {
+        let track = random_track(&mut rng);
+        assert_physical(
+            &format!("random {i}"),
+            &track,
+            &solve(&track, Start::Standing),
+        );
+    }
+}
+
+#[test]
+fn the_constant_radius_u_turn_holds_one_speed_through_the_turn() {
+    let track = shipped("u_turn");
+    let lap = solve(&track, Start::Standing);
+    let turn: Vec<_> = lap
+        .elements
+        .iter()
+        .filter(|r| (r.radius_m - 9.125).abs() < 1e-6)
+        .collect();
+    let v = PointMass::new(&my20()).apex_speed_mps(1.0 / 9.125);
+    for r in &turn {
+        assert!(
+            (r.v_in_mps - v).abs() < 1e-3 && (r.v_out_mps - v).abs() < 1e-3,
+            "element {}",
+            r.element
+        );
+    }
+    assert_eq!(
+        lap.elements
+            .iter()
+            .filter(|r| r.mode == Mode::Start)
+            .count(),
+        1
+    );
+}
+
+#[test]
+fn braking_into_the_turn_is_steeper_than_accelerating_out() {
+    let lap = solve(&shipped("u_turn"), Start::Standing);
+    let apex = lap
+        .elements
+        .iter()
+        .position(|r| r.mode == Mode::Start)
+        .unwrap();
+    let band = |r: &&lapsim::lap::ElementResult| (13.0..20.0).contains(&r.v_ave_mps);
+    let braking: Vec<f64> = lap.elements[..apex]
+        .iter()
+        .filter(|r| matches!(r.mode, Mode::Backward | Mode::BackwardOnly))
+        .filter(band)
+        .map(|r| -r.a_long_mps2)
+        .collect();
+    let accelerating: Vec<f64> = lap.elements[apex..]
+        .iter()
+        .filter(|r| r.mode == Mode::Forward)
+        .filter(band)
+        .map(|r| r.a_long_mps2)
+        .collect();
+    assert!(!braking.is_empty() && !accelerating.is_empty());
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(braking.iter().all(|&a| a > 0.0) && accelerating.iter().all(|&a| a > 0.0));
+    assert!(
+        mean(&braking) > 1.2 * mean(&accelerating),
+        "{} vs {}",
+        mean(&braking),
+        mean(&accelerating)
+    );
+    // Braking is done with every mode that brakes: backward or backward-only.
+    assert!(lap.elements[..apex]
+        .iter()
+        .any(|r| matches!(r.mode, Mode::Backward | Mode::BackwardOnly)));
+}
+
+#[test]
+fn the_variable_radius_turn_is_slowest_at_its_tightest_point() {
+    let lap = solve(&shipped("u_turn_variable"), Start::Standing);
+    let in_turn = lap.elements.iter().filter(|r| r.radius_m < 100.0);
+    let slowest = in_turn
+        .min_by(|a, b| a.v_ave_mps.total_cmp(&b.v_ave_mps))
+        .unwrap();
+    let tightest = lap
+        .elements
+        .iter()
+        .min_by(|a, b| a.radius_m.total_cmp(&b.radius_m))
+        .unwrap();
+    assert!(
+        (slowest.distance_m - tightest.distance_m).abs() <= 1.0,
+        "{} vs {}",
+        slowest.distance_m,
+        tightest.distance_m
+    );
+}
+
+#[test]
+fn a_flying_lap_of_a_circuit_is_faster_than_a_standing_one() {
+    let track = shipped("oval");
+    let flying = solve(&track, Start::Flying).summary.lap_time_s;
+    let standing = solve(&track, Start::Standing).summary.lap_time_s;
+    assert!(flying < standing, "{flying} vs {standing}");
+}

@@ -1,0 +1,17 @@
+//! Integration tests, linked as one binary.
+
+/// Shared helpers: shipped files, random tracks, the binary, temp folders.
+mod common;
+
+/// The command line: outputs, formats, errors and exit codes.
+mod cli;
+/// Tolerance and element length move the lap time as little as they should.
+mod convergence;
+/// An independent global forward/backward envelope agrees with the segment solver.
+mod envelope;
+/// Physical invariants of every profile: continuity, grip, caps, shapes.
+mod invariants;
+/// Where the segments are cut does not change the lap (thesis fig. 2-8).
+mod segmentation;
+/// The thesis' numbers with the shipped car (MODEL.md §6).
+mod thesis;
