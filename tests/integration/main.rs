@@ -11,6 +11,8 @@ mod convergence;
 mod envelope;
 /// Physical invariants of every profile: continuity, grip, caps, shapes.
 mod invariants;
+/// Closed-form cases: straight-line acceleration, apex speed and braking without aero.
+mod physics;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// The thesis' numbers with the shipped car (MODEL.md §6).
