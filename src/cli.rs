@@ -25,7 +25,7 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate one lap: print a summary, write velocity.csv and summary.json.
+    /// Simulate one lap: print a summary, write velocity.csv, summary.json and plots.
     Run(RunArgs),
 }
 
@@ -56,7 +56,7 @@ pub struct RunArgs {
     /// Track file: a generated track (.toml).
     #[arg(long, value_name = "FILE", default_value = DEFAULT_TRACK)]
     pub track: PathBuf,
-    /// Folder for velocity.csv and summary.json (created if needed).
+    /// Folder for velocity.csv, summary.json and the plots (created if needed).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
     /// Summary format on stdout.
@@ -71,6 +71,9 @@ pub struct RunArgs {
     /// Standing or flying start [default: standing on an open track, flying on a circuit].
     #[arg(long, value_enum)]
     pub start: Option<StartArg>,
+    /// Do not write the PNG plots.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 impl RunArgs {

@@ -82,13 +82,18 @@ fn run_lap(args: &RunArgs) -> Result<()> {
         tolerance_mps: opts.solver.tolerance_mps,
     };
     let json = output::summary::json_text(&lap, &info);
-    let written = output::write_files(
-        &args.out,
-        &[
-            ("velocity.csv", output::csv::velocity_csv(&lap)),
-            ("summary.json", json.clone().into_bytes()),
-        ],
-    )?;
+    let mut files = vec![
+        ("velocity.csv", output::csv::velocity_csv(&lap)),
+        ("summary.json", json.clone().into_bytes()),
+    ];
+    if !args.no_plots {
+        files.extend(output::plot::all(
+            &lap,
+            &track,
+            &format!("{} on {}", info.car, info.track),
+        )?);
+    }
+    let written = output::write_files(&args.out, &files)?;
     let text = match args.format {
         Format::Json => json,
         Format::Text => {

@@ -15,19 +15,25 @@ pub fn mark_apexes(track: &Track, segments: &mut [Segment]) {
     }
 }
 
-/// Radii within this relative difference are a tie (rounding noise on a constant arc),
-/// so a constant-radius turn's apex is where the turn begins.
+/// Radii within this relative difference are a tie (rounding noise on a constant arc).
 const TIE: f64 = 1e-6;
 
-/// The element of greatest |curvature| in a segment, whatever its kind: the first of
-/// (near-)ties; `None` if all are straight.
+/// The element of greatest |curvature| in a segment, whatever its kind; `None` if all are
+/// straight. On a run of (near-)equal radii — a constant-radius turn — the middle of the
+/// first such run, the turn's geometric apex (any element of the run gives the same speeds).
 pub fn tightest(track: &Track, seg: &Segment) -> Option<usize> {
     let k = |i: usize| track.elements[i].curvature_1pm.abs();
     let k_max = seg.elements().map(k).fold(0.0, f64::max);
     if k_max == 0.0 {
         return None;
     }
-    seg.elements().find(|&i| k(i) >= k_max * (1.0 - TIE))
+    let is_max = |i: &usize| k(*i) >= k_max * (1.0 - TIE);
+    let first = seg.elements().find(is_max)?;
+    let last = (first..=seg.last)
+        .take_while(is_max)
+        .last()
+        .unwrap_or(first);
+    Some((first + last) / 2)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 //! the new one, never a mix.
 
 pub mod csv;
+pub mod plot;
 pub mod summary;
 
 use crate::error::{Error, Result};

@@ -64,7 +64,15 @@ fn run_writes_the_csv_and_summary_and_prints_json() {
     names.sort();
     assert_eq!(
         names,
-        ["summary.json", "velocity.csv"],
+        [
+            "segments.png",
+            "summary.json",
+            "track_speed.png",
+            "velocity.csv",
+            "velocity_distance.png",
+            "velocity_element.png",
+            "velocity_time.png"
+        ],
         "no temporary files left"
     );
 }

@@ -13,6 +13,8 @@ mod envelope;
 mod invariants;
 /// Closed-form cases: straight-line acceleration, apex speed and braking without aero.
 mod physics;
+/// Plots decode, have their size and are not blank.
+mod plots;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// The thesis' numbers with the shipped car (MODEL.md §6).

@@ -1,0 +1,113 @@
+//! Plots (thesis §2.7): the figures a team reads a lap by, as PNG bytes.
+//!
+//! Pure formatting at the output edge: each function takes the solved [`Lap`] and the
+//! [`Track`] and returns encoded PNG bytes; [`crate::output::write_files`] writes them.
+//! Text is drawn with DejaVu Sans embedded in the binary (no system font library; its
+//! licence is `DejaVu-LICENSE.txt` beside this file). Shared sizes, colours and fonts
+//! live here.
+
+mod track_map;
+mod velocity;
+
+pub use track_map::{segments_png, track_speed_png};
+pub use velocity::{velocity_png, VelocityAxis};
+
+use crate::error::{Error, Result};
+use crate::lap::Lap;
+use crate::track::Track;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::sync::Once;
+
+/// Image size of every plot, px: reads on a laptop and in a report.
+pub const SIZE_PX: (u32, u32) = (1600, 900);
+/// Font family registered for all text.
+const FONT: &str = "sans-serif";
+/// Title, axis-description and tick-label font sizes, px.
+const TITLE_PX: u32 = 34;
+const AXIS_PX: u32 = 26;
+const TICK_PX: u32 = 21;
+/// The speed line, and markers of apexes and segment boundaries.
+const LINE: RGBColor = RGBColor(31, 90, 180);
+const APEX: RGBColor = RGBColor(200, 30, 30);
+const BOUNDARY: RGBColor = RGBColor(170, 170, 170);
+
+/// The plots of a run: (file name, PNG bytes), in a fixed order.
+pub fn all(lap: &Lap, track: &Track, title: &str) -> Result<Vec<(&'static str, Vec<u8>)>> {
+    Ok(vec![
+        (
+            "velocity_distance.png",
+            velocity_png(lap, title, VelocityAxis::Distance)?,
+        ),
+        (
+            "velocity_time.png",
+            velocity_png(lap, title, VelocityAxis::Time)?,
+        ),
+        (
+            "velocity_element.png",
+            velocity_png(lap, title, VelocityAxis::Element)?,
+        ),
+        ("track_speed.png", track_speed_png(lap, track, title)?),
+        ("segments.png", segments_png(lap, track, title)?),
+    ])
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded font is valid: a failure here is a build defect, caught by tests.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+fn font(px: u32) -> TextStyle<'static> {
+    (FONT, px).into_font().into()
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Draw with `draw` on a white canvas of [`SIZE_PX`] and encode it as PNG.
+fn render(draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<Vec<u8>> {
+    register_font();
+    let (w, h) = SIZE_PX;
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw(&root).map_err(|message| Error::Internal {
+            message: format!("plotting: {message}"),
+        })?;
+        root.present().map_err(|e| Error::Internal {
+            message: format!("plotting: {e}"),
+        })?;
+    }
+    let image = image::RgbImage::from_raw(w, h, buf).ok_or_else(|| Error::Internal {
+        message: "plot buffer size".into(),
+    })?;
+    let mut png = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| Error::Internal {
+            message: format!("PNG encoding: {e}"),
+        })?;
+    Ok(png)
+}
+
+/// Turn any plotters error into text.
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Colour of a speed between `lo` (red) and `hi` (green), through yellow.
+pub fn speed_colour(v: f64, lo: f64, hi: f64) -> RGBColor {
+    let t = if hi > lo {
+        ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let (r, g) = if t < 0.5 {
+        (1.0, 2.0 * t)
+    } else {
+        (2.0 * (1.0 - t), 1.0)
+    };
+    RGBColor((215.0 * r) as u8 + 20, (175.0 * g) as u8 + 20, 30)
+}

@@ -1,0 +1,120 @@
+//! Speed against distance, time or element number (thesis §2.7.1, fig. 3-2 to 3-9), with
+//! the segment boundaries and the apexes marked.
+
+use super::{err, font, render, Area, APEX, AXIS_PX, BOUNDARY, LINE, TICK_PX, TITLE_PX};
+use crate::error::Result;
+use crate::lap::Lap;
+use plotters::prelude::*;
+
+/// What the horizontal axis shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VelocityAxis {
+    /// Distance from the start, m.
+    Distance,
+    /// Time from the start, s.
+    Time,
+    /// Element number.
+    Element,
+}
+
+impl VelocityAxis {
+    fn label(self) -> &'static str {
+        match self {
+            VelocityAxis::Distance => "Distance [m]",
+            VelocityAxis::Time => "Time [s]",
+            VelocityAxis::Element => "Element",
+        }
+    }
+
+    /// Where node `i` (the start of element `i`, or the end of the lap) lies on the axis.
+    fn node(self, lap: &Lap, i: usize) -> f64 {
+        let before = |get: fn(&crate::lap::ElementResult) -> f64| {
+            if i == 0 {
+                0.0
+            } else {
+                get(&lap.elements[i - 1])
+            }
+        };
+        match self {
+            VelocityAxis::Distance => before(|r| r.distance_m),
+            VelocityAxis::Time => before(|r| r.time_s),
+            VelocityAxis::Element => i as f64,
+        }
+    }
+
+    /// Where the middle of element `i` lies on the axis.
+    fn middle(self, lap: &Lap, i: usize) -> f64 {
+        0.5 * (self.node(lap, i) + self.node(lap, i + 1))
+    }
+}
+
+/// A velocity plot of `lap`; `title` names car and track.
+pub fn velocity_png(lap: &Lap, title: &str, axis: VelocityAxis) -> Result<Vec<u8>> {
+    render(|root| draw(root, lap, title, axis))
+}
+
+fn draw(root: &Area, lap: &Lap, title: &str, axis: VelocityAxis) -> Result<(), String> {
+    let n = lap.elements.len();
+    let x_max = axis.node(lap, n).max(1e-9);
+    let v_max = lap.summary.max_speed_mps.max(1.0) * 1.08;
+    let caption = format!("{title} — lap {:.3} s", lap.summary.lap_time_s);
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, font(TITLE_PX))
+        .margin(24)
+        .x_label_area_size(70)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..x_max, 0.0..v_max)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(axis.label())
+        .y_desc("Speed [m/s]")
+        .axis_desc_style(font(AXIS_PX))
+        .label_style(font(TICK_PX))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    let boundaries = lap.segments.iter().skip(1).map(|s| {
+        let x = axis.node(lap, s.first);
+        PathElement::new(vec![(x, 0.0), (x, v_max)], BOUNDARY.stroke_width(1))
+    });
+    chart
+        .draw_series(boundaries)
+        .map_err(err)?
+        .label("segment boundary")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BOUNDARY.stroke_width(2)));
+    let speed: Vec<(f64, f64)> = std::iter::once((0.0, lap.elements[0].v_in_mps))
+        .chain(
+            lap.elements
+                .iter()
+                .enumerate()
+                .map(|(i, r)| (axis.node(lap, i + 1), r.v_out_mps)),
+        )
+        .collect();
+    chart
+        .draw_series(LineSeries::new(speed, LINE.stroke_width(2)))
+        .map_err(err)?
+        .label("speed")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LINE.stroke_width(2)));
+    let apexes = lap.segments.iter().filter_map(|s| s.apex).map(|a| {
+        Circle::new(
+            (axis.middle(lap, a), lap.elements[a].v_ave_mps),
+            7,
+            APEX.filled(),
+        )
+    });
+    chart
+        .draw_series(apexes)
+        .map_err(err)?
+        .label("apex")
+        .legend(|(x, y)| Circle::new((x + 12, y), 7, APEX.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(font(TICK_PX))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}

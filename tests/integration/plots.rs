@@ -1,0 +1,152 @@
+//! Plots decode, have their size, and show what they should (not blank).
+
+use crate::common::{lapsim, my20, shipped, temp_dir};
+use lapsim::output::plot::{self, SIZE_PX};
+use lapsim::RunOptions;
+
+fn decode(png: &[u8]) -> image::RgbImage {
+    let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(img.dimensions(), SIZE_PX);
+    img
+}
+
+fn count(img: &image::RgbImage, pred: impl Fn([u8; 3]) -> bool) -> usize {
+    img.pixels().filter(|p| pred(p.0)).count()
+}
+
+#[test]
+fn every_plot_of_the_autocross_decodes_and_shows_its_content() {
+    let track = shipped("autocross");
+    let lap = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap();
+    let plots = plot::all(&lap, &track, "MY20 on autocross").unwrap();
+    let names: Vec<_> = plots.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names,
+        [
+            "velocity_distance.png",
+            "velocity_time.png",
+            "velocity_element.png",
+            "track_speed.png",
+            "segments.png"
+        ]
+    );
+    for (name, png) in &plots {
+        let img = decode(png);
+        let dark = count(&img, |[r, g, b]| r < 90 && g < 90 && b < 90);
+        assert!(
+            dark > 2000,
+            "{name}: axes and text drawn ({dark} dark pixels)"
+        );
+        if name.starts_with("velocity") {
+            // The speed line's blue.
+            let line = count(&img, |[r, g, b]| {
+                r < 70 && (70..120).contains(&g) && b > 150
+            });
+            assert!(line > 3000, "{name}: speed line has {line} pixels");
+            let apex = count(&img, |[r, g, b]| r > 180 && g < 60 && b < 60);
+            assert!(apex > 500, "{name}: apex markers have {apex} pixels");
+        }
+    }
+    let speed_map = decode(&plots[3].1);
+    let red = count(&speed_map, |[r, g, b]| r > 200 && g < 110 && b < 60);
+    let green = count(&speed_map, |[r, g, b]| g > 170 && r < 110 && b < 60);
+    assert!(
+        red > 200 && green > 200,
+        "speed map: {red} red-ish and {green} green-ish pixels"
+    );
+    let segments = decode(&plots[4].1);
+    let palette = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+    ];
+    for c in palette {
+        assert!(
+            count(&segments, |p| p == c) > 100,
+            "segment colour {c:?} drawn"
+        );
+    }
+}
+
+#[test]
+fn the_track_map_has_one_scale_for_both_axes() {
+    // The oval spans 90 m (x from -15 to 75) by 30 m: three times as wide as tall.
+    let track = shipped("oval");
+    let lap = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap();
+    let img = decode(&plot::segments_png(&lap, &track, "oval").unwrap());
+    let coloured: Vec<(u32, u32)> = img
+        .enumerate_pixels()
+        .filter(|(_, _, p)| {
+            [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40]].contains(&p.0)
+        })
+        .map(|(x, y, _)| (x, y))
+        .collect();
+    let (x0, x1) = coloured
+        .iter()
+        .fold((u32::MAX, 0), |(a, b), &(x, _)| (a.min(x), b.max(x)));
+    let (y0, y1) = coloured
+        .iter()
+        .fold((u32::MAX, 0), |(a, b), &(_, y)| (a.min(y), b.max(y)));
+    // Track line width (6 px) adds to both extents.
+    let ratio = (x1 - x0 - 6) as f64 / (y1 - y0 - 6) as f64;
+    assert!((ratio - 90.0 / 30.0).abs() < 0.1, "aspect {ratio}");
+}
+
+#[test]
+fn run_writes_the_plots_unless_told_not_to() {
+    let out = temp_dir("plots_cli");
+    let o = lapsim(&[
+        "run",
+        "--track",
+        "tracks/slalom.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in [
+        "velocity_distance.png",
+        "velocity_time.png",
+        "velocity_element.png",
+        "track_speed.png",
+        "segments.png",
+    ] {
+        decode(&std::fs::read(out.join(name)).unwrap());
+    }
+    let bare = temp_dir("plots_cli_none");
+    let o = lapsim(&[
+        "run",
+        "--no-plots",
+        "--track",
+        "tracks/slalom.toml",
+        "--out",
+        bare.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let mut names: Vec<_> = std::fs::read_dir(&bare)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["summary.json", "velocity.csv"]);
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_written_is_refused_without_leftovers() {
+    let dir = temp_dir("plots_unwritable");
+    let blocker = dir.join("out");
+    std::fs::write(&blocker, "a file where the folder should be").unwrap();
+    let o = lapsim(&["run", "--out", blocker.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("cannot create the output folder") && err.contains("out"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty());
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(left.len(), 1, "nothing but the blocking file");
+}
