@@ -167,6 +167,35 @@ struct Solver<'a, V: ?Sized> {
     max_speed: Vec<f64>,
     mode: Vec<Mode>,
     stats: SolveStats,
+    /// Accelerations of the last steps each way: the next steps' first guesses.
+    guess_accel: Predictor,
+    guess_decel: Predictor,
+}
+
+/// Predicts a step's acceleration from the last two steps taken in the same direction:
+/// linear extrapolation when they were neighbouring elements, else the last value.
+#[derive(Debug, Clone, Copy, Default)]
+struct Predictor {
+    element: usize,
+    last: f64,
+    before: f64,
+    neighbours: bool,
+}
+
+impl Predictor {
+    fn predict(&self, e: usize) -> f64 {
+        let next_in_line = self.element.abs_diff(e) == 1;
+        if self.neighbours && next_in_line {
+            2.0 * self.last - self.before
+        } else {
+            self.last
+        }
+    }
+
+    fn record(&mut self, e: usize, a: f64) {
+        self.neighbours = self.element.abs_diff(e) == 1;
+        (self.element, self.before, self.last) = (e, self.last, a);
+    }
 }
 
 impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
@@ -197,6 +226,8 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             max_speed: vec![0.0; n + 1],
             mode: vec![Mode::Forward; n],
             stats: SolveStats::default(),
+            guess_accel: Predictor::default(),
+            guess_decel: Predictor::default(),
         }
     }
 
@@ -211,9 +242,9 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
 
     /// The four modes on one segment whose entry speed (its first node) is already set.
     fn solve_segment(&mut self, seg: &Segment) {
-        self.fill_max_speed(seg);
         match seg.apex {
             Some(apex) => {
+                self.fill_max_speed(seg, apex);
                 self.start(seg, apex);
                 self.backward(seg, apex);
                 self.forward(apex + 1, seg.last);
@@ -226,22 +257,24 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     fn step_forward(&mut self, e: usize, v_in_mps: f64) -> f64 {
         let el = &self.track.elements[e];
         let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
-        step::solve(v_in_mps, el.length_m, self.tol, &mut self.stats.step, |v| {
-            vehicle.accel_force_n(v, k) / m
-        })
+        let accel = |v: f64| vehicle.accel_force_n(v, k) / m;
+        let guess = self.guess_accel.predict(e);
+        let stats = &mut self.stats.step;
+        let (v, a) = step::solve(v_in_mps, el.length_m, guess, self.tol, stats, accel);
+        self.guess_accel.record(e, a);
+        v
     }
 
     /// Braking step over element `e` backwards from `v_out_mps`.
     fn step_backward(&mut self, e: usize, v_out_mps: f64) -> f64 {
         let el = &self.track.elements[e];
         let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
-        step::solve(
-            v_out_mps,
-            el.length_m,
-            self.tol,
-            &mut self.stats.step,
-            |v| vehicle.brake_force_n(v, k) / m,
-        )
+        let decel = |v: f64| vehicle.brake_force_n(v, k) / m;
+        let guess = self.guess_decel.predict(e);
+        let stats = &mut self.stats.step;
+        let (v, a) = step::solve(v_out_mps, el.length_m, guess, self.tol, stats, decel);
+        self.guess_decel.record(e, a);
+        v
     }
 
     /// A standstill anywhere means the lap never ends.

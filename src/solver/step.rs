@@ -1,13 +1,16 @@
 //! One distance step (thesis eq. 2.11–2.16): the speed at the far end of an element from
 //! the speed at the near end, with the force evaluated at the element's average speed.
 //!
-//! The step is implicit in v_ave = (v_in + v_out)/2, so it is iterated until the change
-//! is below the tolerance (thesis §2.6.5, "remainder"). A fixed point converges in two
-//! or three rounds for ordinary elements; where it does not (very tight turns near the
-//! grip limit, where the force changes steeply with speed) a bracketed bisection takes over.
+//! The step is implicit in v_ave = (v_in + v_out)/2 and is solved until the change is
+//! below the tolerance (thesis §2.6.5, "remainder"). The thesis iterates a fixed point;
+//! here an explicit step and one fixed-point round start a secant iteration on
+//! h(x) = x² − v² − 2·d·a((v + x)/2), which converges in one or two more evaluations where
+//! the fixed point needs several, and also where the fixed point diverges (very tight
+//! turns near the grip limit, where the force changes steeply with speed). A bracketed
+//! bisection is the last resort.
 
-/// Rounds of fixed-point iteration before falling back to bisection.
-const FIXED_POINT_ROUNDS: u32 = 12;
+/// Secant rounds before falling back to bisection.
+const SECANT_ROUNDS: u32 = 20;
 
 /// Counts of work done, for profiling and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -23,42 +26,62 @@ pub struct StepStats {
 /// Solve `x = √(max(v_known² + 2·d·accel((v_known + x)/2), 0))` for `x`, the speed at the
 /// other end of an element of length `d` (m), where `accel(v_ave)` is the acceleration
 /// in the direction of the step (m/s²): the forward step passes a⁺, the backward step a⁻.
+///
+/// `a_guess` (m/s²) predicts the answer, usually the previous element's acceleration:
+/// forces change little from one element to the next, so a good guess settles most steps
+/// with one force evaluation. Returns the speed and the acceleration it implies, the guess
+/// for the next step.
 pub fn solve(
     v_known: f64,
     d: f64,
+    a_guess: f64,
     tol: f64,
     stats: &mut StepStats,
     accel: impl Fn(f64) -> f64,
-) -> f64 {
+) -> (f64, f64) {
     stats.steps += 1;
     let v2 = v_known * v_known;
-    let next = |x: f64, stats: &mut StepStats| {
+    // The acceleration at the average speed with `x` at the far end.
+    let mut eval = |x: f64| {
         stats.evaluations += 1;
-        (v2 + 2.0 * d * accel(0.5 * (v_known + x))).max(0.0).sqrt()
+        accel(0.5 * (v_known + x))
     };
-    let mut x = next(v_known, stats);
-    for _ in 0..FIXED_POINT_ROUNDS {
-        let x_new = next(x, stats);
-        if (x_new - x).abs() < tol {
-            return x_new;
+    let reach = |a: f64| (v2 + 2.0 * d * a).max(0.0).sqrt();
+    let mut x0 = reach(a_guess);
+    let a0 = eval(x0);
+    let mut x1 = reach(a0);
+    if (x1 - x0).abs() < tol {
+        return (x1, a0);
+    }
+    // Secant on h(x) = x² − v² − 2·d·a(x).
+    let mut h0 = x0 * x0 - v2 - 2.0 * d * a0;
+    for _ in 0..SECANT_ROUNDS {
+        let a1 = eval(x1);
+        let h1 = x1 * x1 - v2 - 2.0 * d * a1;
+        let x2 = if h1 != h0 {
+            x1 - h1 * (x1 - x0) / (h1 - h0)
+        } else {
+            reach(a1)
+        };
+        if !(x2.is_finite() && x2 >= 0.0) {
+            break;
         }
-        x = x_new;
+        if (x2 - x1).abs() < tol {
+            return (x2, a1);
+        }
+        (x0, h0, x1) = (x1, h1, x2);
     }
     stats.bisections += 1;
-    bisect(v_known, tol, stats, next)
+    let x = bisect(v_known, tol, |x| reach(eval(x)));
+    (x, (x * x - v2) / (2.0 * d))
 }
 
 /// Root of `g(x) = next(x) − x` by bisection: `g(0) ≥ 0` always, and `g` turns negative
 /// for large `x` because the acceleration is bounded for any real car.
-fn bisect(
-    v_known: f64,
-    tol: f64,
-    stats: &mut StepStats,
-    next: impl Fn(f64, &mut StepStats) -> f64,
-) -> f64 {
+fn bisect(v_known: f64, tol: f64, mut next: impl FnMut(f64) -> f64) -> f64 {
     let (mut lo, mut hi) = (0.0_f64, v_known.max(1.0));
     for _ in 0..200 {
-        if next(hi, stats) < hi {
+        if next(hi) < hi {
             break;
         }
         lo = hi;
@@ -66,7 +89,7 @@ fn bisect(
     }
     while hi - lo > 0.01 * tol {
         let mid = 0.5 * (lo + hi);
-        if next(mid, stats) >= mid {
+        if next(mid) >= mid {
             lo = mid;
         } else {
             hi = mid;
@@ -82,27 +105,44 @@ mod tests {
     #[test]
     fn constant_acceleration_matches_the_kinematic_formula() {
         let mut s = StepStats::default();
-        let v = solve(10.0, 0.5, 1e-9, &mut s, |_| 4.0);
+        let (v, a) = solve(10.0, 0.5, 0.0, 1e-9, &mut s, |_| 4.0);
         assert!((v - (100.0_f64 + 4.0).sqrt()).abs() < 1e-12);
+        assert!((a - 4.0).abs() < 1e-9);
+        // With the right guess one evaluation settles it.
+        let before = s.evaluations;
+        solve(10.0, 0.5, 4.0, 1e-9, &mut s, |_| 4.0);
+        assert_eq!(s.evaluations - before, 1);
     }
 
     #[test]
     fn a_speed_dependent_force_is_solved_at_the_average_speed() {
         let mut s = StepStats::default();
         let accel = |v: f64| 10.0 - 0.01 * v * v;
-        let x = solve(20.0, 2.0, 1e-12, &mut s, accel);
+        let (x, _) = solve(20.0, 2.0, 0.0, 1e-12, &mut s, accel);
         let residual = x - (400.0 + 2.0 * 2.0 * accel(0.5 * (20.0 + x))).sqrt();
         assert!(residual.abs() < 1e-10, "{residual}");
     }
 
     #[test]
-    fn a_steep_force_falls_back_to_bisection_and_still_solves() {
+    fn a_steep_force_that_defeats_a_fixed_point_is_solved_by_the_secant() {
         let mut s = StepStats::default();
         // Slope far beyond what a fixed point can contract.
         let accel = |v: f64| 500.0 * (3.0 - v);
-        let x = solve(1.0, 0.5, 1e-9, &mut s, accel);
+        let (x, _) = solve(1.0, 0.5, 0.0, 1e-9, &mut s, accel);
         let residual = x * x - (1.0 + 2.0 * 0.5 * accel(0.5 * (1.0 + x))).max(0.0);
         assert!(residual.abs() < 1e-6, "{residual}");
+        assert_eq!(s.bisections, 0);
+        assert!(s.evaluations < 12, "{}", s.evaluations);
+    }
+
+    #[test]
+    fn a_force_with_a_jump_falls_back_to_bisection_at_the_jump() {
+        let mut s = StepStats::default();
+        // Full push below 2 m/s average, full drag above: the step ends where the
+        // average speed is 2 m/s, at x = 3.
+        let accel = |v: f64| if v < 2.0 { 100.0 } else { -100.0 };
+        let (x, _) = solve(1.0, 0.5, 0.0, 1e-9, &mut s, accel);
+        assert!((x - 3.0).abs() < 1e-6, "{x}");
         assert_eq!(s.bisections, 1);
     }
 }

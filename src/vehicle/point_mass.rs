@@ -54,8 +54,17 @@ impl VehicleModel for PointMass {
     }
 
     fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        let drive = self.longitudinal_grip_n(v_mps, curvature_1pm);
-        drive.min(self.powertrain.drive_force_n(v_mps)) - self.drag_n(v_mps)
+        // min(√(F_t² − F_c²), F_motor) − drag, taking the root only when grip limits.
+        let motor = self.powertrain.drive_force_n(v_mps);
+        let total = self.grip_n(v_mps);
+        let lateral = self.mass_kg * v_mps * v_mps * curvature_1pm;
+        let spare2 = total * total - lateral * lateral;
+        let drive = if motor * motor <= spare2 {
+            motor
+        } else {
+            spare2.max(0.0).sqrt()
+        };
+        drive - self.drag_n(v_mps)
     }
 
     fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
@@ -66,8 +75,8 @@ impl VehicleModel for PointMass {
     fn apex_speed_mps(&self, curvature_1pm: f64) -> f64 {
         // F_t² = F_c² + F_drag² with N = m g + k_L v² has the closed form
         // v² = μ m g / (√((m κ)² + k_D²) − μ k_L)  (MODEL.md §1).
-        let m_k = self.mass_kg * curvature_1pm.abs();
-        let denominator = m_k.hypot(self.k_drag) - self.mu * self.k_lift;
+        let m_k = self.mass_kg * curvature_1pm;
+        let denominator = (m_k * m_k + self.k_drag * self.k_drag).sqrt() - self.mu * self.k_lift;
         if denominator <= 0.0 {
             return f64::INFINITY;
         }

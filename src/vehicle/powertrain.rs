@@ -16,6 +16,8 @@ pub struct Powertrain {
     efficiency: f64,
     /// Road speed at the rpm limit, m/s.
     speed_cap_mps: f64,
+    /// The drive force when the torque curve is flat (the common case), N.
+    flat_force_n: Option<f64>,
 }
 
 impl Powertrain {
@@ -23,7 +25,10 @@ impl Powertrain {
     pub fn new(spec: &PowertrainSpec, tire_radius_m: f64) -> Self {
         let rpm_to_mps = std::f64::consts::TAU / 60.0 * tire_radius_m / spec.gear_ratio;
         let nm_to_n = spec.gear_ratio * spec.efficiency / tire_radius_m;
+        let first_nm = spec.torque_curve_nm.first().map_or(0.0, |p| p[1]);
+        let flat = spec.torque_curve_nm.iter().all(|p| p[1] == first_nm);
         Powertrain {
+            flat_force_n: flat.then_some(first_nm * nm_to_n),
             force_curve: spec
                 .torque_curve_nm
                 .iter()
@@ -49,13 +54,16 @@ impl Powertrain {
     /// between points, held beyond the ends) through the gear, and never more than the
     /// power limit allows, N.
     pub fn drive_force_n(&self, v_mps: f64) -> f64 {
-        let torque_limited = interpolate(&self.force_curve, v_mps);
+        let torque_limited = match self.flat_force_n {
+            Some(f) => f,
+            None => interpolate(&self.force_curve, v_mps),
+        };
         if self.wheel_power_w <= 0.0 {
             0.0
-        } else if v_mps > 0.0 {
-            torque_limited.min(self.wheel_power_w / v_mps)
-        } else {
+        } else if torque_limited * v_mps <= self.wheel_power_w {
             torque_limited
+        } else {
+            self.wheel_power_w / v_mps
         }
     }
 }

@@ -1,0 +1,46 @@
+//! Solve the same lap N times (segmenter, driver vision, solver; the track loaded once),
+//! for counting instructions per element with callgrind, which is repeatable where wall
+//! time is not:
+//!
+//! ```sh
+//! cargo build --release --example solve_laps
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/solve_laps 1
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/solve_laps 101
+//! # (difference of the two "Collected" counts) / (100 × elements) = instructions per element
+//! ```
+//!
+//! `benches/instructions.sh` does exactly this.
+
+use lapsim::input::{load_car, load_track, TrackOptions};
+use lapsim::solver::{self, SolverOptions};
+use lapsim::vehicle::PointMass;
+use std::path::Path;
+
+fn main() -> lapsim::Result<()> {
+    let laps: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1);
+    let track_file = std::env::args()
+        .nth(2)
+        .unwrap_or_else(|| "tracks/autocross.toml".into());
+    let car = load_car(Path::new("cars/my20.toml"))?;
+    let track = load_track(Path::new(&track_file), &TrackOptions::default())?;
+    let vehicle = PointMass::new(&car);
+    let opts = SolverOptions::default();
+    let mut time_s = 0.0;
+    for _ in 0..laps {
+        let mut segments = lapsim::segment::split(&track, &Default::default());
+        lapsim::vision::mark_apexes(&track, &mut segments);
+        let profile = solver::solve(&track, &segments, &vehicle, &opts)?;
+        time_s += profile.v_mps[track.elements.len()];
+        if laps == 1 {
+            eprintln!("{:?}", profile.stats);
+        }
+    }
+    println!(
+        "{} elements, {laps} laps (checksum {time_s:.6})",
+        track.elements.len()
+    );
+    Ok(())
+}
