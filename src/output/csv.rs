@@ -22,44 +22,50 @@ pub const VELOCITY_COLUMNS: [&str; 16] = [
     "energy_kj",
 ];
 
-/// Format a number with `decimals` places; `inf` for infinity (a straight's radius).
-fn num(v: f64, decimals: usize) -> String {
+/// Append a number with `decimals` places to `buf`; `inf` for infinity (a straight's
+/// radius).
+fn num(buf: &mut String, v: f64, decimals: usize) -> &str {
+    use std::fmt::Write;
+    buf.clear();
     if v.is_infinite() {
-        if v > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        }
+        buf.push_str(if v > 0.0 { "inf" } else { "-inf" });
     } else {
-        format!("{v:.decimals$}")
+        // Writing to a String cannot fail.
+        let _ = write!(buf, "{v:.decimals$}");
     }
+    buf
 }
 
 /// The velocity CSV of a lap.
 pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::with_capacity(lap.elements.len() * 160));
+    let mut buf = String::with_capacity(32);
     // Writing to a Vec cannot fail.
     w.write_record(VELOCITY_COLUMNS).expect("in-memory CSV");
     for r in &lap.elements {
-        w.write_record([
-            r.element.to_string(),
-            r.segment.to_string(),
-            r.mode.name().to_string(),
-            num(r.x_m, 4),
-            num(r.y_m, 4),
-            num(r.distance_m, 4),
-            num(r.radius_m, 4),
-            num(r.v_in_mps, 6),
-            num(r.v_ave_mps, 6),
-            num(r.v_out_mps, 6),
-            num(r.time_s, 6),
-            num(r.a_long_mps2, 6),
-            num(r.a_lat_mps2, 6),
-            num(r.force_n, 3),
-            num(r.power_kw, 4),
-            num(r.energy_kj, 4),
-        ])
-        .expect("in-memory CSV");
+        let fields: [(f64, usize); 13] = [
+            (r.x_m, 4),
+            (r.y_m, 4),
+            (r.distance_m, 4),
+            (r.radius_m, 4),
+            (r.v_in_mps, 6),
+            (r.v_ave_mps, 6),
+            (r.v_out_mps, 6),
+            (r.time_s, 6),
+            (r.a_long_mps2, 6),
+            (r.a_lat_mps2, 6),
+            (r.force_n, 3),
+            (r.power_kw, 4),
+            (r.energy_kj, 4),
+        ];
+        w.write_field(r.element.to_string()).expect("in-memory CSV");
+        w.write_field(r.segment.to_string()).expect("in-memory CSV");
+        w.write_field(r.mode.name()).expect("in-memory CSV");
+        for (v, decimals) in fields {
+            w.write_field(num(&mut buf, v, decimals))
+                .expect("in-memory CSV");
+        }
+        w.write_record(None::<&[u8]>).expect("in-memory CSV");
     }
     w.into_inner().expect("in-memory CSV")
 }

@@ -1,0 +1,134 @@
+//! `cargo bench`: wall-time benchmarks of the pipeline, printed as a table.
+//!
+//! A plain harness (no extra crates): each case runs in batches for about half a second
+//! and reports the median batch time per run. For repeatable instruction counts use
+//! `benches/instructions.sh` (callgrind).
+
+use lapsim::input::{load_car, load_track, TrackOptions};
+use lapsim::output::plot;
+use lapsim::solver::{self, SolverOptions};
+use lapsim::track::generate::TrackSpec;
+use lapsim::track::Track;
+use lapsim::vehicle::PointMass;
+use lapsim::RunOptions;
+use std::hint::black_box;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Median time of one run of `f`, from batches filling about `budget`.
+fn time(budget: Duration, mut f: impl FnMut()) -> Duration {
+    let start = Instant::now();
+    f();
+    let once = start.elapsed().max(Duration::from_nanos(50));
+    let per_batch = ((budget.as_secs_f64() / 15.0) / once.as_secs_f64()).clamp(1.0, 1e6) as u32;
+    let mut batches = Vec::new();
+    let end = Instant::now() + budget;
+    while batches.len() < 5 || (Instant::now() < end && batches.len() < 15) {
+        let t = Instant::now();
+        for _ in 0..per_batch {
+            f();
+        }
+        batches.push(t.elapsed() / per_batch);
+    }
+    batches.sort();
+    batches[batches.len() / 2]
+}
+
+fn show(d: Duration) -> String {
+    let s = d.as_secs_f64();
+    if s < 1e-3 {
+        format!("{:.1} µs", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+fn solve_only(track: &Track, vehicle: &PointMass) {
+    let mut segments = lapsim::segment::split(track, &Default::default());
+    lapsim::vision::mark_apexes(track, &mut segments);
+    black_box(solver::solve(track, &segments, vehicle, &SolverOptions::default()).unwrap());
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a filter word, if given, selects cases.
+    let filter = std::env::args()
+        .skip(1)
+        .find(|a| !a.starts_with('-'))
+        .unwrap_or_default();
+    let budget = Duration::from_millis(500);
+    let car = load_car(Path::new("cars/my20.toml")).unwrap();
+    let vehicle = PointMass::new(&car);
+    let autocross =
+        load_track(Path::new("tracks/autocross.toml"), &TrackOptions::default()).unwrap();
+    let long = {
+        let text = std::fs::read_to_string("tracks/autocross.toml").unwrap();
+        let mut spec: TrackSpec = toml::from_str(&text).unwrap();
+        let pieces = spec.piece.clone();
+        while spec.length_m() < 19_800.0 {
+            spec.piece.extend(pieces.iter().cloned());
+        }
+        Track::from_points("20 km", &spec.points(0.5).unwrap(), false).unwrap()
+    };
+    let lap = lapsim::simulate(&car, &autocross, &RunOptions::default()).unwrap();
+    let n = autocross.elements.len();
+
+    let mut rows: Vec<(String, String, Duration)> = Vec::new();
+    let mut case = |name: &str, size: String, f: &mut dyn FnMut()| {
+        if name.contains(filter.as_str()) {
+            let t = time(budget, f);
+            println!("{name:<44} {size:>16} {:>12}", show(t));
+            rows.push((name.to_string(), size, t));
+        }
+    };
+    println!("{:<44} {:>16} {:>12}", "case", "size", "time");
+    case("solve: autocross", format!("{n} elements"), &mut || {
+        solve_only(&autocross, &vehicle)
+    });
+    let n_long = long.elements.len();
+    case(
+        "solve: 20 km generated",
+        format!("{n_long} elements"),
+        &mut || solve_only(&long, &vehicle),
+    );
+    case(
+        "simulate (solve + per-element results)",
+        format!("{n} elements"),
+        &mut || {
+            black_box(lapsim::simulate(&car, &autocross, &RunOptions::default()).unwrap());
+        },
+    );
+    case("velocity.csv", format!("{n} rows"), &mut || {
+        black_box(lapsim::output::csv::velocity_csv(&lap));
+    });
+    case("plots: all five PNGs", "1600 × 900".into(), &mut || {
+        black_box(plot::all(&lap, &autocross, "MY20 on autocross").unwrap());
+    });
+    let out = std::env::temp_dir().join(format!("lapsim-bench-{}", std::process::id()));
+    case(
+        "lapsim run (process, all outputs)",
+        "autocross".into(),
+        &mut || {
+            let status = std::process::Command::new(env!("CARGO_BIN_EXE_lapsim"))
+                .args(["run", "--out", out.to_str().unwrap()])
+                .stdout(std::process::Stdio::null())
+                .status()
+                .unwrap();
+            assert!(status.success());
+        },
+    );
+    let _ = std::fs::remove_dir_all(&out);
+
+    if let (Some(a), Some(b)) = (
+        rows.iter().find(|r| r.0 == "solve: autocross"),
+        rows.iter().find(|r| r.0 == "solve: 20 km generated"),
+    ) {
+        let scale = b.2.as_secs_f64() / a.2.as_secs_f64() / (n_long as f64 / n as f64);
+        println!("\ncost per element, 20 km relative to autocross: {scale:.2}× (1.00 = linear)");
+        println!(
+            "solve per element: {:.0} ns",
+            a.2.as_secs_f64() * 1e9 / n as f64
+        );
+    }
+}
