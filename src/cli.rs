@@ -94,23 +94,19 @@ impl RunArgs {
     /// Simulation options for a track that is `closed` or not, checked.
     pub fn run_options(&self, closed: bool) -> Result<RunOptions> {
         let tol = self.tolerance;
-        if !(tol.is_finite() && tol > 0.0 && tol <= 1.0) {
-            return Err(Error::Usage {
-                flag: "tolerance",
-                message: format!("must be > 0 and at most 1 m/s (got {tol})"),
-            });
-        }
         let start = match self.start {
             Some(StartArg::Standing) => Start::Standing,
             Some(StartArg::Flying) => Start::Flying,
             None if closed => Start::Flying,
             None => Start::Standing,
         };
+        let solver = SolverOptions {
+            tolerance_mps: tol,
+            start,
+        };
+        solver.validate()?;
         Ok(RunOptions {
-            solver: SolverOptions {
-                tolerance_mps: tol,
-                start,
-            },
+            solver,
             ..RunOptions::default()
         })
     }

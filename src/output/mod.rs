@@ -12,39 +12,49 @@ use std::path::{Path, PathBuf};
 
 /// Write `files` (name, bytes) into `dir`, creating it if needed; returns the paths
 /// written. All bytes are produced before this is called, so a run that fails earlier
-/// writes nothing.
+/// writes nothing. Every file is first written under a temporary name; only when all are
+/// written are they renamed into place, so a failure part way leaves the old set whole.
 pub fn write_files(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
         path: dir.into(),
         action: "cannot create the output folder",
         source,
     })?;
-    files
-        .iter()
-        .map(|(name, bytes)| write_atomic(&dir.join(name), bytes))
-        .collect()
+    let targets: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();
+    let temps: Vec<PathBuf> = targets.iter().map(|p| temp_name(p)).collect();
+    let cleanup = |temps: &[PathBuf]| {
+        for t in temps {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for ((_, bytes), (tmp, target)) in files.iter().zip(temps.iter().zip(&targets)) {
+        if let Err(source) = std::fs::write(tmp, bytes) {
+            cleanup(&temps);
+            return Err(Error::Io {
+                path: target.clone(),
+                action: "cannot write",
+                source,
+            });
+        }
+    }
+    for (tmp, target) in temps.iter().zip(&targets) {
+        if let Err(source) = std::fs::rename(tmp, target) {
+            cleanup(&temps);
+            return Err(Error::Io {
+                path: target.clone(),
+                action: "cannot replace",
+                source,
+            });
+        }
+    }
+    Ok(targets)
 }
 
-/// Write `bytes` to `path` through a temporary file in the same folder and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
+/// A hidden temporary name beside `path`, unique to this process.
+fn temp_name(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let io = |action: &'static str, p: &Path| {
-        let p = p.to_path_buf();
-        move |source| Error::Io {
-            path: p,
-            action,
-            source,
-        }
-    };
-    let result = std::fs::write(&tmp, bytes)
-        .map_err(io("cannot write", path))
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(io("cannot replace", path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map(|()| path.to_path_buf())
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }

@@ -52,6 +52,24 @@ pub struct SolverOptions {
     pub start: Start,
 }
 
+/// Tolerances the solver accepts, m/s: below 1e-9 the remainder is lost in rounding.
+pub const TOLERANCE_RANGE_MPS: std::ops::RangeInclusive<f64> = 1e-9..=1.0;
+
+impl SolverOptions {
+    /// Refuse a tolerance outside [`TOLERANCE_RANGE_MPS`].
+    pub fn validate(&self) -> Result<()> {
+        let tol = self.tolerance_mps;
+        if tol.is_finite() && TOLERANCE_RANGE_MPS.contains(&tol) {
+            Ok(())
+        } else {
+            Err(Error::Usage {
+                flag: "tolerance",
+                message: format!("must be between 1e-9 and 1 m/s (got {tol})"),
+            })
+        }
+    }
+}
+
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
@@ -118,10 +136,11 @@ pub fn solve<V: VehicleModel + ?Sized>(
     opts: &SolverOptions,
 ) -> Result<Profile> {
     check_segments(track, segments)?;
+    opts.validate()?;
     let mut s = Solver::new(track, vehicle, opts.tolerance_mps);
     match (opts.start, track.closed) {
         (Start::Standing, _) => s.solve_open(segments, 0.0),
-        (Start::Flying, false) => s.solve_open(segments, s.node_cap[0]),
+        (Start::Flying, false) => s.solve_open(segments, s.sustainable_speed(0)),
         (Start::Flying, true) => s.solve_periodic(segments),
     }
     s.check_moving()?;
@@ -275,6 +294,25 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         let (v, a) = step::solve(v_out_mps, el.length_m, guess, self.tol, stats, decel);
         self.guess_decel.record(e, a);
         v
+    }
+
+    /// The fastest the car can hold on element `e`: its limit, or lower where full
+    /// throttle cannot beat drag there (found by bisection on the accelerating force).
+    fn sustainable_speed(&self, e: usize) -> f64 {
+        let (k, cap) = (self.track.elements[e].curvature_1pm, self.element_cap[e]);
+        if self.vehicle.accel_force_n(cap, k) >= 0.0 {
+            return cap;
+        }
+        let (mut lo, mut hi) = (0.0, cap);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if self.vehicle.accel_force_n(mid, k) >= 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
     }
 
     /// A standstill anywhere means the lap never ends.

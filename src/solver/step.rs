@@ -76,19 +76,24 @@ pub fn solve(
     (x, (x * x - v2) / (2.0 * d))
 }
 
+/// Largest speed the bisection brackets, m/s: far above any car, and every result is
+/// clipped by the element limits anyway.
+const BRACKET_MAX_MPS: f64 = 1.0e4;
+
 /// Root of `g(x) = next(x) − x` by bisection: `g(0) ≥ 0` always, and `g` turns negative
-/// for large `x` because the acceleration is bounded for any real car.
+/// for large `x` because the acceleration is bounded for any real car. Bounded work: at
+/// most 20 doublings and 80 halvings, and it stops when the interval can shrink no more.
 fn bisect(v_known: f64, tol: f64, mut next: impl FnMut(f64) -> f64) -> f64 {
     let (mut lo, mut hi) = (0.0_f64, v_known.max(1.0));
-    for _ in 0..200 {
-        if next(hi) < hi {
+    while next(hi) >= hi && hi < BRACKET_MAX_MPS {
+        lo = hi;
+        hi = (2.0 * hi).min(BRACKET_MAX_MPS);
+    }
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if hi - lo <= 0.01 * tol || mid <= lo || mid >= hi {
             break;
         }
-        lo = hi;
-        hi *= 2.0;
-    }
-    while hi - lo > 0.01 * tol {
-        let mid = 0.5 * (lo + hi);
         if next(mid) >= mid {
             lo = mid;
         } else {

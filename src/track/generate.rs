@@ -77,6 +77,22 @@ pub struct TrackSpec {
     pub points_m: Option<Vec<[f64; 2]>>,
 }
 
+/// The number of elements `length_m` makes, refused (by `key`) when it is not finite or
+/// over [`super::MAX_ELEMENTS`] — checked before anything is allocated.
+fn check_count(length_m: f64, element_length_m: f64, key: &str) -> Result<usize, InvalidKey> {
+    let n = (length_m / element_length_m).round();
+    if !(n.is_finite() && n <= super::MAX_ELEMENTS as f64) {
+        return Err(bad(
+            key.into(),
+            format!(
+                "{length_m:.0} m at {element_length_m} m per element is more than {} elements",
+                super::MAX_ELEMENTS
+            ),
+        ));
+    }
+    Ok((n as usize).max(1))
+}
+
 /// Largest gap, m, between the end of a closed piece list and its start.
 pub const MAX_CLOSING_GAP_M: f64 = 1.0;
 
@@ -152,7 +168,8 @@ impl Piece {
                 };
                 let (s_from, p_from) = from;
                 let span = s - s_from;
-                let n = (((span / 0.01).ceil() as usize).max(2) + 1) & !1;
+                // Sub-steps of about 1 cm, at least 4 and at most 64 per sample span (even).
+                let n = (((span / 0.01).ceil() as usize).clamp(4, 64) + 1) & !1;
                 let du = span / n as f64;
                 let mut sum = Vector2::zeros();
                 for i in 0..=n {
@@ -206,19 +223,12 @@ impl TrackSpec {
     pub fn points(&self, element_length_m: f64) -> Result<Vec<Point2<f64>>, InvalidKey> {
         if let Some(points) = &self.points_m {
             let pts: Vec<_> = points.iter().map(|&[x, y]| Point2::new(x, y)).collect();
+            let length = super::resample::length_m(&pts, self.closed);
+            check_count(length, element_length_m, "points_m")?;
             return Ok(resample(&pts, self.closed, element_length_m));
         }
         let total = self.length_m();
-        let n = ((total / element_length_m).round() as usize).max(1);
-        if n > super::MAX_ELEMENTS {
-            return Err(bad(
-                "piece".into(),
-                format!(
-                    "{total:.0} m at {element_length_m} m per element is more than {} elements",
-                    super::MAX_ELEMENTS
-                ),
-            ));
-        }
+        let n = check_count(total, element_length_m, "piece")?;
         let step = total / n as f64;
         let mut out = Vec::with_capacity(n + 1);
         let (mut p0, mut h0, mut s0) = (Point2::origin(), 0.0_f64, 0.0);

@@ -15,6 +15,9 @@ use nalgebra::{Point2, Vector2};
 /// 2 500 km track at 0.5 m).
 pub const MAX_ELEMENTS: usize = 5_000_000;
 
+/// Largest coordinate accepted, m (10 000 km: any track on Earth, in any local frame).
+pub const MAX_COORDINATE_M: f64 = 1.0e7;
+
 /// |curvature| below this (a radius above 10⁹ m) is a straight: it absorbs the rounding
 /// noise of collinear points so that straights report `R = ∞`.
 const STRAIGHT_CURVATURE_1PM: f64 = 1e-9;
@@ -73,6 +76,17 @@ impl Track {
         {
             return Err(fail(format!(
                 "point {} is not a finite number ({}, {})",
+                i + 1,
+                points[i].x,
+                points[i].y
+            )));
+        }
+        if let Some(i) = points
+            .iter()
+            .position(|p| p.x.abs().max(p.y.abs()) > MAX_COORDINATE_M)
+        {
+            return Err(fail(format!(
+                "point {} ({}, {}) is more than {MAX_COORDINATE_M} m from the origin",
                 i + 1,
                 points[i].x,
                 points[i].y

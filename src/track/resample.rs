@@ -3,6 +3,15 @@
 
 use nalgebra::Point2;
 
+/// Length of the polyline through `points`, m (closing back to the first on a circuit).
+pub fn length_m(points: &[Point2<f64>], closed: bool) -> f64 {
+    let open: f64 = points.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    match (closed, points.first(), points.last()) {
+        (true, Some(a), Some(b)) => open + (a - b).norm(),
+        _ => open,
+    }
+}
+
 /// Points spaced evenly along `points` (linear between them), as close to
 /// `element_length_m` apart as divides the length into a whole number of elements.
 /// Open lines keep both ends; on a closed line the first point is not repeated at the end.

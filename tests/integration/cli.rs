@@ -220,6 +220,11 @@ fn a_track_of_one_point_is_refused() {
 fn bad_flags_are_refused() {
     refused("tolerance", &["--tolerance", "0"], &["--tolerance"]);
     refused(
+        "tolerance_tiny",
+        &["--tolerance", "1e-13"],
+        &["--tolerance", "1e-9"],
+    );
+    refused(
         "element_length",
         &["--element-length=-1"],
         &["--element-length"],
@@ -243,5 +248,57 @@ fn a_car_that_cannot_move_is_refused() {
         "no_power",
         &["--car", &car, "--track", "tracks/acceleration.toml"],
         &["cannot complete the lap"],
+    );
+}
+
+#[test]
+fn points_far_away_or_too_many_elements_are_refused() {
+    let t = track_file(
+        "in_far",
+        "name = \"far\"\npoints_m = [[0.0, 0.0], [1e300, 0.0]]\n",
+    );
+    refused("far_points", &["--track", &t], &[&t, "points_m"]);
+    let t = track_file(
+        "in_far2",
+        "name = \"far\"\npoints_m = [[0.0, 0.0], [5.0, 0.0], [2e7, 1.0]]\n",
+    );
+    refused("far_point", &["--track", &t], &[&t, "points_m"]);
+    let t = track_file("in_huge", "name = \"h\"\n[[piece]]\nkind = \"straight\"\nlength_m = 900000.0\n[[piece]]\nkind = \"straight\"\nlength_m = 900000.0\n[[piece]]\nkind = \"straight\"\nlength_m = 900000.0\n");
+    refused(
+        "too_many",
+        &["--track", &t],
+        &[&t, "more than 5000000 elements"],
+    );
+}
+
+#[test]
+fn a_typed_in_centre_line_is_resampled_and_run() {
+    let t = track_file(
+        "in_points",
+        "name = \"L\"\npoints_m = [[0.0, 0.0], [40.0, 0.0], [60.0, 20.0], [60.0, 60.0]]\n",
+    );
+    let out = temp_dir("cli_points_out");
+    let o = lapsim(&[
+        "run",
+        "--track",
+        &t,
+        "--out",
+        out.to_str().unwrap(),
+        "--format",
+        "json",
+        "--no-plots",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let length = 40.0 + 20.0 * 2f64.sqrt() + 40.0;
+    // Resampled chords cut each of the two corners by a couple of centimetres.
+    assert!(
+        (json["distance_m"].as_f64().unwrap() - length).abs() < 0.1,
+        "{}",
+        json["distance_m"]
+    );
+    assert_eq!(
+        json["elements"].as_u64().unwrap(),
+        (length / 0.5).round() as u64
     );
 }

@@ -1,7 +1,9 @@
 //! A second solver, written only for the tests: the plain global forward/backward
 //! envelope on the same elements, with the car's physics written out again from the car
-//! file (not through the library's vehicle model) and every implicit step and apex speed
-//! solved by bisection. It shares nothing with the segment solver but the geometry.
+//! file (not through the library's vehicle model) and every implicit step, apex speed and
+//! holding speed solved by bisection. On a circuit the envelope is taken around the ring,
+//! sweeping until nothing changes. It shares nothing with the segment solver but the
+//! geometry, and is compared node by node.
 
 use crate::common::{my20, random_track, rel, shipped, Rng, SHIPPED_TRACKS};
 use lapsim::car::CarSpec;
@@ -20,10 +22,22 @@ struct Physics {
     v_max: f64,
 }
 
+fn bisect(mut lo: f64, mut hi: f64, holds: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid) {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    lo
+}
+
 impl Physics {
     fn new(car: &CarSpec) -> Self {
         let p = &car.powertrain;
-        // The shipped car's torque curve is flat.
+        // The test cars' torque curves are flat.
         assert!(p
             .torque_curve_nm
             .iter()
@@ -63,84 +77,120 @@ impl Physics {
             (self.m * v * v * k.abs()).hypot(self.kd * v * v) <= t
         };
         if holds(self.v_max) {
-            return self.v_max;
+            self.v_max
+        } else {
+            bisect(0.0, self.v_max, holds)
         }
-        let (mut lo, mut hi) = (0.0, self.v_max);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if holds(mid) {
-                lo = mid
-            } else {
-                hi = mid
-            }
+    }
+    /// Highest speed full throttle holds on curvature k.
+    fn holding(&self, k: f64) -> f64 {
+        let lim = self.limit(k);
+        if self.accel(lim, k) >= 0.0 {
+            lim
+        } else {
+            bisect(0.0, lim, |v| self.accel(v, k) >= 0.0)
         }
-        lo
     }
 }
 
 /// x with x² = v² + 2 d a((v + x)/2), by bisection.
 fn step(v: f64, d: f64, a: impl Fn(f64) -> f64) -> f64 {
-    let f = |x: f64| (v * v + 2.0 * d * a(0.5 * (v + x))).max(0.0).sqrt() - x;
-    let (mut lo, mut hi) = (0.0, v + 50.0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) >= 0.0 {
-            lo = mid
-        } else {
-            hi = mid
+    bisect(0.0, v + 50.0, |x| {
+        (v * v + 2.0 * d * a(0.5 * (v + x))).max(0.0).sqrt() >= x
+    })
+}
+
+struct Lap {
+    curv: Vec<f64>,
+    len: Vec<f64>,
+    /// Speed limit of each node (n + 1 nodes).
+    cap: Vec<f64>,
+}
+
+impl Lap {
+    fn new(p: &Physics, track: &Track) -> Lap {
+        let curv: Vec<f64> = track.elements.iter().map(|e| e.curvature_1pm).collect();
+        let len: Vec<f64> = track.elements.iter().map(|e| e.length_m).collect();
+        let lim: Vec<f64> = curv.iter().map(|&k| p.limit(k)).collect();
+        let n = lim.len();
+        let mut cap: Vec<f64> = (0..=n)
+            .map(|j| {
+                let before = if j > 0 { lim[j - 1] } else { f64::INFINITY };
+                before.min(*lim.get(j).unwrap_or(&f64::INFINITY))
+            })
+            .collect();
+        if track.closed {
+            let wrap = cap[0].min(cap[n]);
+            (cap[0], cap[n]) = (wrap, wrap);
         }
+        Lap { curv, len, cap }
     }
-    lo
+
+    fn open(&self, p: &Physics, v0: f64) -> Vec<f64> {
+        let n = self.len.len();
+        let mut fwd = vec![v0.min(self.cap[0])];
+        for e in 0..n {
+            fwd.push(step(fwd[e], self.len[e], |v| p.accel(v, self.curv[e])).min(self.cap[e + 1]));
+        }
+        let mut bwd = self.cap.clone();
+        for e in (0..n).rev() {
+            bwd[e] = step(bwd[e + 1], self.len[e], |v| p.decel(v, self.curv[e])).min(self.cap[e]);
+        }
+        fwd.iter().zip(&bwd).map(|(a, b)| a.min(*b)).collect()
+    }
+
+    /// Forward and backward envelopes around the ring, each swept until it settles.
+    fn ring(&self, p: &Physics) -> Vec<f64> {
+        let n = self.len.len();
+        let (mut fwd, mut bwd) = (self.cap[..n].to_vec(), self.cap[..n].to_vec());
+        for _ in 0..5000 {
+            let mut change = 0.0_f64;
+            for e in 0..n {
+                let to = (e + 1) % n;
+                let cand =
+                    step(fwd[e], self.len[e], |v| p.accel(v, self.curv[e])).min(self.cap[to]);
+                change = change.max(fwd[to] - cand);
+                fwd[to] = fwd[to].min(cand);
+            }
+            for e in (0..n).rev() {
+                let from = (e + 1) % n;
+                let cand =
+                    step(bwd[from], self.len[e], |v| p.decel(v, self.curv[e])).min(self.cap[e]);
+                change = change.max(bwd[e] - cand);
+                bwd[e] = bwd[e].min(cand);
+            }
+            if change < 1e-9 {
+                break;
+            }
+        }
+        let mut v: Vec<f64> = fwd.iter().zip(&bwd).map(|(a, b)| a.min(*b)).collect();
+        v.push(v[0]);
+        v
+    }
 }
 
-/// Node speeds of the greatest profile over `curv`/`len` elements, from `v0` at the
-/// first node, open at the end.
-fn envelope_nodes(p: &Physics, curv: &[f64], len: &[f64], v0: f64) -> Vec<f64> {
-    let n = curv.len();
-    let lim: Vec<f64> = curv.iter().map(|&k| p.limit(k)).collect();
-    let node = |j: usize| {
-        let a = if j > 0 { lim[j - 1] } else { f64::INFINITY };
-        let b = if j < n { lim[j] } else { f64::INFINITY };
-        a.min(b)
-    };
-    let mut fwd = vec![v0.min(node(0))];
-    for e in 0..n {
-        fwd.push(step(fwd[e], len[e], |v| p.accel(v, curv[e])).min(node(e + 1)));
+/// Node speeds by the envelope for a start mode.
+pub fn envelope_nodes(car: &CarSpec, track: &Track, start: Start) -> Vec<f64> {
+    let p = Physics::new(car);
+    let lap = Lap::new(&p, track);
+    match (start, track.closed) {
+        (Start::Standing, _) => lap.open(&p, 0.0),
+        (Start::Flying, false) => lap.open(&p, p.holding(lap.curv[0])),
+        (Start::Flying, true) => lap.ring(&p),
     }
-    let mut bwd = vec![node(n); n + 1];
-    for e in (0..n).rev() {
-        bwd[e] = step(bwd[e + 1], len[e], |v| p.decel(v, curv[e])).min(node(e));
-    }
-    fwd.iter().zip(&bwd).map(|(a, b)| a.min(*b)).collect()
 }
 
-fn time(nodes: &[f64], len: &[f64]) -> f64 {
-    len.iter()
+fn lap_time(nodes: &[f64], track: &Track) -> f64 {
+    track
+        .elements
+        .iter()
         .enumerate()
-        .map(|(e, d)| d / (0.5 * (nodes[e] + nodes[e + 1])))
+        .map(|(e, el)| 2.0 * el.length_m / (nodes[e] + nodes[e + 1]))
         .sum()
 }
 
-/// Lap time by the envelope: open tracks from the start speed; a flying lap on a circuit
-/// as the middle of three laps driven in a row.
-pub fn envelope_lap_time(car: &CarSpec, track: &Track, start: Start) -> f64 {
-    let p = Physics::new(car);
-    let curv: Vec<f64> = track.elements.iter().map(|e| e.curvature_1pm).collect();
-    let len: Vec<f64> = track.elements.iter().map(|e| e.length_m).collect();
-    match (start, track.closed) {
-        (Start::Standing, _) => time(&envelope_nodes(&p, &curv, &len, 0.0), &len),
-        (Start::Flying, false) => time(&envelope_nodes(&p, &curv, &len, f64::INFINITY), &len),
-        (Start::Flying, true) => {
-            let n = curv.len();
-            let c3: Vec<f64> = curv.iter().cycle().take(3 * n).copied().collect();
-            let l3: Vec<f64> = len.iter().cycle().take(3 * n).copied().collect();
-            let nodes = envelope_nodes(&p, &c3, &l3, 0.0);
-            time(&nodes[n..=2 * n], &len)
-        }
-    }
-}
-
-fn solver_lap_time(car: &CarSpec, track: &Track, start: Start) -> f64 {
+/// Solver and envelope agree at every node within 2 tolerances, and on lap time to 0.1 %.
+fn assert_agree(label: &str, car: &CarSpec, track: &Track, start: Start) {
     let opts = RunOptions {
         solver: SolverOptions {
             start,
@@ -148,24 +198,64 @@ fn solver_lap_time(car: &CarSpec, track: &Track, start: Start) -> f64 {
         },
         ..Default::default()
     };
-    lapsim::simulate(car, track, &opts)
+    let mut segments = lapsim::segment::split(track, &opts.segment);
+    lapsim::vision::mark_apexes(track, &mut segments);
+    let vehicle = lapsim::vehicle::PointMass::new(car);
+    let ours = lapsim::solver::solve(track, &segments, &vehicle, &opts.solver)
         .unwrap()
-        .summary
-        .lap_time_s
+        .v_mps;
+    let theirs = envelope_nodes(car, track, start);
+    let (worst, at) =
+        ours.iter()
+            .zip(&theirs)
+            .enumerate()
+            .fold((0.0, 0), |(w, at), (j, (a, b))| {
+                if (a - b).abs() > w {
+                    ((a - b).abs(), j)
+                } else {
+                    (w, at)
+                }
+            });
+    assert!(
+        worst < 2e-3,
+        "{label} {start:?}: node {at} solver {} m/s, envelope {} m/s",
+        ours[at],
+        theirs[at]
+    );
+    let (t_ours, t_theirs) = (lap_time(&ours, track), lap_time(&theirs, track));
+    assert!(
+        rel(t_ours, t_theirs) < 1e-3,
+        "{label} {start:?}: {t_ours} vs {t_theirs} s"
+    );
+}
+
+/// The shipped car and four that stress other limits.
+fn test_cars() -> Vec<(&'static str, CarSpec)> {
+    let mut low_power = my20();
+    low_power.powertrain.max_power_kw = 2.0;
+    let mut heavy = my20();
+    heavy.mass_kg = 3000.0;
+    let mut no_aero = my20();
+    (no_aero.aero.cda_m2, no_aero.aero.cla_m2) = (0.0, 0.0);
+    let mut lifting = my20();
+    lifting.aero.cla_m2 = -1.0;
+    vec![
+        ("my20", my20()),
+        ("2 kW", low_power),
+        ("3000 kg", heavy),
+        ("no aero", no_aero),
+        ("lift", lifting),
+    ]
 }
 
 #[test]
-fn the_envelope_agrees_with_the_segment_solver_on_every_shipped_track() {
-    let car = my20();
-    for name in SHIPPED_TRACKS {
-        let track = shipped(name);
-        for start in [Start::Standing, Start::Flying] {
-            let ours = solver_lap_time(&car, &track, start);
-            let theirs = envelope_lap_time(&car, &track, start);
-            assert!(
-                rel(ours, theirs) < 1e-3,
-                "{name} {start:?}: solver {ours} s, envelope {theirs} s"
-            );
+fn the_envelope_agrees_with_the_segment_solver_on_every_shipped_track_and_car() {
+    for (car_name, car) in test_cars() {
+        for name in SHIPPED_TRACKS {
+            let track = shipped(name);
+            for start in [Start::Standing, Start::Flying] {
+                assert_agree(&format!("{car_name} on {name}"), &car, &track, start);
+            }
         }
     }
 }
@@ -181,11 +271,6 @@ fn the_envelope_agrees_with_the_segment_solver_on_random_tracks() {
         } else {
             Start::Flying
         };
-        let ours = solver_lap_time(&car, &track, start);
-        let theirs = envelope_lap_time(&car, &track, start);
-        assert!(
-            rel(ours, theirs) < 1e-3,
-            "random track {i}: solver {ours} s, envelope {theirs} s"
-        );
+        assert_agree(&format!("random track {i}"), &car, &track, start);
     }
 }

@@ -2,6 +2,7 @@
 //! circle, the rpm cap, and the shapes the thesis checks by eye (§3.3.2).
 
 use crate::common::{my20, random_track, shipped, Rng, SHIPPED_TRACKS};
+use lapsim::car::CarSpec;
 use lapsim::lap::Lap;
 use lapsim::solver::{Mode, SolverOptions, Start};
 use lapsim::track::Track;
@@ -19,9 +20,9 @@ fn solve(track: &Track, start: Start) -> Lap {
     lapsim::simulate(&my20(), track, &opts).unwrap()
 }
 
-/// Every check that must hold on any lap.
-fn assert_physical(name: &str, track: &Track, lap: &Lap) {
-    let car = PointMass::new(&my20());
+/// Every check that must hold on any lap of `spec`.
+fn assert_physical_for(spec: &CarSpec, name: &str, track: &Track, lap: &Lap) {
+    let car = PointMass::new(spec);
     let cap = car.speed_cap_mps();
     let tol = 1e-3;
     for w in lap.elements.windows(2) {
@@ -63,12 +64,34 @@ fn assert_physical(name: &str, track: &Track, lap: &Lap) {
             r.element,
             r.v_ave_mps
         );
+        let p_max = spec.powertrain.max_power_kw;
         assert!(
-            r.power_kw <= 80.0 * (1.0 + 1e-3),
+            r.power_kw <= p_max * (1.0 + 1e-3) + 1e-3,
             "{name}: power {} kW",
             r.power_kw
         );
+        // The tyre force never exceeds what motor and grip give, nor what the brakes can.
+        let slack = 1e-3 * grip + 1.0;
+        let k = 1.0 / r.radius_m;
+        let drive = car.accel_force_n(r.v_ave_mps, k) + car.drag_n(r.v_ave_mps);
+        let brake = car.brake_force_n(r.v_ave_mps, k) - car.drag_n(r.v_ave_mps);
+        assert!(
+            r.force_n <= drive + slack,
+            "{name}: element {} drives {} N of {drive} N",
+            r.element,
+            r.force_n
+        );
+        assert!(
+            -r.force_n <= brake + slack,
+            "{name}: element {} brakes {} N of {brake} N",
+            r.element,
+            -r.force_n
+        );
     }
+}
+
+fn assert_physical(name: &str, track: &Track, lap: &Lap) {
+    assert_physical_for(&my20(), name, track, lap)
 }
 
 #[test]
@@ -77,6 +100,42 @@ fn every_shipped_track_gives_a_physical_profile() {
         let track = shipped(name);
         for start in [Start::Standing, Start::Flying] {
             assert_physical(name, &track, &solve(&track, start));
+        }
+    }
+}
+
+#[test]
+fn other_cars_give_physical_profiles_too() {
+    let mut weak = my20();
+    weak.powertrain.max_power_kw = 5.0;
+    weak.powertrain.torque_curve_nm = vec![[0.0, 120.0], [3000.0, 200.0], [5500.0, 60.0]];
+    let mut heavy_lift = my20();
+    (heavy_lift.mass_kg, heavy_lift.aero.cla_m2) = (600.0, -0.5);
+    let mut grippy = my20();
+    (grippy.tire.mu, grippy.aero.cla_m2) = (2.0, 6.0);
+    for (car_name, car) in [
+        ("weak", weak),
+        ("heavy lift", heavy_lift),
+        ("grippy", grippy),
+    ] {
+        for name in SHIPPED_TRACKS {
+            let track = shipped(name);
+            for start in [Start::Standing, Start::Flying] {
+                let opts = RunOptions {
+                    solver: SolverOptions {
+                        start,
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                };
+                let lap = lapsim::simulate(&car, &track, &opts).unwrap();
+                assert_physical_for(
+                    &car,
+                    &format!("{car_name} on {name} {start:?}"),
+                    &track,
+                    &lap,
+                );
+            }
         }
     }
 }

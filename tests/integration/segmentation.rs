@@ -35,7 +35,7 @@ pub fn random_segments(track: &Track, rng: &mut Rng) -> Vec<Segment> {
 }
 
 #[test]
-fn a_thousand_random_segmentations_give_the_same_lap_time() {
+fn a_thousand_random_segmentations_give_the_same_lap() {
     let car = PointMass::new(&my20());
     let mut rng = Rng::new(288);
     for (name, start, cases) in [
@@ -43,25 +43,19 @@ fn a_thousand_random_segmentations_give_the_same_lap_time() {
         ("oval", Start::Flying, 200),
     ] {
         let track = shipped(name);
-        let computed = lapsim::simulate(
-            &my20(),
-            &track,
-            &RunOptions {
-                solver: SolverOptions {
-                    start,
-                    ..Default::default()
-                },
-                ..Default::default()
-            },
-        )
-        .unwrap()
-        .summary
-        .lap_time_s;
         let opts = SolverOptions {
             start,
             ..Default::default()
         };
-        let mut worst = 0.0_f64;
+        let run_opts = RunOptions {
+            solver: opts,
+            ..Default::default()
+        };
+        let computed = lapsim::simulate(&my20(), &track, &run_opts).unwrap();
+        let reference = solver::solve(&track, &computed.segments, &car, &opts)
+            .unwrap()
+            .v_mps;
+        let (mut worst_time, mut worst_speed) = (0.0_f64, 0.0_f64);
         for _ in 0..cases {
             let segs = random_segments(&track, &mut rng);
             let profile = solver::solve(&track, &segs, &car, &opts).unwrap();
@@ -71,12 +65,24 @@ fn a_thousand_random_segmentations_give_the_same_lap_time() {
                 .enumerate()
                 .map(|(e, el)| 2.0 * el.length_m / (profile.v_mps[e] + profile.v_mps[e + 1]))
                 .sum();
-            worst = worst.max(rel(t, computed));
+            worst_time = worst_time.max(rel(t, computed.summary.lap_time_s));
+            let speed = profile
+                .v_mps
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            worst_speed = worst_speed.max(speed);
         }
         assert!(
-            worst < 5e-4,
+            worst_time < 5e-4,
             "{name}: a random segmentation moved the lap time by {:.4} %",
-            worst * 100.0
+            worst_time * 100.0
+        );
+        // Not just the lap time: every node, to within the step tolerance.
+        assert!(
+            worst_speed < opts.tolerance_mps,
+            "{name}: a node moved by {worst_speed} m/s"
         );
     }
 }
