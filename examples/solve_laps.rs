@@ -29,10 +29,11 @@ fn main() -> lapsim::Result<()> {
     let vehicle = PointMass::new(&car);
     let opts = SolverOptions::default();
     let mut time_s = 0.0;
+    let mut workspace = solver::Workspace::new();
     for _ in 0..laps {
         let mut segments = lapsim::segment::split(&track, &Default::default());
         lapsim::vision::mark_apexes(&track, &mut segments);
-        let profile = solver::solve(&track, &segments, &vehicle, &opts)?;
+        let profile = workspace.solve(&track, &segments, &vehicle, &opts)?;
         time_s += profile.v_mps[track.elements.len()];
         if laps == 1 {
             eprintln!("{:?}", profile.stats);

@@ -116,7 +116,7 @@ pub struct SolveStats {
 }
 
 /// The solved speeds.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Profile {
     /// Speed at each node, m/s: node `i` is where element `i` begins, node `n` where the
     /// last element ends. Element `i` has v_in = `v_mps[i]`, v_out = `v_mps[i + 1]`.
@@ -128,27 +128,54 @@ pub struct Profile {
 }
 
 /// Solve the velocity profile of `track` split into `segments` (with apexes marked).
-/// Segments must cover the elements in order, each once.
+/// Segments must cover the elements in order, each once. For many solves (sweeps), use a
+/// [`Workspace`], which allocates nothing once its buffers have grown.
 pub fn solve<V: VehicleModel + ?Sized>(
     track: &Track,
     segments: &[Segment],
     vehicle: &V,
     opts: &SolverOptions,
 ) -> Result<Profile> {
-    check_segments(track, segments)?;
-    opts.validate()?;
-    let mut s = Solver::new(track, vehicle, opts.tolerance_mps);
-    match (opts.start, track.closed) {
-        (Start::Standing, _) => s.solve_open(segments, 0.0),
-        (Start::Flying, false) => s.solve_open(segments, s.sustainable_speed(0)),
-        (Start::Flying, true) => s.solve_periodic(segments),
+    let mut ws = Workspace::default();
+    ws.solve(track, segments, vehicle, opts)?;
+    Ok(ws.profile)
+}
+
+/// Buffers reused from one solve to the next.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    element_cap: Vec<f64>,
+    node_cap: Vec<f64>,
+    max_speed: Vec<f64>,
+    profile: Profile,
+}
+
+impl Workspace {
+    /// An empty workspace; its buffers grow to the largest track solved in it.
+    pub fn new() -> Self {
+        Self::default()
     }
-    s.check_moving()?;
-    Ok(Profile {
-        v_mps: s.v,
-        mode: s.mode,
-        stats: s.stats,
-    })
+
+    /// Solve as [`solve`] does, into this workspace's buffers; the profile stays here.
+    pub fn solve<V: VehicleModel + ?Sized>(
+        &mut self,
+        track: &Track,
+        segments: &[Segment],
+        vehicle: &V,
+        opts: &SolverOptions,
+    ) -> Result<&Profile> {
+        check_segments(track, segments)?;
+        opts.validate()?;
+        let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self);
+        match (opts.start, track.closed) {
+            (Start::Standing, _) => s.solve_open(segments, 0.0),
+            (Start::Flying, false) => s.solve_open(segments, s.sustainable_speed(0)),
+            (Start::Flying, true) => s.solve_periodic(segments),
+        }
+        let moving = s.check_moving();
+        s.finish(self);
+        moving.map(|()| &self.profile)
+    }
 }
 
 fn check_segments(track: &Track, segments: &[Segment]) -> Result<()> {
@@ -218,14 +245,21 @@ impl Predictor {
 }
 
 impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
-    fn new(track: &'a Track, vehicle: &'a V, tol: f64) -> Self {
+    /// Set up a solve in the buffers of `ws` (taken for the solve, given back by
+    /// [`Solver::finish`]); nothing is allocated when they are already large enough.
+    fn new(track: &'a Track, vehicle: &'a V, tol: f64, ws: &mut Workspace) -> Self {
         let n = track.elements.len();
-        let element_cap: Vec<f64> = track
-            .elements
-            .iter()
-            .map(|e| vehicle.element_cap_mps(e.curvature_1pm))
-            .collect();
-        let mut node_cap = vec![vehicle.speed_cap_mps(); n + 1];
+        let mut element_cap = std::mem::take(&mut ws.element_cap);
+        element_cap.clear();
+        element_cap.extend(
+            track
+                .elements
+                .iter()
+                .map(|e| vehicle.element_cap_mps(e.curvature_1pm)),
+        );
+        let mut node_cap = std::mem::take(&mut ws.node_cap);
+        node_cap.clear();
+        node_cap.resize(n + 1, vehicle.speed_cap_mps());
         for (e, &c) in element_cap.iter().enumerate() {
             node_cap[e] = node_cap[e].min(c);
             node_cap[e + 1] = node_cap[e + 1].min(c);
@@ -235,19 +269,39 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             node_cap[0] = wrap;
             node_cap[n] = wrap;
         }
+        let reset = |mut buf: Vec<f64>, len: usize| {
+            buf.clear();
+            buf.resize(len, 0.0);
+            buf
+        };
+        let mut mode = std::mem::take(&mut ws.profile.mode);
+        mode.clear();
+        mode.resize(n, Mode::Forward);
         Solver {
             track,
             vehicle,
             tol,
             element_cap,
             node_cap,
-            v: vec![0.0; n + 1],
-            max_speed: vec![0.0; n + 1],
-            mode: vec![Mode::Forward; n],
+            v: reset(std::mem::take(&mut ws.profile.v_mps), n + 1),
+            max_speed: reset(std::mem::take(&mut ws.max_speed), n + 1),
+            mode,
             stats: SolveStats::default(),
             guess_accel: Predictor::default(),
             guess_decel: Predictor::default(),
         }
+    }
+
+    /// Give the buffers back to the workspace, the solved profile in it.
+    fn finish(self, ws: &mut Workspace) {
+        ws.element_cap = self.element_cap;
+        ws.node_cap = self.node_cap;
+        ws.max_speed = self.max_speed;
+        ws.profile = Profile {
+            v_mps: self.v,
+            mode: self.mode,
+            stats: self.stats,
+        };
     }
 
     /// One pass over the lap from `v_start_mps` at the first node.
