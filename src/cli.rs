@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use lapsim::error::{Error, Result};
-use lapsim::input::TrackOptions;
+use lapsim::input::{Override, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
 use lapsim::RunOptions;
 use std::path::PathBuf;
@@ -27,6 +27,10 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one lap: print a summary, write velocity.csv, summary.json and plots.
     Run(RunArgs),
+    /// Run a grid of car variants in parallel; one CSV row per case.
+    Sweep(SweepArgs),
+    /// Print the lap-time change per unit of mass, CdA, ClA, μ, power and gear ratio.
+    Sensitivity(SensitivityArgs),
 }
 
 /// Summary format on stdout.
@@ -34,7 +38,7 @@ pub enum Command {
 pub enum Format {
     /// A short readable summary.
     Text,
-    /// One JSON object (the same as summary.json).
+    /// One JSON object.
     Json,
 }
 
@@ -47,21 +51,19 @@ pub enum StartArg {
     Flying,
 }
 
-/// Flags of `lapsim run`.
+/// What is simulated: car, overrides, track and the solver's settings.
 #[derive(Debug, clap::Args)]
-pub struct RunArgs {
+pub struct CaseArgs {
     /// Car file (TOML).
     #[arg(long, value_name = "FILE", default_value = DEFAULT_CAR)]
     pub car: PathBuf,
+    /// Override a car value by its dotted key, e.g. mass_kg=250 or aero.cla_m2=3.4
+    /// (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Track file: a generated track (.toml).
     #[arg(long, value_name = "FILE", default_value = DEFAULT_TRACK)]
     pub track: PathBuf,
-    /// Folder for velocity.csv, summary.json and the plots (created if needed).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
     /// Distance-step tolerance, m/s.
     #[arg(long, value_name = "MPS", default_value_t = lapsim::solver::DEFAULT_TOLERANCE_MPS)]
     pub tolerance: f64,
@@ -71,12 +73,58 @@ pub struct RunArgs {
     /// Standing or flying start [default: standing on an open track, flying on a circuit].
     #[arg(long, value_enum)]
     pub start: Option<StartArg>,
+}
+
+/// Flags of `lapsim run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Folder for velocity.csv, summary.json and the plots (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Summary format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
     /// Do not write the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
 }
 
-impl RunArgs {
+/// Flags of `lapsim sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// A key and its values: KEY=START:STOP:STEP (STOP inclusive) or KEY=v1,v2,v3
+    /// (repeatable; the first is the outermost loop of the grid).
+    #[arg(long, value_name = "KEY=VALUES", required = true)]
+    pub vary: Vec<String>,
+    /// Pair the lists (all of one length) instead of running the full grid.
+    #[arg(long)]
+    pub zip: bool,
+    /// Write the CSV here instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Skip the cases already in --output and append the rest.
+    #[arg(long, requires = "output")]
+    pub resume: bool,
+    /// Run only the K-th of N contiguous slices of the grid, e.g. 2/8.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+}
+
+/// Flags of `lapsim sensitivity`.
+#[derive(Debug, clap::Args)]
+pub struct SensitivityArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Table format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+impl CaseArgs {
     /// Track-loading options, checked.
     pub fn track_options(&self) -> Result<TrackOptions> {
         let l = self.element_length;
@@ -93,7 +141,6 @@ impl RunArgs {
 
     /// Simulation options for a track that is `closed` or not, checked.
     pub fn run_options(&self, closed: bool) -> Result<RunOptions> {
-        let tol = self.tolerance;
         let start = match self.start {
             Some(StartArg::Standing) => Start::Standing,
             Some(StartArg::Flying) => Start::Flying,
@@ -101,7 +148,7 @@ impl RunArgs {
             None => Start::Standing,
         };
         let solver = SolverOptions {
-            tolerance_mps: tol,
+            tolerance_mps: self.tolerance,
             start,
         };
         solver.validate()?;
@@ -110,4 +157,22 @@ impl RunArgs {
             ..RunOptions::default()
         })
     }
+
+    /// The `--set` overrides, parsed.
+    pub fn overrides(&self) -> Result<Vec<Override>> {
+        self.set.iter().map(|s| Override::parse(s)).collect()
+    }
+}
+
+/// Parse `K/N`.
+pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let bad = || Error::Usage {
+        flag: "shard",
+        message: format!("expected K/N, e.g. 2/8 (got `{text}`)"),
+    };
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    Ok((
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    ))
 }

@@ -82,6 +82,91 @@ pub struct Lap {
     pub stats: SolveStats,
 }
 
+/// The results of every element in order, each with its segment index.
+fn rows<'a, V: VehicleModel + ?Sized>(
+    track: &'a Track,
+    segments: &'a [Segment],
+    profile: &'a Profile,
+    vehicle: &'a V,
+) -> impl Iterator<Item = ElementResult> + 'a {
+    let (mut time_s, mut energy_kj) = (0.0, 0.0);
+    let indexed = segments
+        .iter()
+        .enumerate()
+        .flat_map(|(si, seg)| seg.elements().map(move |e| (si, e)));
+    indexed.map(move |(segment, e)| {
+        let el = &track.elements[e];
+        let (v_in, v_out) = (profile.v_mps[e], profile.v_mps[e + 1]);
+        let v_ave = 0.5 * (v_in + v_out);
+        let dt = el.length_m / v_ave;
+        let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
+        let force_n = vehicle.tyre_force_n(v_ave, a_long);
+        let power_kw = vehicle.motor_power_w(v_ave, force_n) / 1000.0;
+        time_s += dt;
+        energy_kj += power_kw * dt;
+        ElementResult {
+            element: e,
+            segment,
+            mode: profile.mode[e],
+            x_m: el.end.x,
+            y_m: el.end.y,
+            distance_m: el.end_distance_m,
+            radius_m: el.radius_m(),
+            v_in_mps: v_in,
+            v_ave_mps: v_ave,
+            v_out_mps: v_out,
+            time_s,
+            a_long_mps2: a_long,
+            a_lat_mps2: v_ave * v_ave * el.curvature_1pm,
+            force_n,
+            power_kw,
+            energy_kj,
+        }
+    })
+}
+
+/// The summary of a solved profile without keeping the per-element rows (for sweeps).
+pub fn summarize<V: VehicleModel + ?Sized>(
+    track: &Track,
+    segments: &[Segment],
+    profile: &Profile,
+    vehicle: &V,
+) -> Summary {
+    summary_of(
+        track,
+        segments.len(),
+        profile,
+        rows(track, segments, profile, vehicle),
+    )
+}
+
+fn summary_of(
+    track: &Track,
+    segments: usize,
+    profile: &Profile,
+    rows: impl Iterator<Item = ElementResult>,
+) -> Summary {
+    let mut s = Summary {
+        lap_time_s: 0.0,
+        distance_m: track.length_m(),
+        max_speed_mps: profile.v_mps.iter().copied().fold(0.0, f64::max),
+        min_speed_mps: f64::INFINITY,
+        mean_speed_mps: 0.0,
+        max_power_kw: 0.0,
+        energy_kwh: 0.0,
+        segments,
+        elements: track.elements.len(),
+    };
+    for r in rows {
+        s.lap_time_s = r.time_s;
+        s.energy_kwh = r.energy_kj / 3600.0;
+        s.min_speed_mps = s.min_speed_mps.min(r.v_ave_mps);
+        s.max_power_kw = s.max_power_kw.max(r.power_kw);
+    }
+    s.mean_speed_mps = s.distance_m / s.lap_time_s;
+    s
+}
+
 impl Lap {
     /// Assemble the per-element results from a solved profile.
     pub fn new<V: VehicleModel + ?Sized>(
@@ -90,56 +175,10 @@ impl Lap {
         profile: &Profile,
         vehicle: &V,
     ) -> Lap {
-        let mut rows = Vec::with_capacity(track.elements.len());
-        let (mut time_s, mut energy_kj) = (0.0, 0.0);
-        for (si, seg) in segments.iter().enumerate() {
-            for e in seg.elements() {
-                let el = &track.elements[e];
-                let (v_in, v_out) = (profile.v_mps[e], profile.v_mps[e + 1]);
-                let v_ave = 0.5 * (v_in + v_out);
-                let dt = el.length_m / v_ave;
-                let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
-                let force_n = vehicle.tyre_force_n(v_ave, a_long);
-                let power_kw = vehicle.motor_power_w(v_ave, force_n) / 1000.0;
-                time_s += dt;
-                energy_kj += power_kw * dt;
-                rows.push(ElementResult {
-                    element: e,
-                    segment: si,
-                    mode: profile.mode[e],
-                    x_m: el.end.x,
-                    y_m: el.end.y,
-                    distance_m: el.end_distance_m,
-                    radius_m: el.radius_m(),
-                    v_in_mps: v_in,
-                    v_ave_mps: v_ave,
-                    v_out_mps: v_out,
-                    time_s,
-                    a_long_mps2: a_long,
-                    a_lat_mps2: v_ave * v_ave * el.curvature_1pm,
-                    force_n,
-                    power_kw,
-                    energy_kj,
-                });
-            }
-        }
-        let fold = |f: fn(f64, f64) -> f64, init: f64, get: fn(&ElementResult) -> f64| {
-            rows.iter().map(get).fold(init, f)
-        };
-        let distance_m = track.length_m();
-        let summary = Summary {
-            lap_time_s: time_s,
-            distance_m,
-            max_speed_mps: profile.v_mps.iter().copied().fold(0.0, f64::max),
-            min_speed_mps: fold(f64::min, f64::INFINITY, |r| r.v_ave_mps),
-            mean_speed_mps: distance_m / time_s,
-            max_power_kw: fold(f64::max, 0.0, |r| r.power_kw),
-            energy_kwh: energy_kj / 3600.0,
-            segments: segments.len(),
-            elements: rows.len(),
-        };
+        let elements: Vec<ElementResult> = rows(track, &segments, profile, vehicle).collect();
+        let summary = summary_of(track, segments.len(), profile, elements.iter().copied());
         Lap {
-            elements: rows,
+            elements,
             summary,
             segments,
             stats: profile.stats,

@@ -32,6 +32,7 @@ pub mod lap;
 pub mod output;
 pub mod segment;
 pub mod solver;
+pub mod sweep;
 pub mod track;
 pub mod vehicle;
 pub mod vision;

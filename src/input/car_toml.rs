@@ -1,8 +1,10 @@
 //! Car files: TOML text → validated [`CarSpec`] (thesis §2.6.1).
 
+use super::overrides::Override;
 use super::text::{invalid, parse_toml, read_text};
 use crate::car::CarSpec;
-use crate::error::Result;
+use crate::error::{Error, Result};
+use serde::Deserialize;
 use std::path::Path;
 
 /// Read, parse and validate a car file. Unknown keys, missing keys, wrong types and
@@ -17,4 +19,51 @@ pub fn parse_car(path: &Path, text: &str) -> Result<CarSpec> {
     let car: CarSpec = parse_toml(path, text)?;
     car.validate().map_err(|bad| invalid(path, text, bad))?;
     Ok(car)
+}
+
+/// Read a car file and apply `--set` overrides in order (see [`CarBase::with`]).
+pub fn load_car_with(path: &Path, overrides: &[Override]) -> Result<CarSpec> {
+    CarBase::load(path)?.with(overrides)
+}
+
+/// A car file read once, to which different overrides can be applied (a sweep's cases).
+#[derive(Debug, Clone)]
+pub struct CarBase {
+    /// The car as the file gives it.
+    pub car: CarSpec,
+    table: toml::Table,
+}
+
+impl CarBase {
+    /// Read, parse and validate a car file.
+    pub fn load(path: &Path) -> Result<CarBase> {
+        let text = read_text(path)?;
+        let car = parse_car(path, &text)?;
+        let table = parse_toml(path, &text)?;
+        Ok(CarBase { car, table })
+    }
+
+    /// The car with `overrides` applied in order; each is checked as it is applied (an
+    /// unknown key, a wrong type or an impossible value names the override).
+    pub fn with(&self, overrides: &[Override]) -> Result<CarSpec> {
+        if overrides.is_empty() {
+            return Ok(self.car.clone());
+        }
+        let mut table = self.table.clone();
+        let mut car = self.car.clone();
+        for o in overrides {
+            o.apply(&mut table)?;
+            car = CarSpec::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+                Error::Usage {
+                    flag: "set",
+                    message: format!("{o}: {}", e.message().trim()),
+                }
+            })?;
+            car.validate().map_err(|bad| Error::Usage {
+                flag: "set",
+                message: format!("{o}: key `{}`: {}", bad.key, bad.message),
+            })?;
+        }
+        Ok(car)
+    }
 }

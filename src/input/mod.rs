@@ -6,6 +6,7 @@
 //! centre lines plug in here as further sources.
 
 pub mod car_toml;
+pub mod overrides;
 mod text;
 pub mod track_toml;
 
@@ -13,7 +14,8 @@ use crate::error::{Error, Result};
 use crate::track::Track;
 use std::path::Path;
 
-pub use car_toml::load_car;
+pub use car_toml::{load_car, load_car_with, CarBase};
+pub use overrides::Override;
 
 /// How to turn a track source into elements.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -19,6 +19,8 @@ pub struct RunInfo {
     pub element_length_m: f64,
     /// Distance-step tolerance used, m/s.
     pub tolerance_mps: f64,
+    /// `--set` overrides applied to the car file, as `KEY=VALUE`.
+    pub overrides: Vec<String>,
 }
 
 /// The summary object. The first eleven keys are a stable interface; more may follow.
@@ -56,6 +58,8 @@ pub struct SummaryJson<'a> {
     pub tolerance_mps: f64,
     /// Version of lapsim that computed this.
     pub lapsim_version: &'a str,
+    /// `--set` overrides applied to the car file.
+    pub overrides: &'a [String],
 }
 
 /// The summary object of a run.
@@ -78,6 +82,7 @@ pub fn summary_json<'a>(lap: &Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         element_length_m: info.element_length_m,
         tolerance_mps: info.tolerance_mps,
         lapsim_version: env!("CARGO_PKG_VERSION"),
+        overrides: &info.overrides,
     }
 }
 
@@ -97,7 +102,7 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
     } else {
         "open course"
     };
-    format!(
+    let mut text = format!(
         "{car} on {track} ({kind}, {start} start)\n\
          lap time      {t:9.3} s\n\
          distance      {d:9.1} m   ({el} elements of {len} m, {seg} segments)\n\
@@ -117,5 +122,9 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
         vmax = s.max_speed_mps,
         p = s.max_power_kw,
         e = s.energy_kwh,
-    )
+    );
+    if !info.overrides.is_empty() {
+        text.push_str(&format!("overrides     {}\n", info.overrides.join(", ")));
+    }
+    text
 }

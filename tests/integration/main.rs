@@ -17,5 +17,7 @@ mod physics;
 mod plots;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
+/// Overrides, sweeps and sensitivities.
+mod sweep;
 /// The thesis' numbers with the shipped car (MODEL.md §6).
 mod thesis;

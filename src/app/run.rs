@@ -1,0 +1,48 @@
+//! `lapsim run`: one lap, its summary, CSV, JSON and plots.
+
+use super::{load, print_stdout, start_name};
+use crate::cli::{Format, RunArgs};
+use lapsim::error::Result;
+use lapsim::output::{self, summary::RunInfo};
+
+/// Load, simulate, write files, print the summary.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let l = load(&args.case)?;
+    let car = l.base.with(&l.overrides)?;
+    let lap = lapsim::simulate(&car, &l.track, &l.opts)?;
+    let info = RunInfo {
+        car: car.name.clone(),
+        track: l.track.name.clone(),
+        start: start_name(l.opts.solver.start),
+        closed: l.track.closed,
+        element_length_m: args.case.element_length,
+        tolerance_mps: l.opts.solver.tolerance_mps,
+        overrides: l.overrides.iter().map(|o| o.to_string()).collect(),
+    };
+    let json = output::summary::json_text(&lap, &info);
+    let mut files = vec![
+        ("velocity.csv", output::csv::velocity_csv(&lap)),
+        ("summary.json", json.clone().into_bytes()),
+    ];
+    if !args.no_plots {
+        files.extend(output::plot::all(
+            &lap,
+            &l.track,
+            &format!("{} on {}", info.car, info.track),
+        )?);
+    }
+    let written = output::write_files(&args.out, &files)?;
+    let text = match args.format {
+        Format::Json => json,
+        Format::Text => {
+            let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            format!(
+                "{}wrote         {}\n",
+                output::summary::text(&lap, &info),
+                files.join(", ")
+            )
+        }
+    };
+    print_stdout(&text);
+    Ok(())
+}

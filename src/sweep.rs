@@ -1,0 +1,272 @@
+//! Parameter sweeps (thesis §3.5.2): the grid of car variants, one lap each, for "what is a
+//! kilogram worth" questions. Pure: cases in, summaries out; running them in parallel and
+//! writing the CSV is the binary's job.
+//!
+//! Each case is a list of `--set` overrides applied to one car file; the track is loaded,
+//! segmented and seen by driver vision once (none of that depends on the car).
+
+use crate::error::{Error, Result};
+use crate::input::{CarBase, Override};
+use crate::lap::{summarize, Summary};
+use crate::segment::Segment;
+use crate::solver::Workspace;
+use crate::track::Track;
+use crate::vehicle::PointMass;
+use crate::RunOptions;
+use std::ops::Range;
+
+/// Largest number of cases a sweep may have.
+pub const MAX_CASES: usize = 10_000_000;
+
+/// The columns after the varied keys, in order.
+pub const RESULT_COLUMNS: [&str; 5] = [
+    "lap_time_s",
+    "max_speed_mps",
+    "energy_kwh",
+    "max_power_kw",
+    "status",
+];
+
+/// One varied key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// Dotted car key.
+    pub key: String,
+    /// Values in order.
+    pub values: Vec<toml::Value>,
+}
+
+fn usage(message: String) -> Error {
+    Error::Usage {
+        flag: "vary",
+        message,
+    }
+}
+
+impl Vary {
+    /// Parse `KEY=START:STOP:STEP` (STOP inclusive) or `KEY=v1,v2,v3`.
+    pub fn parse(text: &str) -> Result<Vary> {
+        let (key, spec) = text.split_once('=').ok_or_else(|| {
+            usage(format!(
+                "`{text}`: expected KEY=START:STOP:STEP or KEY=v1,v2,…"
+            ))
+        })?;
+        let values = if spec.contains(':') {
+            range(text, spec)?
+        } else {
+            let list: Result<Vec<_>> = spec
+                .split(',')
+                .map(|v| Override::parse(&format!("{key}={v}")).map(|o| o.value))
+                .collect();
+            list?
+        };
+        // The key is checked the same way an override is.
+        let key = Override::parse(&format!("{key}=0"))?.key;
+        if values.is_empty() {
+            return Err(usage(format!("`{text}`: no values")));
+        }
+        Ok(Vary { key, values })
+    }
+}
+
+/// `START:STOP:STEP`, STOP inclusive, values rounded to 12 significant digits so that
+/// 0.1 steps print as 0.3, not 0.30000000000000004.
+fn range(text: &str, spec: &str) -> Result<Vec<toml::Value>> {
+    let parts: Vec<&str> = spec.split(':').collect();
+    let nums: Vec<f64> = parts
+        .iter()
+        .filter_map(|p| p.trim().parse::<f64>().ok())
+        .collect();
+    let [start, stop, step] = nums[..] else {
+        return Err(usage(format!(
+            "`{text}`: expected START:STOP:STEP, three numbers"
+        )));
+    };
+    if parts.len() != 3 || !(start.is_finite() && stop.is_finite() && step.is_finite()) {
+        return Err(usage(format!(
+            "`{text}`: expected START:STOP:STEP, three numbers"
+        )));
+    }
+    let span = (stop - start) / step;
+    if step == 0.0 || span < -1e-9 {
+        return Err(usage(format!(
+            "`{text}`: STEP must be non-zero and go from START towards STOP"
+        )));
+    }
+    let count = (span + 1e-9).floor() + 1.0;
+    if count > MAX_CASES as f64 {
+        return Err(usage(format!(
+            "`{text}`: {count} values is more than {MAX_CASES}"
+        )));
+    }
+    Ok((0..count as usize)
+        .map(|i| {
+            let v = start + i as f64 * step;
+            toml::Value::Float(format!("{v:.12e}").parse().unwrap_or(v))
+        })
+        .collect())
+}
+
+/// The cases of a sweep, in grid order: the first `--vary` is the outermost loop. With
+/// `zip`, the lists are paired instead and must have one length.
+pub fn cases(varies: &[Vary], zip: bool) -> Result<Vec<Vec<Override>>> {
+    if varies.is_empty() {
+        return Err(usage("give at least one --vary KEY=…".into()));
+    }
+    let to_override = |v: &Vary, i: usize| Override {
+        key: v.key.clone(),
+        value: v.values[i].clone(),
+    };
+    if zip {
+        let n = varies[0].values.len();
+        if let Some(v) = varies.iter().find(|v| v.values.len() != n) {
+            return Err(usage(format!(
+                "--zip needs lists of one length: {} has {}, {} has {n}",
+                v.key,
+                v.values.len(),
+                varies[0].key
+            )));
+        }
+        return Ok((0..n)
+            .map(|i| varies.iter().map(|v| to_override(v, i)).collect())
+            .collect());
+    }
+    let total = varies
+        .iter()
+        .try_fold(1usize, |acc, v| acc.checked_mul(v.values.len()))
+        .filter(|&t| t <= MAX_CASES);
+    let total = total.ok_or_else(|| usage(format!("the grid has more than {MAX_CASES} cases")))?;
+    Ok((0..total)
+        .map(|mut i| {
+            let mut case: Vec<Override> = varies
+                .iter()
+                .rev()
+                .map(|v| {
+                    let o = to_override(v, i % v.values.len());
+                    i /= v.values.len();
+                    o
+                })
+                .collect();
+            case.reverse();
+            case
+        })
+        .collect())
+}
+
+/// The `k`-th of `n` contiguous, deterministic slices of `total` cases (k from 1), so
+/// that the shards' outputs concatenated in order are the whole sweep's.
+pub fn shard(total: usize, k: usize, n: usize) -> Result<Range<usize>> {
+    if n == 0 || k == 0 || k > n {
+        return Err(Error::Usage {
+            flag: "shard",
+            message: format!("expected K/N with 1 ≤ K ≤ N (got {k}/{n})"),
+        });
+    }
+    Ok(total * (k - 1) / n..total * k / n)
+}
+
+/// What a sweep runs each case against: one car file, one prepared track.
+pub struct Sweep<'a> {
+    base: &'a CarBase,
+    track: &'a Track,
+    segments: Vec<Segment>,
+    opts: RunOptions,
+}
+
+impl<'a> Sweep<'a> {
+    /// Segment the track and mark its apexes once.
+    pub fn new(base: &'a CarBase, track: &'a Track, opts: RunOptions) -> Self {
+        let mut segments = crate::segment::split(track, &opts.segment);
+        crate::vision::mark_apexes(track, &mut segments);
+        Sweep {
+            base,
+            track,
+            segments,
+            opts,
+        }
+    }
+
+    /// One case: the car with `overrides`, solved in `ws`.
+    pub fn run(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<Summary> {
+        let car = self.base.with(overrides)?;
+        let vehicle = PointMass::new(&car);
+        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
+        Ok(summarize(self.track, &self.segments, profile, &vehicle))
+    }
+}
+
+/// The CSV header of a sweep over `varies`.
+pub fn header(varies: &[Vary]) -> Vec<String> {
+    varies
+        .iter()
+        .map(|v| v.key.clone())
+        .chain(RESULT_COLUMNS.iter().map(|c| c.to_string()))
+        .collect()
+}
+
+/// The CSV fields of one case: its values, then the results or, for a case that failed,
+/// empty results and the error in `status`.
+pub fn row(case: &[Override], result: &Result<Summary>) -> Vec<String> {
+    let mut fields: Vec<String> = case.iter().map(|o| o.value.to_string()).collect();
+    match result {
+        Ok(s) => fields.extend([
+            format!("{:.6}", s.lap_time_s),
+            format!("{:.6}", s.max_speed_mps),
+            format!("{:.6}", s.energy_kwh),
+            format!("{:.4}", s.max_power_kw),
+            "ok".to_string(),
+        ]),
+        Err(e) => {
+            fields.extend(std::iter::repeat_n(String::new(), 4));
+            fields.push(e.to_string());
+        }
+    }
+    fields
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn floats(v: &Vary) -> Vec<f64> {
+        v.values
+            .iter()
+            .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn ranges_include_their_stop_and_print_cleanly() {
+        let v = Vary::parse("mass_kg=250:300:10").unwrap();
+        assert_eq!(floats(&v), [250.0, 260.0, 270.0, 280.0, 290.0, 300.0]);
+        let v = Vary::parse("aero.cla_m2=0.1:0.3:0.1").unwrap();
+        assert_eq!(v.values[2].to_string(), "0.3");
+        let v = Vary::parse("mass_kg=300:250:-25").unwrap();
+        assert_eq!(floats(&v), [300.0, 275.0, 250.0]);
+        assert!(Vary::parse("mass_kg=250:300:-10").is_err());
+        assert!(Vary::parse("mass_kg=250:300:0").is_err());
+        assert!(Vary::parse("mass_kg=1:2").is_err());
+    }
+
+    #[test]
+    fn the_grid_runs_the_first_key_outermost_and_zip_pairs() {
+        let a = Vary::parse("mass_kg=1,2").unwrap();
+        let b = Vary::parse("tire.mu=3,4,5").unwrap();
+        let grid = cases(&[a.clone(), b.clone()], false).unwrap();
+        let text: Vec<String> = grid
+            .iter()
+            .map(|c| format!("{}/{}", c[0].value, c[1].value))
+            .collect();
+        assert_eq!(text, ["1/3", "1/4", "1/5", "2/3", "2/4", "2/5"]);
+        assert!(cases(&[a.clone(), b], true).is_err());
+        let c = Vary::parse("tire.mu=7,8").unwrap();
+        assert_eq!(cases(&[a, c], true).unwrap().len(), 2);
+    }
+
+    #[test]
+    fn shards_are_contiguous_and_cover_everything_once() {
+        let parts: Vec<Range<usize>> = (1..=3).map(|k| shard(10, k, 3).unwrap()).collect();
+        assert_eq!(parts, [0..3, 3..6, 6..10]);
+        assert!(shard(10, 0, 3).is_err() && shard(10, 4, 3).is_err());
+    }
+}

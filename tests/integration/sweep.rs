@@ -1,0 +1,260 @@
+//! Overrides, sweeps and sensitivities: what a design change is worth.
+
+use crate::common::{lapsim, rel, repo, temp_dir, SHIPPED_TRACKS};
+use lapsim::input::{CarBase, Override};
+use lapsim::solver::Workspace;
+use lapsim::sweep::Sweep;
+
+fn stdout(args: &[&str]) -> String {
+    let o = lapsim(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+#[test]
+fn lap_time_rises_with_mass_on_every_shipped_track() {
+    let base = CarBase::load(&repo("cars/my20.toml")).unwrap();
+    let mut ws = Workspace::new();
+    for name in SHIPPED_TRACKS {
+        let track = crate::common::shipped(name);
+        let opts = lapsim::RunOptions {
+            solver: lapsim::solver::SolverOptions {
+                start: if track.closed {
+                    lapsim::solver::Start::Flying
+                } else {
+                    lapsim::solver::Start::Standing
+                },
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let sweep = Sweep::new(&base, &track, opts);
+        let times: Vec<f64> = [240.0, 270.0, 300.0, 330.0]
+            .iter()
+            .map(|&m| {
+                let o = Override {
+                    key: "mass_kg".into(),
+                    value: toml::Value::Float(m),
+                };
+                sweep.run(&mut ws, &[o]).unwrap().lap_time_s
+            })
+            .collect();
+        assert!(times.windows(2).all(|w| w[1] > w[0]), "{name}: {times:?}");
+    }
+}
+
+#[test]
+fn sweep_rows_equal_run_with_set() {
+    let csv = stdout(&[
+        "sweep",
+        "--track",
+        "tracks/slalom.toml",
+        "--vary",
+        "mass_kg=260,300",
+        "--vary",
+        "aero.cla_m2=2.0:4.0:1.0",
+    ]);
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 6);
+    for row in [&rows[1], &rows[5]] {
+        let json = stdout(&[
+            "run",
+            "--track",
+            "tracks/slalom.toml",
+            "--set",
+            &format!("mass_kg={}", row[0]),
+            "--set",
+            &format!("aero.cla_m2={}", row[1]),
+            "--format",
+            "json",
+            "--no-plots",
+            "--out",
+            temp_dir("sweep_vs_run").to_str().unwrap(),
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let t: f64 = row[2].parse().unwrap();
+        assert!(
+            (v["lap_time_s"].as_f64().unwrap() - t).abs() < 1e-6,
+            "{row:?} vs {}",
+            v["lap_time_s"]
+        );
+        assert_eq!(v["overrides"][0], format!("mass_kg={}", row[0]));
+    }
+}
+
+#[test]
+fn the_csv_has_its_columns_and_an_impossible_case_is_a_row_not_a_crash() {
+    let csv = stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=-10,250",
+    ]);
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "mass_kg,lap_time_s,max_speed_mps,energy_kwh,max_power_kw,status"
+    );
+    let bad = lines.next().unwrap();
+    assert!(
+        bad.starts_with("-10,,,,,") && bad.contains("mass_kg") && bad.contains("must be > 0"),
+        "{bad}"
+    );
+    assert!(lines.next().unwrap().ends_with(",ok"));
+}
+
+#[test]
+fn shards_concatenate_to_the_whole_sweep_byte_for_byte() {
+    let args = [
+        "sweep",
+        "--track",
+        "tracks/skidpad.toml",
+        "--vary",
+        "mass_kg=250:290:10",
+        "--vary",
+        "tire.mu=1.2,1.4",
+    ];
+    let whole = stdout(&args);
+    let mut joined = String::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let mut a = args.to_vec();
+        a.extend(["--shard", &shard]);
+        joined.push_str(&stdout(&a));
+    }
+    assert_eq!(joined, whole);
+}
+
+#[test]
+fn a_killed_sweep_resumes_with_every_case_once() {
+    let dir = temp_dir("sweep_resume");
+    let file = dir.join("sweep.csv");
+    let f = file.to_str().unwrap();
+    let args = [
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250:400:1",
+        "--output",
+        f,
+    ];
+    stdout(&args);
+    let whole = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(whole.lines().count(), 152);
+    // As a kill would leave it: finished rows, then half a row.
+    let cut = whole.match_indices('\n').nth(60).unwrap().0 + 12;
+    std::fs::write(&file, &whole[..cut]).unwrap();
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    stdout(&resume);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), whole);
+    // Resuming a finished sweep changes nothing.
+    stdout(&resume);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), whole);
+}
+
+#[test]
+fn bad_overrides_and_ranges_are_refused() {
+    for (args, needle) in [
+        (
+            vec!["run", "--set", "aero.foo=3", "--no-plots"],
+            "unknown field `foo`",
+        ),
+        (vec!["run", "--set", "mass_kg", "--no-plots"], "KEY=VALUE"),
+        (
+            vec!["run", "--set", "mass_kg=-3", "--no-plots"],
+            "must be > 0",
+        ),
+        (vec!["sweep", "--vary", "mass_kg=300:250:10"], "STEP"),
+        (
+            vec![
+                "sweep",
+                "--vary",
+                "mass_kg=1,2",
+                "--vary",
+                "tire.mu=1,2,3",
+                "--zip",
+            ],
+            "--zip",
+        ),
+        (
+            vec!["sweep", "--vary", "mass_kg=1,2", "--shard", "4/3"],
+            "--shard",
+        ),
+    ] {
+        let o = lapsim(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle) && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+        assert!(o.stdout.is_empty());
+    }
+}
+
+#[test]
+fn sensitivities_have_the_physical_signs_and_match_a_direct_difference() {
+    let json = stdout(&[
+        "sensitivity",
+        "--track",
+        "tracks/slalom.toml",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let slope = |key: &str| {
+        v["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["key"] == key)
+            .unwrap()["lap_time_s_per_unit"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(slope("mass_kg") > 0.0, "heavier is slower");
+    assert!(slope("aero.cda_m2") > 0.0, "more drag is slower");
+    assert!(slope("tire.mu") < 0.0, "more grip is faster");
+    assert!(
+        slope("powertrain.max_power_kw") < 0.0,
+        "more power is faster"
+    );
+    // Against two plain runs 20 kg apart.
+    let run = |m: &str| {
+        let out = temp_dir("sens_direct");
+        let j = stdout(&[
+            "run",
+            "--track",
+            "tracks/slalom.toml",
+            "--set",
+            m,
+            "--format",
+            "json",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+            "--tolerance",
+            "1e-6",
+        ]);
+        serde_json::from_str::<serde_json::Value>(&j).unwrap()["lap_time_s"]
+            .as_f64()
+            .unwrap()
+    };
+    let direct = (run("mass_kg=297") - run("mass_kg=277")) / 20.0;
+    assert!(
+        rel(slope("mass_kg"), direct) < 0.02,
+        "{} vs {direct}",
+        slope("mass_kg")
+    );
+}
