@@ -31,6 +31,22 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Print the lap-time change per unit of mass, CdA, ClA, μ, power and gear ratio.
     Sensitivity(SensitivityArgs),
+    /// Run regression cases from a file; exit 1 when a lap time moved (for CI).
+    Check(CheckArgs),
+}
+
+/// Flags of `lapsim check`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// The cases: a TOML file of [[case]] tables (paths in it are relative to it).
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Rewrite the expected lap times with the simulated ones.
+    #[arg(long)]
+    pub update: bool,
+    /// Also write a JUnit XML report here.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
 }
 
 /// Summary format on stdout.

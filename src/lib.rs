@@ -26,6 +26,7 @@
 #![deny(missing_docs)]
 
 pub mod car;
+pub mod check;
 pub mod error;
 pub mod input;
 pub mod lap;

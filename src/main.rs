@@ -17,12 +17,13 @@ fn main() -> ExitCode {
         eprintln!("lapsim: internal error (please report): {info}");
     }));
     let result = std::panic::catch_unwind(|| match &cli.command {
-        Command::Run(args) => app::run::run(args),
-        Command::Sweep(args) => app::sweep::run(args),
-        Command::Sensitivity(args) => app::sensitivity::run(args),
+        Command::Run(args) => app::run::run(args).map(|()| 0),
+        Command::Sweep(args) => app::sweep::run(args).map(|()| 0),
+        Command::Sensitivity(args) => app::sensitivity::run(args).map(|()| 0),
+        Command::Check(args) => app::check::run(args),
     });
     match result {
-        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Ok(code)) => ExitCode::from(code),
         Ok(Err(e)) => {
             eprintln!("lapsim: error: {e}");
             ExitCode::from(e.exit_code() as u8)

@@ -1,6 +1,7 @@
 //! The binary's commands (binary only): each loads its inputs through the library's input
 //! edge, runs the pure pipeline, and writes or prints the results.
 
+pub mod check;
 pub mod run;
 pub mod sensitivity;
 pub mod sweep;

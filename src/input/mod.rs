@@ -32,6 +32,30 @@ impl Default for TrackOptions {
     }
 }
 
+/// Read a regression check file (`lapsim check`).
+pub fn load_check(path: &Path) -> Result<(crate::check::CheckFile, String)> {
+    let text = text::read_text(path)?;
+    let file: crate::check::CheckFile = text::parse_toml(path, &text)?;
+    for (i, case) in file.case.iter().enumerate() {
+        let tol = case.tolerance_pct;
+        if !(tol.is_finite() && tol > 0.0) {
+            let bad = crate::car::InvalidKey {
+                key: format!("case[{}].tolerance_pct", i + 1),
+                message: format!("must be > 0 (got {tol})"),
+            };
+            return Err(text::invalid(path, &text, bad));
+        }
+    }
+    if file.case.is_empty() {
+        return Err(Error::Parse {
+            path: path.into(),
+            line: None,
+            message: "has no [[case]] tables".into(),
+        });
+    }
+    Ok((file, text))
+}
+
 /// Load a track file, choosing the source by extension.
 pub fn load_track(path: &Path, opts: &TrackOptions) -> Result<Track> {
     let ext = path

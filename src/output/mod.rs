@@ -58,3 +58,20 @@ fn temp_name(path: &Path) -> PathBuf {
         .unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
+
+/// Write one file at `path` the same way (temporary name, then rename).
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let written = write_files(dir, &[(&name, bytes.to_vec())])?;
+    Ok(written
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| path.to_path_buf()))
+}

@@ -3,6 +3,8 @@
 /// Shared helpers: shipped files, random tracks, the binary, temp folders.
 mod common;
 
+/// `lapsim check`: regression cases, JUnit, --update.
+mod check;
 /// The command line: outputs, formats, errors and exit codes.
 mod cli;
 /// Tolerance and element length move the lap time as little as they should.

@@ -1,0 +1,87 @@
+//! `lapsim check`: lap-time regression for CI.
+
+use crate::common::{lapsim, repo, temp_dir};
+
+#[test]
+fn the_shipped_regression_cases_hold() {
+    let o = lapsim(&["check", "examples/regression.toml"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(out.contains("9 cases, 9 hold, 0 do not"), "{out}");
+}
+
+fn case(name: &str, track: &str, expected: Option<f64>) -> String {
+    let car = repo("cars/my20.toml");
+    let track = repo(&format!("tracks/{track}.toml"));
+    let expected = expected.map_or(String::new(), |t| format!("lap_time_s = {t}\n"));
+    format!(
+        "[[case]]\nname = \"{name}\"\ncar = \"{}\"\ntrack = \"{}\"\n{expected}tolerance_pct = 0.1\n\n",
+        car.display(),
+        track.display()
+    )
+}
+
+#[test]
+fn a_moved_lap_time_fails_reports_junit_and_update_fixes_it() {
+    let dir = temp_dir("check_moved");
+    let file = dir.join("cases.toml");
+    let junit = dir.join("report.xml");
+    let text =
+        case("acceleration", "acceleration", Some(3.758)) + &case("skidpad", "skidpad", Some(9.0));
+    std::fs::write(&file, &text).unwrap();
+    let o = lapsim(&[
+        "check",
+        file.to_str().unwrap(),
+        "--junit",
+        junit.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(
+        out.contains("MOVED") && out.contains("1 hold, 1 do not"),
+        "{out}"
+    );
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert!(
+        xml.contains("tests=\"2\" failures=\"1\" errors=\"0\"") && xml.contains("<failure"),
+        "{xml}"
+    );
+
+    let o = lapsim(&["check", file.to_str().unwrap(), "--update"]);
+    assert_eq!(o.status.code(), Some(0));
+    let updated = std::fs::read_to_string(&file).unwrap();
+    assert!(updated.contains("lap_time_s = 8.21"), "{updated}");
+    let o = lapsim(&["check", file.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+#[test]
+fn a_case_that_cannot_run_is_an_error_with_exit_code_2() {
+    let dir = temp_dir("check_error");
+    let file = dir.join("cases.toml");
+    let text = case("fine", "u_turn", Some(8.068))
+        + &case("broken", "u_turn", Some(1.0)).replace("my20.toml", "nope.toml");
+    std::fs::write(&file, text).unwrap();
+    let o = lapsim(&["check", file.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(2), "{out}");
+    assert!(
+        out.contains("error: ") && out.contains("nope.toml"),
+        "{out}"
+    );
+    // A file with an unknown key is refused like any other input.
+    std::fs::write(&file, "[[case]]\nname = \"x\"\nlap_time = 3.0\n").unwrap();
+    let o = lapsim(&["check", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown field `lap_time`"));
+}
