@@ -105,6 +105,28 @@ fn main() {
     case("plots: all five PNGs", "1600 × 900".into(), &mut || {
         black_box(plot::all(&lap, &autocross, "MY20 on autocross").unwrap());
     });
+    let base = lapsim::input::CarBase::load(Path::new("cars/my20.toml")).unwrap();
+    let sweep = lapsim::sweep::Sweep::new(&base, &autocross, RunOptions::default());
+    let masses: Vec<lapsim::input::Override> = (0..1000)
+        .map(|i| lapsim::input::Override {
+            key: "mass_kg".into(),
+            value: toml::Value::Float(200.0 + 0.1 * i as f64),
+        })
+        .collect();
+    case(
+        "sweep: 1000 cases, all cores",
+        format!("{} threads", rayon::current_num_threads()),
+        &mut || {
+            use rayon::prelude::*;
+            let times: Vec<f64> = masses
+                .par_iter()
+                .map_init(lapsim::solver::Workspace::new, |ws, o| {
+                    sweep.run(ws, std::slice::from_ref(o)).unwrap().lap_time_s
+                })
+                .collect();
+            black_box(times);
+        },
+    );
     let out = std::env::temp_dir().join(format!("lapsim-bench-{}", std::process::id()));
     case(
         "lapsim run (process, all outputs)",

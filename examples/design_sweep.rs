@@ -9,7 +9,10 @@ use lapsim::RunOptions;
 use std::path::Path;
 
 fn set(key: &str, value: f64) -> Override {
-    Override { key: key.into(), value: toml::Value::Float(value) }
+    Override {
+        key: key.into(),
+        value: toml::Value::Float(value),
+    }
 }
 
 fn main() -> lapsim::Result<()> {
@@ -26,7 +29,10 @@ fn main() -> lapsim::Result<()> {
     }
     println!("\naero scale (CdA and ClA)   lap [s]   energy [kWh]");
     for k in [0.0, 0.5, 1.0, 1.5, 2.0] {
-        let case = [set("aero.cda_m2", k * car.aero.cda_m2), set("aero.cla_m2", k * car.aero.cla_m2)];
+        let case = [
+            set("aero.cda_m2", k * car.aero.cda_m2),
+            set("aero.cla_m2", k * car.aero.cla_m2),
+        ];
         let s = sweep.run(&mut ws, &case)?;
         println!("{k:>26.1} {:>9.3} {:>14.4}", s.lap_time_s, s.energy_kwh);
     }
