@@ -15,3 +15,4 @@ elements=$("$bin" 1 "$track" | cut -d' ' -f1)
 one=$(count 1)
 many=$(count 101)
 echo "$track: $elements elements, $(( (many - one) / (100 * elements) )) instructions per element per solve"
+"$bin" 1 "$track"

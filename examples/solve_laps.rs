@@ -29,15 +29,14 @@ fn main() -> lapsim::Result<()> {
     let vehicle = PointMass::new(&car);
     let opts = SolverOptions::default();
     let mut time_s = 0.0;
+    let mut stats = None;
     let mut workspace = solver::Workspace::new();
     for _ in 0..laps {
         let mut segments = lapsim::segment::split(&track, &Default::default());
         lapsim::vision::mark_apexes(&track, &mut segments);
         let profile = workspace.solve(&track, &segments, &vehicle, &opts)?;
         time_s += profile.v_mps[track.elements.len()];
-        if laps == 1 {
-            eprintln!("{:?}", profile.stats);
-        }
+        stats = Some(profile.stats);
     }
     println!(
         "{} elements, {laps} laps (checksum {time_s:.6})",

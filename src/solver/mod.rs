@@ -218,29 +218,24 @@ struct Solver<'a, V: ?Sized> {
     guess_decel: Predictor,
 }
 
-/// Predicts a step's acceleration from the last two steps taken in the same direction:
-/// linear extrapolation when they were neighbouring elements, else the last value.
+/// Predicts a step's acceleration from the last two steps taken in the same direction by
+/// linear extrapolation: forces change smoothly along the track, and where they do not
+/// (a new pass, a turn's entry) the step's own iteration corrects the guess.
 #[derive(Debug, Clone, Copy, Default)]
 struct Predictor {
-    element: usize,
     last: f64,
     before: f64,
-    neighbours: bool,
 }
 
 impl Predictor {
-    fn predict(&self, e: usize) -> f64 {
-        let next_in_line = self.element.abs_diff(e) == 1;
-        if self.neighbours && next_in_line {
-            2.0 * self.last - self.before
-        } else {
-            self.last
-        }
+    #[inline]
+    fn predict(&self) -> f64 {
+        2.0 * self.last - self.before
     }
 
-    fn record(&mut self, e: usize, a: f64) {
-        self.neighbours = self.element.abs_diff(e) == 1;
-        (self.element, self.before, self.last) = (e, self.last, a);
+    #[inline]
+    fn record(&mut self, a: f64) {
+        (self.before, self.last) = (self.last, a);
     }
 }
 
@@ -331,10 +326,10 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         let el = &self.track.elements[e];
         let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
         let accel = |v: f64| vehicle.accel_force_n(v, k) / m;
-        let guess = self.guess_accel.predict(e);
+        let guess = self.guess_accel.predict();
         let stats = &mut self.stats.step;
         let (v, a) = step::solve(v_in_mps, el.length_m, guess, self.tol, stats, accel);
-        self.guess_accel.record(e, a);
+        self.guess_accel.record(a);
         v
     }
 
@@ -343,10 +338,10 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         let el = &self.track.elements[e];
         let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
         let decel = |v: f64| vehicle.brake_force_n(v, k) / m;
-        let guess = self.guess_decel.predict(e);
+        let guess = self.guess_decel.predict();
         let stats = &mut self.stats.step;
         let (v, a) = step::solve(v_out_mps, el.length_m, guess, self.tol, stats, decel);
-        self.guess_decel.record(e, a);
+        self.guess_decel.record(a);
         v
     }
 

@@ -45,14 +45,17 @@ impl VehicleModel for PointMass {
         self.mass_kg
     }
 
+    #[inline]
     fn drag_n(&self, v_mps: f64) -> f64 {
         self.k_drag * v_mps * v_mps
     }
 
+    #[inline]
     fn grip_n(&self, v_mps: f64) -> f64 {
         (self.mu * (self.mass_kg * self.gravity_mps2 + self.k_lift * v_mps * v_mps)).max(0.0)
     }
 
+    #[inline]
     fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
         // min(√(F_t² − F_c²), F_motor) − drag, taking the root only when grip limits.
         let motor = self.powertrain.drive_force_n(v_mps);
@@ -67,6 +70,7 @@ impl VehicleModel for PointMass {
         drive - self.drag_n(v_mps)
     }
 
+    #[inline]
     fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
         // The brakes can always lock the tyres (thesis assumption 4): grip-limited only.
         self.longitudinal_grip_n(v_mps, curvature_1pm) + self.drag_n(v_mps)

@@ -53,6 +53,7 @@ impl Powertrain {
     /// Largest drive force at the tyre at road speed `v_mps`: the torque curve (linear
     /// between points, held beyond the ends) through the gear, and never more than the
     /// power limit allows, N.
+    #[inline]
     pub fn drive_force_n(&self, v_mps: f64) -> f64 {
         let torque_limited = match self.flat_force_n {
             Some(f) => f,
