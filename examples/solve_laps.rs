@@ -38,9 +38,12 @@ fn main() -> lapsim::Result<()> {
         time_s += profile.v_mps[track.elements.len()];
         stats = Some(profile.stats);
     }
+    let s = stats.unwrap_or_default().step;
     println!(
-        "{} elements, {laps} laps (checksum {time_s:.6})",
-        track.elements.len()
+        "{} elements, {laps} laps (checksum {time_s:.6}), per lap {} steps, {} force evaluations",
+        track.elements.len(),
+        s.steps,
+        s.evaluations
     );
     Ok(())
 }
