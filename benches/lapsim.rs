@@ -103,7 +103,7 @@ fn main() {
         black_box(lapsim::output::csv::velocity_csv(&lap));
     });
     case("plots: all five PNGs", "1600 × 900".into(), &mut || {
-        black_box(plot::all(&lap, &autocross, "MY20 on autocross").unwrap());
+        black_box(plot::all(&lap, &autocross, "MY20 on autocross", None).unwrap());
     });
     let base = lapsim::input::CarBase::load(Path::new("cars/my20.toml")).unwrap();
     let sweep = lapsim::sweep::Sweep::new(&base, &autocross, RunOptions::default());

@@ -105,6 +105,10 @@ pub struct RunArgs {
     /// Do not write the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// A logged lap to overlay on the velocity plots: CSV with distance_m and a speed
+    /// column (speed_mps, speed_kph or speed_mph), optionally time_s.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
 }
 
 /// Flags of `lapsim sweep`.

@@ -30,6 +30,7 @@ pub mod check;
 pub mod error;
 pub mod input;
 pub mod lap;
+pub mod logged;
 pub mod output;
 pub mod segment;
 pub mod solver;

@@ -8,6 +8,11 @@ use lapsim::output::{self, summary::RunInfo};
 /// Load, simulate, write files, print the summary.
 pub fn run(args: &RunArgs) -> Result<()> {
     let l = load(&args.case)?;
+    let log = args
+        .log
+        .as_deref()
+        .map(lapsim::input::log_csv::load)
+        .transpose()?;
     let car = l.base.with(&l.overrides)?;
     let lap = lapsim::simulate(&car, &l.track, &l.opts)?;
     let info = RunInfo {
@@ -25,11 +30,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ("summary.json", json.clone().into_bytes()),
     ];
     if !args.no_plots {
-        files.extend(output::plot::all(
-            &lap,
-            &l.track,
-            &format!("{} on {}", info.car, info.track),
-        )?);
+        let title = format!("{} on {}", info.car, info.track);
+        files.extend(output::plot::all(&lap, &l.track, &title, log.as_ref())?);
     }
     let written = output::write_files(&args.out, &files)?;
     let text = match args.format {

@@ -6,6 +6,7 @@
 //! centre lines plug in here as further sources.
 
 pub mod car_toml;
+pub mod log_csv;
 pub mod overrides;
 mod text;
 pub mod track_toml;

@@ -20,7 +20,7 @@ fn count(img: &image::RgbImage, pred: impl Fn([u8; 3]) -> bool) -> usize {
 fn every_plot_of_the_autocross_decodes_and_shows_its_content() {
     let track = shipped("autocross");
     let lap = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap();
-    let plots = plot::all(&lap, &track, "MY20 on autocross").unwrap();
+    let plots = plot::all(&lap, &track, "MY20 on autocross", None).unwrap();
     let names: Vec<_> = plots.iter().map(|(n, _)| *n).collect();
     assert_eq!(
         names,
@@ -149,4 +149,99 @@ fn an_output_folder_that_cannot_be_written_is_refused_without_leftovers() {
     assert!(o.stdout.is_empty());
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert_eq!(left.len(), 1, "nothing but the blocking file");
+}
+
+#[test]
+fn a_logged_speed_is_overlaid_on_the_velocity_plots() {
+    let dir = temp_dir("plots_log");
+    let log = dir.join("log.csv");
+    let mut text = String::from("distance_m,speed_kph\n");
+    for i in 0..=160 {
+        text.push_str(&format!(
+            "{},{}\n",
+            i as f64 * 0.5,
+            40.0 + 10.0 * (i as f64 / 9.0).sin()
+        ));
+    }
+    std::fs::write(&log, text).unwrap();
+    let out = dir.join("out");
+    let o = lapsim(&[
+        "run",
+        "--track",
+        "tracks/u_turn.toml",
+        "--log",
+        log.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let orange = |name: &str| {
+        let img = decode(&std::fs::read(out.join(name)).unwrap());
+        count(&img, |[r, g, b]| {
+            r > 220 && (120..160).contains(&g) && b < 30
+        })
+    };
+    for name in [
+        "velocity_distance.png",
+        "velocity_time.png",
+        "velocity_element.png",
+    ] {
+        assert!(
+            orange(name) > 1000,
+            "{name}: logged line drawn ({} px)",
+            orange(name)
+        );
+    }
+    let bare = dir.join("bare");
+    let o = lapsim(&[
+        "run",
+        "--track",
+        "tracks/u_turn.toml",
+        "--out",
+        bare.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let img = decode(&std::fs::read(bare.join("velocity_distance.png")).unwrap());
+    assert_eq!(
+        count(&img, |[r, g, b]| r > 220
+            && (120..160).contains(&g)
+            && b < 30),
+        0
+    );
+}
+
+#[test]
+fn a_log_without_the_columns_or_going_backwards_is_refused() {
+    let dir = temp_dir("plots_bad_log");
+    for (name, text, needle) in [
+        (
+            "nospeed.csv",
+            "distance_m,rpm\n0,1\n1,2\n",
+            "no speed column",
+        ),
+        (
+            "back.csv",
+            "distance_m,speed_mps\n0,1\n5,2\n3,2\n",
+            "line 4",
+        ),
+        (
+            "short.csv",
+            "distance_m,speed_mps\n0,1\n",
+            "fewer than two rows",
+        ),
+    ] {
+        let log = dir.join(name);
+        std::fs::write(&log, text).unwrap();
+        let o = lapsim(&[
+            "run",
+            "--log",
+            log.to_str().unwrap(),
+            "--out",
+            dir.join("o").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name) && err.contains(needle), "{name}: {err}");
+        assert!(!dir.join("o").exists(), "{name}: no output written");
+    }
 }

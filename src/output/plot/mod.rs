@@ -14,6 +14,7 @@ pub use velocity::{velocity_png, VelocityAxis};
 
 use crate::error::{Error, Result};
 use crate::lap::Lap;
+use crate::logged::SpeedLog;
 use crate::track::Track;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -31,21 +32,29 @@ const TICK_PX: u32 = 21;
 const LINE: RGBColor = RGBColor(31, 90, 180);
 const APEX: RGBColor = RGBColor(200, 30, 30);
 const BOUNDARY: RGBColor = RGBColor(170, 170, 170);
+/// A logged speed beside the simulated one.
+const LOGGED: RGBColor = RGBColor(240, 140, 0);
 
-/// The plots of a run: (file name, PNG bytes), in a fixed order.
-pub fn all(lap: &Lap, track: &Track, title: &str) -> Result<Vec<(&'static str, Vec<u8>)>> {
+/// The plots of a run: (file name, PNG bytes), in a fixed order; a logged speed, where
+/// known, is overlaid on the velocity plots.
+pub fn all(
+    lap: &Lap,
+    track: &Track,
+    title: &str,
+    log: Option<&SpeedLog>,
+) -> Result<Vec<(&'static str, Vec<u8>)>> {
     Ok(vec![
         (
             "velocity_distance.png",
-            velocity_png(lap, title, VelocityAxis::Distance)?,
+            velocity_png(lap, title, VelocityAxis::Distance, log)?,
         ),
         (
             "velocity_time.png",
-            velocity_png(lap, title, VelocityAxis::Time)?,
+            velocity_png(lap, title, VelocityAxis::Time, log)?,
         ),
         (
             "velocity_element.png",
-            velocity_png(lap, title, VelocityAxis::Element)?,
+            velocity_png(lap, title, VelocityAxis::Element, log)?,
         ),
         ("track_speed.png", track_speed_png(lap, track, title)?),
         ("segments.png", segments_png(lap, track, title)?),

@@ -1,9 +1,10 @@
 //! Speed against distance, time or element number (thesis §2.7.1, fig. 3-2 to 3-9), with
 //! the segment boundaries and the apexes marked.
 
-use super::{err, font, render, Area, APEX, AXIS_PX, BOUNDARY, LINE, TICK_PX, TITLE_PX};
+use super::{err, font, render, Area, APEX, AXIS_PX, BOUNDARY, LINE, LOGGED, TICK_PX, TITLE_PX};
 use crate::error::Result;
 use crate::lap::Lap;
+use crate::logged::SpeedLog;
 use plotters::prelude::*;
 
 /// What the horizontal axis shows.
@@ -48,15 +49,51 @@ impl VelocityAxis {
     }
 }
 
-/// A velocity plot of `lap`; `title` names car and track.
-pub fn velocity_png(lap: &Lap, title: &str, axis: VelocityAxis) -> Result<Vec<u8>> {
-    render(|root| draw(root, lap, title, axis))
+/// A velocity plot of `lap`; `title` names car and track; a logged speed, if given, is
+/// drawn beside the simulated one (thesis fig. 3-10).
+pub fn velocity_png(
+    lap: &Lap,
+    title: &str,
+    axis: VelocityAxis,
+    log: Option<&SpeedLog>,
+) -> Result<Vec<u8>> {
+    render(|root| draw(root, lap, title, axis, log))
 }
 
-fn draw(root: &Area, lap: &Lap, title: &str, axis: VelocityAxis) -> Result<(), String> {
+/// Where a logged sample at `distance_m` / `time_s` lies on the axis.
+fn log_x(axis: VelocityAxis, lap: &Lap, distance_m: f64, time_s: f64) -> f64 {
+    match axis {
+        VelocityAxis::Distance => distance_m,
+        VelocityAxis::Time => time_s,
+        VelocityAxis::Element => {
+            // Fractional element number by the elements' end distances.
+            let i = lap.elements.partition_point(|r| r.distance_m < distance_m);
+            let end = |i: usize| {
+                if i == 0 {
+                    0.0
+                } else {
+                    lap.elements[i - 1].distance_m
+                }
+            };
+            match lap.elements.get(i) {
+                Some(r) => i as f64 + (distance_m - end(i)) / (r.distance_m - end(i)).max(1e-12),
+                None => lap.elements.len() as f64,
+            }
+        }
+    }
+}
+
+fn draw(
+    root: &Area,
+    lap: &Lap,
+    title: &str,
+    axis: VelocityAxis,
+    log: Option<&SpeedLog>,
+) -> Result<(), String> {
     let n = lap.elements.len();
     let x_max = axis.node(lap, n).max(1e-9);
-    let v_max = lap.summary.max_speed_mps.max(1.0) * 1.08;
+    let log_v_max = log.map_or(0.0, |l| l.speed_mps.iter().copied().fold(0.0, f64::max));
+    let v_max = lap.summary.max_speed_mps.max(log_v_max).max(1.0) * 1.08;
     let caption = format!("{title} — lap {:.3} s", lap.summary.lap_time_s);
     let mut chart = ChartBuilder::on(root)
         .caption(caption, font(TITLE_PX))
@@ -96,6 +133,22 @@ fn draw(root: &Area, lap: &Lap, title: &str, axis: VelocityAxis) -> Result<(), S
         .map_err(err)?
         .label("speed")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LINE.stroke_width(2)));
+    if let Some(log) = log {
+        let points: Vec<(f64, f64)> = (0..log.len())
+            .map(|i| {
+                (
+                    log_x(axis, lap, log.distance_m[i], log.time_s[i]),
+                    log.speed_mps[i],
+                )
+            })
+            .filter(|&(x, _)| x <= x_max)
+            .collect();
+        chart
+            .draw_series(LineSeries::new(points, LOGGED.stroke_width(2)))
+            .map_err(err)?
+            .label("logged")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LOGGED.stroke_width(2)));
+    }
     let apexes = lap.segments.iter().filter_map(|s| s.apex).map(|a| {
         Circle::new(
             (axis.middle(lap, a), lap.elements[a].v_ave_mps),

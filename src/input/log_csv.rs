@@ -1,0 +1,109 @@
+//! Logged speed as CSV (`--log FILE`): a distance column and a speed column, found by
+//! name, with units from the name: `distance_m` (or `distance`, `dist_m`); `speed_mps`,
+//! `speed_kph` / `speed_kmh`, `speed_mph` (or `speed`, taken as m/s); optionally `time_s`.
+//! Rows without a number in distance or speed are skipped; a row that cannot be read
+//! names its line.
+
+use super::text::read_text;
+use crate::error::{Error, Result};
+use crate::logged::SpeedLog;
+use std::path::Path;
+
+const DISTANCE: [&str; 4] = ["distance_m", "distance", "dist_m", "s_m"];
+/// Speed column names and their factor to m/s.
+const SPEED: [(&str, f64); 8] = [
+    ("speed_mps", 1.0),
+    ("v_mps", 1.0),
+    ("speed", 1.0),
+    ("speed_kph", 1.0 / 3.6),
+    ("speed_kmh", 1.0 / 3.6),
+    ("speed_km/h", 1.0 / 3.6),
+    ("speed_mph", 0.44704),
+    ("v_kph", 1.0 / 3.6),
+];
+const TIME: [&str; 2] = ["time_s", "time"];
+
+/// Read a logged-speed CSV.
+pub fn load(path: &Path) -> Result<SpeedLog> {
+    let text = read_text(path)?;
+    let fail = |line: Option<usize>, message: String| Error::Parse {
+        path: path.into(),
+        line,
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| fail(Some(1), e.to_string()))?
+        .iter()
+        .map(|h| h.trim_start_matches('#').trim().to_ascii_lowercase())
+        .collect();
+    let find = |names: &[&str]| header.iter().position(|h| names.contains(&h.as_str()));
+    let d_col = find(&DISTANCE).ok_or_else(|| {
+        fail(
+            Some(1),
+            format!(
+                "no distance column (expected one of {}; found {})",
+                DISTANCE.join(", "),
+                header.join(", ")
+            ),
+        )
+    })?;
+    let (s_col, factor) = SPEED
+        .iter()
+        .find_map(|&(name, f)| header.iter().position(|h| h == name).map(|i| (i, f)))
+        .ok_or_else(|| {
+            let names: Vec<&str> = SPEED.iter().map(|s| s.0).collect();
+            fail(
+                Some(1),
+                format!(
+                    "no speed column (expected one of {}; found {})",
+                    names.join(", "),
+                    header.join(", ")
+                ),
+            )
+        })?;
+    let t_col = find(&TIME);
+    let (mut distance, mut speed, mut time) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
+        let record = record.map_err(|e| fail(Some(line), e.to_string()))?;
+        let num = |col: usize| {
+            record
+                .get(col)
+                .and_then(|f| f.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+        };
+        let (Some(d), Some(v)) = (num(d_col), num(s_col)) else {
+            continue;
+        };
+        if distance.last().is_some_and(|&last| d < last) {
+            return Err(fail(
+                Some(line),
+                format!(
+                    "distance goes backwards ({d} m after {} m)",
+                    distance[distance.len() - 1]
+                ),
+            ));
+        }
+        distance.push(d);
+        speed.push(v * factor);
+        time.push(t_col.and_then(num));
+    }
+    if distance.len() < 2 {
+        return Err(fail(
+            None,
+            "has fewer than two rows with a distance and a speed".into(),
+        ));
+    }
+    let time = time.iter().copied().collect::<Option<Vec<f64>>>();
+    Ok(SpeedLog::new(
+        path.display().to_string(),
+        distance,
+        speed,
+        time,
+    ))
+}
