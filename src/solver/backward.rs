@@ -1,23 +1,23 @@
 //! Backward mode (thesis §2.6.5 "Backward Distance Step", eq. 2.11–2.15): from the apex
 //! back to the segment's first element, braking as hard as the grip left after turning
-//! allows, each speed capped by the max-speed vector and the element limits.
+//! allows, each speed capped by the element limits.
 
 use super::{Mode, Solver};
 use crate::segment::Segment;
 use crate::vehicle::VehicleModel;
 
 impl<V: VehicleModel + ?Sized> Solver<'_, V> {
-    /// Solve the elements `seg.first .. apex` backwards from the apex's entry speed.
-    pub(super) fn backward(&mut self, seg: &Segment, apex: usize) {
+    /// Solve the nodes `seg.first + 1 ..= apex` backwards from the apex's entry speed
+    /// `v_apex_in_mps`; returns the speed for the segment's first node, which is the
+    /// previous segment's exit and is lowered (with a repair) by the caller.
+    pub(super) fn backward(&mut self, seg: &Segment, apex: usize, v_apex_in_mps: f64) -> f64 {
+        let mut v_next = v_apex_in_mps;
         for e in (seg.first..apex).rev() {
-            let braking = self.step_backward(e, self.v[e + 1]);
-            let v_in = braking.min(self.max_speed[e]).min(self.node_cap[e]);
+            self.v[e + 1] = v_next;
+            let braking = self.step_backward(e, v_next);
+            v_next = braking.min(self.node_cap[e]);
             self.mode[e] = Mode::Backward;
-            if e == seg.first {
-                self.lower(e, v_in);
-            } else {
-                self.v[e] = v_in;
-            }
         }
+        v_next
     }
 }

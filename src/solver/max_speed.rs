@@ -1,21 +1,36 @@
-//! Max-speed vector (thesis §2.6.5 "Maximum Speed Vector"): the fastest the car could be
-//! at each node of a segment, accelerating flat out from the segment's entry speed, capped
-//! by every element's speed limit. The start and backward modes are capped by it, so no
-//! speed before the apex exceeds what the car could have reached there. It is built up to
-//! the apex only: after the apex the forward mode accelerates from a speed no higher than
-//! the vector's, so the vector could never bind there.
+//! Max-speed vector (thesis §2.6.5 "Maximum Speed Vector"): the fastest the car could be at
+//! each node of a segment, accelerating flat out from the segment's entry speed, capped by
+//! every element's limit. Nothing before the apex may be faster.
+//!
+//! The thesis builds the whole vector first and caps the backward mode by it. Here it is
+//! applied after the backward mode and only as far as it binds: forward from the entry
+//! while it is below the braking curve, and forward from any node held at its limit that
+//! the car could not leave fast enough to join the braking curve. Where the braking curve
+//! is below the vector and not held at a limit, it stays below it to the apex (a braking
+//! curve can always be driven forward), so the rest of the vector need not be computed.
 
-use super::Solver;
+use super::{Mode, Solver};
 use crate::segment::Segment;
 use crate::vehicle::VehicleModel;
 
 impl<V: VehicleModel + ?Sized> Solver<'_, V> {
-    /// Fill `max_speed` for the nodes `seg.first ..= apex + 1`.
-    pub(super) fn fill_max_speed(&mut self, seg: &Segment, apex: usize) {
-        self.max_speed[seg.first] = self.v[seg.first];
+    /// Cap the nodes `seg.first + 1 ..= apex + 1` by the max-speed vector from `entry_mps`.
+    pub(super) fn cap_by_max_speed(&mut self, seg: &Segment, apex: usize, entry_mps: f64) {
+        let mut reach_from = Some(entry_mps);
         for e in seg.first..=apex {
-            let reach = self.step_forward(e, self.max_speed[e]);
-            self.max_speed[e + 1] = reach.min(self.node_cap[e + 1]);
+            // A node held at its limit may be left slower than the braking curve needs.
+            let from = reach_from.or((self.v[e] >= self.node_cap[e]).then_some(self.v[e]));
+            let Some(v_from) = from else { continue };
+            let reach = self.step_forward(e, v_from).min(self.node_cap[e + 1]);
+            if reach < self.v[e + 1] {
+                self.v[e + 1] = reach;
+                if e != apex {
+                    self.mode[e] = Mode::Forward;
+                }
+                reach_from = Some(reach);
+            } else {
+                reach_from = None;
+            }
         }
     }
 }

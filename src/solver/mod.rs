@@ -1,10 +1,10 @@
 //! Solver stage: the four-mode distance-step velocity solver (thesis §2.6.5; MODEL.md §5).
 //!
-//! Segments are solved in order. In each: the max-speed vector ([`max_speed`]), the apex
-//! speed ([`start`]), braking steps back from the apex ([`backward`]), accelerating steps
-//! on from it ([`forward`]), and braking repairs ([`backward_only`]) wherever a segment
-//! begins slower than the previous one ended, or a turn after the apex needs a lower speed
-//! than the car would reach. Speeds live on the nodes between elements, so
+//! Segments are solved in order. In each: the apex speed ([`start`]), braking steps back
+//! from the apex ([`backward`]) capped by the max-speed vector from the segment's entry
+//! ([`max_speed`]), accelerating steps on from the apex ([`forward`]), and braking repairs
+//! ([`backward_only`]) wherever a segment begins slower than the previous one ended, or a
+//! turn after the apex needs a lower speed than the car would reach. Speeds live on the nodes between elements, so
 //! v_out(n) = v_in(n + 1) holds by construction.
 //!
 //! Where the thesis departs from physics, MODEL.md decides: an element the car would
@@ -146,7 +146,6 @@ pub fn solve<V: VehicleModel + ?Sized>(
 pub struct Workspace {
     element_cap: Vec<f64>,
     node_cap: Vec<f64>,
-    max_speed: Vec<f64>,
     profile: Profile,
 }
 
@@ -209,8 +208,6 @@ struct Solver<'a, V: ?Sized> {
     node_cap: Vec<f64>,
     /// Node speeds being solved.
     v: Vec<f64>,
-    /// Max-speed vector of the current segment, by node index.
-    max_speed: Vec<f64>,
     mode: Vec<Mode>,
     stats: SolveStats,
     /// Accelerations of the last steps each way: the next steps' first guesses.
@@ -279,7 +276,6 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             element_cap,
             node_cap,
             v: reset(std::mem::take(&mut ws.profile.v_mps), n + 1),
-            max_speed: reset(std::mem::take(&mut ws.max_speed), n + 1),
             mode,
             stats: SolveStats::default(),
             guess_accel: Predictor::default(),
@@ -291,7 +287,6 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     fn finish(self, ws: &mut Workspace) {
         ws.element_cap = self.element_cap;
         ws.node_cap = self.node_cap;
-        ws.max_speed = self.max_speed;
         ws.profile = Profile {
             v_mps: self.v,
             mode: self.mode,
@@ -312,9 +307,13 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     fn solve_segment(&mut self, seg: &Segment) {
         match seg.apex {
             Some(apex) => {
-                self.fill_max_speed(seg, apex);
-                self.start(seg, apex);
-                self.backward(seg, apex);
+                let entry_mps = self.v[seg.first];
+                let v_apex_in = self.start(apex);
+                let v_first = self.backward(seg, apex, v_apex_in);
+                self.cap_by_max_speed(seg, apex, entry_mps);
+                // The first node is the previous segment's exit: lowering it is a
+                // discontinuity, repaired backward.
+                self.lower(seg.first, v_first);
                 self.forward(apex + 1, seg.last);
             }
             None => self.forward(seg.first, seg.last),
