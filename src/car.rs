@@ -98,7 +98,7 @@ fn check(key: &str, value: f64, ok: bool, expected: &str) -> Result<(), InvalidK
 }
 
 impl CarSpec {
-    /// Refuse impossible values: non-finite numbers, mass ≤ 0, μ ≤ 0, efficiency outside
+    /// Refuse impossible values: non-finite numbers, a mass outside 1–100 000 kg, μ ≤ 0, efficiency outside
     /// (0, 1], negative drag or power, a torque curve that is empty, negative or not
     /// strictly increasing in rpm. The bounds are wide (a mass of 10⁶ kg is refused) so
     /// that typing slips are caught, not unusual cars.
@@ -113,8 +113,8 @@ impl CarSpec {
         check(
             "mass_kg",
             m,
-            m > 0.0 && m <= 1.0e5,
-            "> 0 and at most 100000 kg",
+            (1.0..=1.0e5).contains(&m),
+            "between 1 and 100000 kg",
         )?;
         let g = self.gravity_mps2;
         check(

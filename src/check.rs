@@ -150,7 +150,19 @@ pub fn table(outcomes: &[Outcome]) -> String {
 }
 
 fn xml_escape(text: &str) -> String {
-    text.replace('&', "&amp;")
+    // Control characters other than tab and newline are not allowed in XML 1.0.
+    let clean: String = text
+        .chars()
+        .map(|c| {
+            if c.is_control() && c != '\t' && c != '\n' {
+                ' '
+            } else {
+                c
+            }
+        })
+        .collect();
+    clean
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
@@ -200,6 +212,18 @@ pub fn junit(outcomes: &[Outcome]) -> String {
     s
 }
 
+/// A `[[case]]` header line, spaces inside the brackets allowed.
+fn is_case_header(line: &str) -> bool {
+    let compact: String = line
+        .split('#')
+        .next()
+        .unwrap_or("")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect();
+    compact == "[[case]]"
+}
+
 /// `text` with the expected lap time of the `index`-th `[[case]]` (from 0) set to
 /// `lap_time_s`: its `lap_time_s = …` line replaced, or added after the table header.
 /// Everything else in the file — comments, order, spacing — is kept.
@@ -211,7 +235,7 @@ pub fn update_expected(text: &str, index: usize, lap_time_s: f64) -> String {
     let value = format!("lap_time_s = {lap_time_s:.6}");
     for line in text.lines() {
         let t = line.trim_start();
-        if t.starts_with("[[case]]") {
+        if is_case_header(t) {
             case = Some(seen);
             seen += 1;
             out.push(line.to_string());
@@ -239,7 +263,7 @@ pub fn update_expected(text: &str, index: usize, lap_time_s: f64) -> String {
         // Insert after the index-th header.
         let mut count = 0;
         if let Some(pos) = out.iter().position(|l| {
-            let hit = l.trim_start().starts_with("[[case]]");
+            let hit = is_case_header(l.trim_start());
             if hit {
                 count += 1;
             }

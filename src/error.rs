@@ -45,6 +45,12 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
+    /// An output folder that is a file.
+    #[error("{}: exists and is not a folder", path.display())]
+    NotAFolder {
+        /// The path.
+        path: PathBuf,
+    },
     /// A track that cannot be simulated (too short, folded back, not closing, ...).
     #[error("{source_name}: {message}")]
     Track {

@@ -54,6 +54,13 @@ fn usage_error(e: clap::Error) -> ExitCode {
     if let Some(first) = parts.first_mut() {
         *first = first.strip_prefix("error: ").unwrap_or(first);
     }
-    eprintln!("lapsim: error: {} (see lapsim --help)", parts.join("; "));
+    let mut line = String::new();
+    for part in parts {
+        if !line.is_empty() {
+            line.push_str(if line.ends_with(':') { " " } else { "; " });
+        }
+        line.push_str(part);
+    }
+    eprintln!("lapsim: error: {line} (see lapsim --help)");
     ExitCode::from(2)
 }

@@ -51,11 +51,11 @@ impl Vary {
                 "`{text}`: expected KEY=START:STOP:STEP or KEY=v1,v2,…"
             ))
         })?;
-        let values = if spec.contains(':') {
+        let values = if spec.contains(':') && !spec.trim_start().starts_with(['[', '"', '\'']) {
             range(text, spec)?
         } else {
-            let list: Result<Vec<_>> = spec
-                .split(',')
+            let list: Result<Vec<_>> = split_list(spec)
+                .iter()
                 .map(|v| Override::parse(&format!("{key}={v}")).map(|o| o.value))
                 .collect();
             list?
@@ -67,6 +67,28 @@ impl Vary {
         }
         Ok(Vary { key, values })
     }
+}
+
+/// Split `v1,v2,…` at the commas outside brackets and quotes.
+fn split_list(spec: &str) -> Vec<&str> {
+    let (mut depth, mut quote, mut start) = (0i32, None::<char>, 0);
+    let mut parts = Vec::new();
+    for (i, c) in spec.char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '[' | '{') => depth += 1,
+            (None, ']' | '}') => depth -= 1,
+            (None, ',') if depth == 0 => {
+                parts.push(&spec[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&spec[start..]);
+    parts
 }
 
 /// `START:STOP:STEP`, STOP inclusive, values rounded to 12 significant digits so that
@@ -112,6 +134,14 @@ fn range(text: &str, spec: &str) -> Result<Vec<toml::Value>> {
 pub fn cases(varies: &[Vary], zip: bool) -> Result<Vec<Vec<Override>>> {
     if varies.is_empty() {
         return Err(usage("give at least one --vary KEY=…".into()));
+    }
+    for (i, v) in varies.iter().enumerate() {
+        if varies[..i].iter().any(|w| w.key == v.key) {
+            return Err(usage(format!(
+                "{} is varied twice: give its values in one --vary",
+                v.key
+            )));
+        }
     }
     let to_override = |v: &Vary, i: usize| Override {
         key: v.key.clone(),
@@ -162,7 +192,8 @@ pub fn shard(total: usize, k: usize, n: usize) -> Result<Range<usize>> {
             message: format!("expected K/N with 1 ≤ K ≤ N (got {k}/{n})"),
         });
     }
-    Ok(total * (k - 1) / n..total * k / n)
+    let at = |j: usize| (total as u128 * j as u128 / n as u128) as usize;
+    Ok(at(k - 1)..at(k))
 }
 
 /// What a sweep runs each case against: one car file, one prepared track.
@@ -195,6 +226,34 @@ impl<'a> Sweep<'a> {
     }
 }
 
+/// A value as its CSV field: strings bare, everything else as TOML writes it.
+pub fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// One canonical text per value, so that `250` and `250.0` are the same case.
+fn canonical(field: &str) -> String {
+    match field.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => format!("{v}"),
+        _ => field.to_string(),
+    }
+}
+
+/// The key identifying a case (for `--resume`): its values, canonical.
+pub fn case_key(case: &[Override]) -> Vec<String> {
+    case.iter()
+        .map(|o| canonical(&value_text(&o.value)))
+        .collect()
+}
+
+/// The key of a row read back from a sweep's CSV: its key fields, canonical.
+pub fn key_of_fields(fields: &[String]) -> Vec<String> {
+    fields.iter().map(|f| canonical(f)).collect()
+}
+
 /// The CSV header of a sweep over `varies`.
 pub fn header(varies: &[Vary]) -> Vec<String> {
     varies
@@ -207,7 +266,7 @@ pub fn header(varies: &[Vary]) -> Vec<String> {
 /// The CSV fields of one case: its values, then the results or, for a case that failed,
 /// empty results and the error in `status`.
 pub fn row(case: &[Override], result: &Result<Summary>) -> Vec<String> {
-    let mut fields: Vec<String> = case.iter().map(|o| o.value.to_string()).collect();
+    let mut fields: Vec<String> = case.iter().map(|o| value_text(&o.value)).collect();
     match result {
         Ok(s) => fields.extend([
             format!("{:.6}", s.lap_time_s),
@@ -264,9 +323,36 @@ mod tests {
     }
 
     #[test]
+    fn lists_split_outside_brackets_and_quotes_and_empty_values_are_refused() {
+        let v = Vary::parse("powertrain.torque_curve_nm=[[0,1]],[[0,200],[5500,200]]").unwrap();
+        assert_eq!(v.values.len(), 2);
+        let v = Vary::parse(r#"name="a,b",c"#).unwrap();
+        assert_eq!(
+            v.values,
+            [
+                toml::Value::String("a,b".into()),
+                toml::Value::String("c".into())
+            ]
+        );
+        assert!(Vary::parse("mass_kg=").is_err());
+        assert!(Vary::parse("mass_kg=1,,2").is_err());
+    }
+
+    #[test]
+    fn keys_are_canonical_so_250_and_250_0_are_one_case() {
+        let a = Vary::parse("mass_kg=250").unwrap();
+        let b = Vary::parse("mass_kg=250:250:1").unwrap();
+        assert_eq!(
+            case_key(&cases(&[a], false).unwrap()[0]),
+            case_key(&cases(&[b], false).unwrap()[0])
+        );
+    }
+
+    #[test]
     fn shards_are_contiguous_and_cover_everything_once() {
         let parts: Vec<Range<usize>> = (1..=3).map(|k| shard(10, k, 3).unwrap()).collect();
         assert_eq!(parts, [0..3, 3..6, 6..10]);
         assert!(shard(10, 0, 3).is_err() && shard(10, 4, 3).is_err());
+        assert_eq!(shard(10, usize::MAX, usize::MAX).unwrap(), 9..10);
     }
 }

@@ -4,7 +4,7 @@
 
 use super::print_stdout;
 use crate::cli::CheckArgs;
-use lapsim::check::{self, CheckCase, Outcome, StartSpec, Verdict};
+use lapsim::check::{self, CheckCase, CheckFile, Outcome, StartSpec, Verdict};
 use lapsim::error::Result;
 use lapsim::input::{CarBase, Override, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
@@ -33,19 +33,19 @@ pub fn run(args: &CheckArgs) -> Result<u8> {
     let errors = outcomes
         .iter()
         .any(|o| matches!(o.verdict, Verdict::Error(_)));
-    if args.update {
-        let mut updated = text.clone();
-        for (i, o) in outcomes.iter().enumerate() {
-            if let Some(t) = o.got_s {
-                updated = check::update_expected(&updated, i, t);
-            }
+    for o in &outcomes {
+        if let Verdict::Error(e) = &o.verdict {
+            eprintln!("lapsim: error: case `{}`: {e}", o.name);
         }
+    }
+    if args.update {
+        let updated = updated_text(&args.file, &text, &file, &outcomes)?;
         lapsim::output::write_file(&args.file, updated.as_bytes())?;
         report.push_str(&format!("updated {}\n", args.file.display()));
-        print_stdout(&report);
+        print_stdout(&report)?;
         return Ok(if errors { 2 } else { 0 });
     }
-    print_stdout(&report);
+    print_stdout(&report)?;
     let all_hold = outcomes.iter().all(|o| o.verdict == Verdict::Holds);
     Ok(if errors {
         2
@@ -54,6 +54,47 @@ pub fn run(args: &CheckArgs) -> Result<u8> {
     } else {
         1
     })
+}
+
+/// The check file with every case that ran given its new lap time — checked by parsing
+/// the result back: if anything but those lap times changed (a layout the line editor
+/// cannot follow, such as inline tables), nothing is written.
+fn updated_text(path: &Path, text: &str, file: &CheckFile, outcomes: &[Outcome]) -> Result<String> {
+    let mut updated = text.to_string();
+    let mut expected = file.clone();
+    for (i, o) in outcomes.iter().enumerate() {
+        if let Some(t) = o.got_s {
+            updated = check::update_expected(&updated, i, t);
+            expected.case[i].lap_time_s = Some(t);
+        }
+    }
+    let same = |a: &CheckFile, b: &CheckFile| {
+        a.case.len() == b.case.len()
+            && a.case.iter().zip(&b.case).all(|(x, y)| {
+                let close = match (x.lap_time_s, y.lap_time_s) {
+                    (Some(p), Some(q)) => (p - q).abs() <= 1e-6,
+                    (p, q) => p == q,
+                };
+                close
+                    && CheckCase {
+                        lap_time_s: None,
+                        ..x.clone()
+                    } == CheckCase {
+                        lap_time_s: None,
+                        ..y.clone()
+                    }
+            })
+    };
+    match toml::from_str::<CheckFile>(&updated) {
+        Ok(parsed) if same(&parsed, &expected) => Ok(updated),
+        _ => Err(lapsim::Error::Parse {
+            path: path.into(),
+            line: None,
+            message: "cannot update in place (write each case as a [[case]] table with lap_time_s on a line \
+                      of its own); nothing was changed"
+                .into(),
+        }),
+    }
 }
 
 /// Simulate one case, its paths taken relative to the check file's folder.

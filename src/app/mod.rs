@@ -66,8 +66,16 @@ fn check_default(path: &Path, default: &str, flag: &'static str) -> Result<()> {
     Ok(())
 }
 
-/// Print to stdout; a closed pipe (`lapsim run | head`) is not an error.
-pub fn print_stdout(text: &str) {
+/// Print to stdout; a closed pipe (`lapsim run | head`) is not an error, anything else
+/// (a full disk behind a redirect) is.
+pub fn print_stdout(text: &str) -> Result<()> {
     let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Error::Io {
+            path: "stdout".into(),
+            action: "cannot write",
+            source: e,
+        }),
+        _ => Ok(()),
+    }
 }

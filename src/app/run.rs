@@ -45,6 +45,6 @@ pub fn run(args: &RunArgs) -> Result<()> {
             )
         }
     };
-    print_stdout(&text);
+    print_stdout(&text)?;
     Ok(())
 }

@@ -29,6 +29,8 @@ struct Row {
     value: f64,
     step: f64,
     unit: &'static str,
+    /// `central`, or `forward` / `backward` where one side is not a valid car.
+    difference: &'static str,
     lap_time_s_per_unit: Option<f64>,
     error: Option<String>,
 }
@@ -69,17 +71,18 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         };
         // Central where both sides are valid cars, one-sided where only one is.
         let (up, down) = (at(&mut ws, x + step), at(&mut ws, x - step));
-        let slope = match (&up, &down) {
-            (Ok(u), Ok(d)) => Ok((u - d) / (2.0 * step)),
-            (Ok(u), Err(_)) => Ok((u - t0) / step),
-            (Err(_), Ok(d)) => Ok((t0 - d) / step),
-            (Err(e), Err(_)) => Err(e.to_string()),
+        let (slope, difference) = match (&up, &down) {
+            (Ok(u), Ok(d)) => (Ok((u - d) / (2.0 * step)), "central"),
+            (Ok(u), Err(_)) => (Ok((u - t0) / step), "forward"),
+            (Err(_), Ok(d)) => (Ok((t0 - d) / step), "backward"),
+            (Err(e), Err(_)) => (Err(e.to_string()), "none"),
         };
         rows.push(Row {
             key,
             value: x,
             step,
             unit,
+            difference,
             lap_time_s_per_unit: slope.as_ref().ok().copied(),
             error: slope.err(),
         });
@@ -93,7 +96,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     print_stdout(&match args.format {
         Format::Json => serde_json::to_string_pretty(&table).expect("table JSON") + "\n",
         Format::Text => text(&table),
-    });
+    })?;
     Ok(())
 }
 
@@ -110,7 +113,8 @@ fn value_of(car: &lapsim::car::CarSpec) -> [f64; 6] {
 
 fn text(t: &Table) -> String {
     let mut s = format!(
-        "{} on {}: lap time {:.3} s\ncentral differences (step stated), lap-time change\n\n{:<26}{:>10}{:>9}{:>16}{:>22}\n",
+        "{} on {}: lap time {:.3} s\nlap-time change by central differences (step stated; one-sided where marked)\n\n\
+         {:<26}{:>12}{:>9}{:>14}{:>22}\n",
         t.car, t.track, t.lap_time_s, "parameter", "value", "step", "s per unit", "s per step shown"
     );
     for (row, &(_, _, _, many, label)) in t.parameters.iter().zip(&PARAMETERS) {
@@ -119,17 +123,21 @@ fn text(t: &Table) -> String {
         } else {
             format!(" {}", row.unit)
         };
+        let step = format!("{}{unit}", row.step);
+        let sided = if row.difference == "central" {
+            String::new()
+        } else {
+            format!("  ({} difference)", row.difference)
+        };
         match row.lap_time_s_per_unit {
             Some(d) => s.push_str(&format!(
-                "{:<26}{:>10.4}{:>9}{:>16.5}{:>12.4} s {label}\n",
+                "{:<26}{:>12.4}{step:>9}{d:>14.5}{:>12.4} s {label}{sided}\n",
                 row.key,
                 row.value,
-                format!("{}{unit}", row.step),
-                d,
                 d * many
             )),
             None => s.push_str(&format!(
-                "{:<26}{:>10.4}  cannot vary: {}\n",
+                "{:<26}{:>12.4}  cannot vary: {}\n",
                 row.key,
                 row.value,
                 row.error.as_deref().unwrap_or("")

@@ -9,13 +9,16 @@ use lapsim::error::{Error, Result};
 use lapsim::solver::Workspace;
 use lapsim::sweep::{self, Sweep, Vary};
 use rayon::prelude::*;
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::fs::OpenOptions;
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::{ErrorKind, Read, Seek, SeekFrom, Write};
 use std::path::Path;
 
 /// Cases solved between two flushes of the output.
 const CHUNK: usize = 64;
+
+/// How many times each case key is wanted (a grid may list a value twice).
+type KeyCounts = HashMap<Vec<String>, usize>;
 
 /// Run the sweep.
 pub fn run(args: &SweepArgs) -> Result<()> {
@@ -34,32 +37,58 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         None => (0..cases.len(), true),
     };
     let header = sweep::header(&varies);
-    let key_count = varies.len();
-    let (sink, done, empty): (Box<dyn Write>, HashSet<Vec<String>>, bool) = match &args.output {
-        None => (Box::new(std::io::stdout()), HashSet::new(), true),
-        Some(path) => open_output(path, args.resume, &header, key_count)?,
+    let mut wanted = KeyCounts::new();
+    for case in &cases[range.clone()] {
+        *wanted.entry(sweep::case_key(case)).or_default() += 1;
+    }
+    let (mut sink, mut done, empty): (Box<dyn Write>, KeyCounts, bool) = match &args.output {
+        None => (Box::new(std::io::stdout()), KeyCounts::new(), true),
+        Some(path) if args.resume => open_resumed(path, &header, first_shard, &wanted)?,
+        Some(path) => {
+            let file = std::fs::File::create(path).map_err(|source| Error::Io {
+                path: path.clone(),
+                action: "cannot create",
+                source,
+            })?;
+            (Box::new(file), KeyCounts::new(), true)
+        }
     };
-    let mut out = csv::WriterBuilder::new().flexible(true).from_writer(sink);
-    let io_err = |source: csv::Error| Error::Io {
-        path: args.output.clone().unwrap_or_else(|| "stdout".into()),
-        action: "cannot write",
-        source: std::io::Error::other(source.to_string()),
+    let name = args.output.clone().unwrap_or_else(|| "stdout".into());
+    let progress = progress_bar(range.len() as u64);
+    // Write a chunk of rows and flush; a closed stdout pipe ends the sweep quietly.
+    let mut emit = |rows: &[Vec<String>]| -> Result<bool> {
+        let mut w = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_writer(Vec::new());
+        for row in rows {
+            w.write_record(row).expect("in-memory CSV");
+        }
+        let bytes = w.into_inner().expect("in-memory CSV");
+        let written = progress.suspend(|| sink.write_all(&bytes).and_then(|()| sink.flush()));
+        match written {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == ErrorKind::BrokenPipe => Ok(false),
+            Err(source) => Err(Error::Io {
+                path: name.clone(),
+                action: "cannot write",
+                source,
+            }),
+        }
     };
-    if first_shard && empty {
-        out.write_record(&header).map_err(io_err)?;
+    if first_shard && empty && !emit(&[header])? {
+        return Ok(());
     }
     let todo: Vec<usize> = range
-        .filter(|&i| {
-            !done.contains(
-                &cases[i]
-                    .iter()
-                    .map(|o| o.value.to_string())
-                    .collect::<Vec<_>>(),
-            )
+        .filter(|&i| match done.get_mut(&sweep::case_key(&cases[i])) {
+            Some(n) if *n > 0 => {
+                *n -= 1;
+                false
+            }
+            _ => true,
         })
         .collect();
+    progress.set_length(todo.len() as u64);
     let prepared = Sweep::new(&l.base, &l.track, l.opts);
-    let progress = progress_bar(todo.len() as u64);
     for chunk in todo.chunks(CHUNK) {
         let rows: Vec<Vec<String>> = chunk
             .par_iter()
@@ -69,23 +98,24 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 sweep::row(&cases[i], &prepared.run(ws, &overrides))
             })
             .collect();
-        for row in rows {
-            out.write_record(&row).map_err(io_err)?;
+        if !emit(&rows)? {
+            break;
         }
-        out.flush().map_err(|e| io_err(e.into()))?;
         progress.inc(chunk.len() as u64);
     }
     progress.finish_and_clear();
     Ok(())
 }
 
-/// What `open_output` gives: where to write, the key values of the rows already there,
-/// and whether the file is empty (so needs a header).
-type Output = (Box<dyn Write>, HashSet<Vec<String>>, bool);
-
-/// Open `path` for the sweep's rows. With `resume`, keep its complete rows (dropping a
-/// last line cut short by a kill), return their key values, and append after them.
-fn open_output(path: &Path, resume: bool, header: &[String], key_count: usize) -> Result<Output> {
+/// Open an earlier run's output to finish it: every complete row must be a case of this
+/// sweep (this shard), under this sweep's header; a last line cut short by a kill is
+/// dropped. Nothing in the file changes until it has been checked.
+fn open_resumed(
+    path: &Path,
+    header: &[String],
+    first_shard: bool,
+    wanted: &KeyCounts,
+) -> Result<(Box<dyn Write>, KeyCounts, bool)> {
     let io = |action: &'static str| {
         let path = path.to_path_buf();
         move |source| Error::Io {
@@ -94,50 +124,70 @@ fn open_output(path: &Path, resume: bool, header: &[String], key_count: usize) -
             source,
         }
     };
-    if !resume || !path.exists() {
+    if !path.exists() {
         let file = std::fs::File::create(path).map_err(io("cannot create"))?;
-        return Ok((Box::new(file), HashSet::new(), true));
+        return Ok((Box::new(file), KeyCounts::new(), true));
     }
     let mut file = OpenOptions::new()
         .read(true)
         .write(true)
         .open(path)
         .map_err(io("cannot open"))?;
-    let mut text = String::new();
-    file.read_to_string(&mut text).map_err(io("cannot read"))?;
-    let complete = text.rfind('\n').map_or(0, |i| i + 1);
-    file.set_len(complete as u64)
-        .map_err(io("cannot truncate"))?;
-    file.seek(SeekFrom::End(0)).map_err(io("cannot seek"))?;
-    let mut done = HashSet::new();
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(io("cannot read"))?;
+    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let bad = |line: usize, message: String| Error::Parse {
+        path: path.into(),
+        line: Some(line),
+        message,
+    };
+    let mut done = KeyCounts::new();
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
-        .from_reader(&text.as_bytes()[..complete]);
-    for (line, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| Error::Parse {
-            path: path.into(),
-            line: Some(line + 1),
-            message: e.to_string(),
-        })?;
+        .from_reader(&bytes[..complete]);
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 1;
+        let record = record.map_err(|e| bad(line, e.to_string()))?;
         let fields: Vec<String> = record.iter().map(str::to_string).collect();
-        if fields == header {
+        if line == 1 && fields == header {
             continue;
         }
-        if fields.len() != header.len() {
-            return Err(Error::Parse {
-                path: path.into(),
-                line: Some(line + 1),
-                message: format!(
-                    "has {} columns, this sweep writes {} ({}): not this sweep's output",
-                    fields.len(),
-                    header.len(),
+        if line == 1 && first_shard {
+            return Err(bad(
+                1,
+                format!(
+                    "does not start with this sweep's header ({}): not its output",
                     header.join(",")
                 ),
-            });
+            ));
         }
-        done.insert(fields[..key_count].to_vec());
+        if fields.len() != header.len() {
+            return Err(bad(
+                line,
+                format!(
+                    "has {} columns, this sweep writes {}: not its output",
+                    fields.len(),
+                    header.len()
+                ),
+            ));
+        }
+        let key = sweep::key_of_fields(&fields[..header.len() - sweep::RESULT_COLUMNS.len()]);
+        let count = done.entry(key.clone()).or_default();
+        *count += 1;
+        if *count > wanted.get(&key).copied().unwrap_or(0) {
+            return Err(bad(
+                line,
+                format!(
+                    "holds a case this sweep does not have ({}): not its output",
+                    key.join(",")
+                ),
+            ));
+        }
     }
+    file.set_len(complete as u64)
+        .map_err(io("cannot truncate"))?;
+    file.seek(SeekFrom::End(0)).map_err(io("cannot seek"))?;
     Ok((Box::new(file), done, complete == 0))
 }
 
@@ -145,7 +195,7 @@ fn open_output(path: &Path, resume: bool, header: &[String], key_count: usize) -
 fn progress_bar(total: u64) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
     if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cases  {per_sec}  {eta} left")
+        ProgressStyle::with_template("{bar:30} {pos}/{len} cases {per_sec} {eta} left")
     {
         bar.set_style(style);
     }

@@ -38,13 +38,40 @@ pub fn load_check(path: &Path) -> Result<(crate::check::CheckFile, String)> {
     let text = text::read_text(path)?;
     let file: crate::check::CheckFile = text::parse_toml(path, &text)?;
     for (i, case) in file.case.iter().enumerate() {
+        let bad = |key: &str, message: String| {
+            let bad = crate::car::InvalidKey {
+                key: format!("case[{}].{key}", i + 1),
+                message,
+            };
+            text::invalid(path, &text, bad)
+        };
         let tol = case.tolerance_pct;
         if !(tol.is_finite() && tol > 0.0) {
-            let bad = crate::car::InvalidKey {
-                key: format!("case[{}].tolerance_pct", i + 1),
-                message: format!("must be > 0 (got {tol})"),
-            };
-            return Err(text::invalid(path, &text, bad));
+            return Err(bad("tolerance_pct", format!("must be > 0 (got {tol})")));
+        }
+        if let Some(l) = case
+            .element_length_m
+            .filter(|l| !(l.is_finite() && (0.01..=50.0).contains(l)))
+        {
+            return Err(bad(
+                "element_length_m",
+                format!("must be between 0.01 and 50 m (got {l})"),
+            ));
+        }
+        let range = crate::solver::TOLERANCE_RANGE_MPS;
+        if let Some(t) = case
+            .tolerance_mps
+            .filter(|t| !(t.is_finite() && range.contains(t)))
+        {
+            return Err(bad(
+                "tolerance_mps",
+                format!("must be between 1e-9 and 1 m/s (got {t})"),
+            ));
+        }
+        for (key, p) in [("car", &case.car), ("track", &case.track)] {
+            if p.as_os_str().is_empty() {
+                return Err(bad(key, "must name a file".into()));
+            }
         }
     }
     if file.case.is_empty() {

@@ -45,10 +45,26 @@ impl Override {
             )));
         }
         let raw = raw.trim();
-        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        if raw.is_empty() {
+            return Err(usage(format!("`{text}`: no value after `=`")));
+        }
+        if raw.contains(['\n', '\r']) {
+            return Err(usage(format!(
+                "`{}`: a value is one line",
+                text.escape_debug()
+            )));
+        }
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
-            .and_then(|mut t| t.remove("v"))
-            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+            .filter(|t| t.len() == 1);
+        let value = match parsed.and_then(|mut t| t.remove("v")) {
+            Some(v) => v,
+            // A number TOML cannot hold (1e999) is refused, not taken as text.
+            None if raw.parse::<f64>().is_ok() => {
+                return Err(usage(format!("`{text}`: {raw} is not a finite number")));
+            }
+            None => toml::Value::String(raw.to_string()),
+        };
         Ok(Override {
             key: key.to_string(),
             value,
@@ -97,6 +113,9 @@ mod tests {
         assert!(Override::parse("mass_kg").is_err());
         assert!(Override::parse("=3").is_err());
         assert!(Override::parse("a..b=3").is_err());
+        assert!(Override::parse("mass_kg=").is_err());
+        assert!(Override::parse("mass_kg=1e999").is_err());
+        assert!(Override::parse("mass_kg=250\nother=1").is_err());
     }
 
     #[test]

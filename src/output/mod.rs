@@ -1,53 +1,95 @@
-//! Output edge: turns a solved lap into bytes (pure formatters in [`csv`] and
-//! [`summary`]) and writes them. Every file is written to a temporary name in the target
-//! folder and renamed into place, so a failed or killed run leaves either the old file or
-//! the new one, never a mix.
+//! Output edge: turns a solved lap into bytes (pure formatters in [`csv`], [`summary`] and
+//! [`plot`]) and writes them. Every file is written to a temporary name in the target
+//! folder, synced, and renamed into place only once all of a run's files are written, so
+//! a failed or killed run leaves the old files or the new ones, never half of one.
 
 pub mod csv;
 pub mod plot;
 pub mod summary;
 
 use crate::error::{Error, Result};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Write `files` (name, bytes) into `dir`, creating it if needed; returns the paths
-/// written. All bytes are produced before this is called, so a run that fails earlier
-/// writes nothing. Every file is first written under a temporary name; only when all are
-/// written are they renamed into place, so a failure part way leaves the old set whole.
+/// Write `files` (name, bytes) into `dir`, creating the folder if needed; returns the
+/// paths written. All bytes are produced before this is called, so a run that fails
+/// earlier writes nothing.
 pub fn write_files(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Error::NotAFolder { path: dir.into() });
+    }
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
         path: dir.into(),
         action: "cannot create the output folder",
         source,
     })?;
     let targets: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();
-    let temps: Vec<PathBuf> = targets.iter().map(|p| temp_name(p)).collect();
-    let cleanup = |temps: &[PathBuf]| {
-        for t in temps {
+    let pairs: Vec<(&[u8], &Path)> = files
+        .iter()
+        .map(|(_, b)| b.as_slice())
+        .zip(targets.iter().map(PathBuf::as_path))
+        .collect();
+    replace_all(&pairs)?;
+    Ok(targets)
+}
+
+/// Write one file at `path` the same way (temporary name, sync, rename). The folder must
+/// exist. A symbolic link is written through to its target, and an existing file keeps its
+/// permissions.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
+    let target = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    replace_all(&[(bytes, &target)])?;
+    Ok(path.to_path_buf())
+}
+
+/// Write every (bytes, target) to a temporary file beside its target, then — only if all
+/// were written — rename each into place. A target that is a folder is refused before
+/// anything is renamed.
+fn replace_all(files: &[(&[u8], &Path)]) -> Result<()> {
+    if let Some((_, t)) = files.iter().find(|(_, t)| t.is_dir()) {
+        return Err(Error::Io {
+            path: t.to_path_buf(),
+            action: "cannot replace (a folder is in the way)",
+            source: std::io::Error::from(std::io::ErrorKind::IsADirectory),
+        });
+    }
+    let temps: Vec<PathBuf> = files.iter().map(|(_, t)| temp_name(t)).collect();
+    let cleanup = || {
+        for t in &temps {
             let _ = std::fs::remove_file(t);
         }
     };
-    for ((_, bytes), (tmp, target)) in files.iter().zip(temps.iter().zip(&targets)) {
-        if let Err(source) = std::fs::write(tmp, bytes) {
-            cleanup(&temps);
+    for ((bytes, target), tmp) in files.iter().zip(&temps) {
+        if let Err(source) = write_synced(tmp, bytes, target) {
+            cleanup();
             return Err(Error::Io {
-                path: target.clone(),
+                path: target.to_path_buf(),
                 action: "cannot write",
                 source,
             });
         }
     }
-    for (tmp, target) in temps.iter().zip(&targets) {
+    for ((_, target), tmp) in files.iter().zip(&temps) {
         if let Err(source) = std::fs::rename(tmp, target) {
-            cleanup(&temps);
+            cleanup();
             return Err(Error::Io {
-                path: target.clone(),
+                path: target.to_path_buf(),
                 action: "cannot replace",
                 source,
             });
         }
     }
-    Ok(targets)
+    Ok(())
+}
+
+/// Create `tmp` with `bytes`, with the permissions of `like` if it exists, synced to disk.
+fn write_synced(tmp: &Path, bytes: &[u8], like: &Path) -> std::io::Result<()> {
+    let mut file = std::fs::File::create(tmp)?;
+    file.write_all(bytes)?;
+    if let Ok(meta) = std::fs::metadata(like) {
+        file.set_permissions(meta.permissions())?;
+    }
+    file.sync_all()
 }
 
 /// A hidden temporary name beside `path`, unique to this process.
@@ -57,21 +99,4 @@ fn temp_name(path: &Path) -> PathBuf {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
-}
-
-/// Write one file at `path` the same way (temporary name, then rename).
-pub fn write_file(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let written = write_files(dir, &[(&name, bytes.to_vec())])?;
-    Ok(written
-        .into_iter()
-        .next()
-        .unwrap_or_else(|| path.to_path_buf()))
 }

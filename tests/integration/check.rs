@@ -85,3 +85,51 @@ fn a_case_that_cannot_run_is_an_error_with_exit_code_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown field `lap_time`"));
 }
+
+#[test]
+fn update_refuses_a_layout_it_cannot_follow_and_changes_nothing() {
+    let dir = temp_dir("check_inline");
+    let file = dir.join("cases.toml");
+    let car = repo("cars/my20.toml");
+    let track = repo("tracks/u_turn.toml");
+    let inline = format!(
+        "case = [{{ name = \"u\", car = \"{}\", track = \"{}\", lap_time_s = 1.0, tolerance_pct = 0.1 }}]\n",
+        car.display(),
+        track.display()
+    );
+    std::fs::write(&file, &inline).unwrap();
+    let o = lapsim(&["check", file.to_str().unwrap(), "--update"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot update in place"));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), inline);
+    // A header with spaces inside the brackets is still a case header.
+    let spaced = case("u", "u_turn", Some(1.0)).replace("[[case]]", "[[ case ]]");
+    std::fs::write(&file, &spaced).unwrap();
+    let o = lapsim(&["check", file.to_str().unwrap(), "--update"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        lapsim(&["check", file.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn case_options_are_checked_like_flags() {
+    let dir = temp_dir("check_options");
+    let file = dir.join("cases.toml");
+    let text = case("u", "u_turn", Some(8.0))
+        .replace("tolerance_pct", "element_length_m = -1.0\ntolerance_pct");
+    std::fs::write(&file, text).unwrap();
+    let o = lapsim(&["check", file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err.contains("case[1].element_length_m") && err.contains("line 6"),
+        "{err}"
+    );
+}

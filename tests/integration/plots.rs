@@ -143,7 +143,7 @@ fn an_output_folder_that_cannot_be_written_is_refused_without_leftovers() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("cannot create the output folder") && err.contains("out"),
+        err.contains("is not a folder") && err.contains("out"),
         "{err}"
     );
     assert!(o.stdout.is_empty());

@@ -106,7 +106,7 @@ fn the_csv_has_its_columns_and_an_impossible_case_is_a_row_not_a_crash() {
     );
     let bad = lines.next().unwrap();
     assert!(
-        bad.starts_with("-10,,,,,") && bad.contains("mass_kg") && bad.contains("must be > 0"),
+        bad.starts_with("-10,,,,,") && bad.contains("mass_kg") && bad.contains("between 1 and"),
         "{bad}"
     );
     assert!(lines.next().unwrap().ends_with(",ok"));
@@ -173,7 +173,7 @@ fn bad_overrides_and_ranges_are_refused() {
         (vec!["run", "--set", "mass_kg", "--no-plots"], "KEY=VALUE"),
         (
             vec!["run", "--set", "mass_kg=-3", "--no-plots"],
-            "must be > 0",
+            "between 1 and",
         ),
         (vec!["sweep", "--vary", "mass_kg=300:250:10"], "STEP"),
         (
@@ -257,4 +257,136 @@ fn sensitivities_have_the_physical_signs_and_match_a_direct_difference() {
         "{} vs {direct}",
         slope("mass_kg")
     );
+}
+
+#[test]
+fn resume_refuses_another_sweeps_file_and_leaves_it_untouched() {
+    let dir = temp_dir("sweep_resume_other");
+    let file = dir.join("other.csv");
+    let f = file.to_str().unwrap();
+    stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "tire.mu=1.2,1.3",
+        "--output",
+        f,
+    ]);
+    let before = std::fs::read(&file).unwrap();
+    let o = lapsim(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250,1.3",
+        "--output",
+        f,
+        "--resume",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("header") && err.contains("other.csv"), "{err}");
+    assert_eq!(std::fs::read(&file).unwrap(), before);
+    // Not a sweep at all, and no newline at the end: refused, and nothing cut off.
+    std::fs::write(&file, "a,b,c\nkeep").unwrap();
+    let o = lapsim(&["sweep", "--vary", "mass_kg=250", "--output", f, "--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "a,b,c\nkeep");
+}
+
+#[test]
+fn resume_knows_250_and_250_0_are_one_case_and_counts_repeated_values() {
+    let dir = temp_dir("sweep_resume_canonical");
+    let file = dir.join("s.csv");
+    let f = file.to_str().unwrap();
+    stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250,260,270",
+        "--output",
+        f,
+    ]);
+    stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250:280:10",
+        "--output",
+        f,
+        "--resume",
+    ]);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let masses: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(masses, ["250", "260", "270", "280.0"], "{text}");
+    let twice = dir.join("twice.csv");
+    let t = twice.to_str().unwrap();
+    stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250,250,260",
+        "--output",
+        t,
+    ]);
+    let full = std::fs::read_to_string(&twice).unwrap();
+    let cut = full.match_indices('\n').nth(1).unwrap().0 + 1;
+    std::fs::write(&twice, &full[..cut]).unwrap();
+    stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=250,250,260",
+        "--output",
+        t,
+        "--resume",
+    ]);
+    assert_eq!(std::fs::read_to_string(&twice).unwrap(), full);
+}
+
+#[test]
+fn a_sweep_into_a_closed_pipe_ends_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lapsim"))
+        .args(["sweep", "--vary", "mass_kg=200:300:0.5"])
+        .current_dir(repo(""))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert_eq!(status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+#[test]
+fn a_key_varied_twice_is_refused() {
+    let o = lapsim(&["sweep", "--vary", "mass_kg=250", "--vary", "mass_kg=260"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("varied twice"));
 }

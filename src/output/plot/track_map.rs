@@ -69,12 +69,9 @@ fn map_chart<'a, 'b>(
     let plot_w = w.saturating_sub(2 * MARGIN_PX + Y_LABELS_PX).max(1);
     let plot_h = h.saturating_sub(top + MARGIN_PX + X_LABELS_PX).max(1);
     let (xr, yr) = equal_ranges(track, plot_w, plot_h);
-    area.draw_text(
-        caption,
-        &font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Top)),
-        ((w / 2) as i32, MARGIN_PX as i32),
-    )
-    .map_err(err)?;
+    if !caption.is_empty() {
+        draw_title(area, caption)?;
+    }
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN_PX)
         .margin_top(top)
@@ -102,7 +99,15 @@ fn element_line(track: &Track, e: usize, colour: RGBColor) -> PathElement<(f64, 
     )
 }
 
-/// The start: a black ring and a label.
+/// A title centred at the top of `area`.
+fn draw_title(area: &Area, caption: &str) -> Result<(), String> {
+    let w = area.dim_in_pixel().0;
+    let style = font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Top));
+    area.draw_text(caption, &style, ((w / 2) as i32, MARGIN_PX as i32))
+        .map_err(err)
+}
+
+/// The start: a black ring and a label; on an open track, the finish too.
 fn mark_start(chart: &mut MapChart, track: &Track) -> Result<(), String> {
     let s = (track.start.x, track.start.y);
     chart
@@ -112,6 +117,19 @@ fn mark_start(chart: &mut MapChart, track: &Track) -> Result<(), String> {
     chart
         .draw_series([Text::new("  start", s, style)])
         .map_err(err)?;
+    if !track.closed {
+        if let Some(end) = track.elements.last().map(|e| (e.end.x, e.end.y)) {
+            chart
+                .draw_series([
+                    EmptyElement::at(end) + Rectangle::new([(-8, -8), (8, 8)], BLACK.filled())
+                ])
+                .map_err(err)?;
+            let style = font(AXIS_PX).pos(Pos::new(HPos::Left, VPos::Top));
+            chart
+                .draw_series([Text::new("  finish", end, style)])
+                .map_err(err)?;
+        }
+    }
     Ok(())
 }
 
@@ -125,7 +143,8 @@ pub fn track_speed_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>>
             "{title} — speed on track, lap {:.3} s",
             lap.summary.lap_time_s
         );
-        let mut chart = map_chart(&map, track, &caption)?;
+        draw_title(root, &caption)?;
+        let mut chart = map_chart(&map, track, "")?;
         chart
             .draw_series(
                 lap.elements
@@ -157,10 +176,13 @@ fn colour_bar(area: &Area, lo: f64, hi: f64) -> Result<(), String> {
         .disable_mesh()
         .disable_x_axis()
         .disable_y_axis()
+        .x_labels(0)
+        .y_labels(0)
         .draw()
         .map_err(err)?;
     chart
         .configure_secondary_axes()
+        .set_tick_mark_size(LabelAreaPosition::Right, 10)
         .y_desc("Speed [m/s]")
         .axis_desc_style(font(AXIS_PX))
         .label_style(font(TICK_PX))
