@@ -228,33 +228,15 @@ impl CarSpec {
     }
 }
 
+/// The shipped thesis car, for unit tests.
+#[cfg(test)]
+pub(crate) fn my20() -> CarSpec {
+    toml::from_str(include_str!("../cars/my20.toml")).expect("the shipped car parses")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    pub(crate) fn my20() -> CarSpec {
-        CarSpec {
-            name: "MY20".into(),
-            mass_kg: 287.0,
-            gravity_mps2: 9.8,
-            aero: AeroSpec {
-                cda_m2: 1.4877,
-                cla_m2: 3.005,
-                air_density_kgpm3: 1.1455,
-            },
-            tire: TireSpec {
-                mu: 1.3,
-                radius_m: 0.2286,
-            },
-            powertrain: PowertrainSpec {
-                gear_ratio: 3.933,
-                efficiency: 0.99,
-                max_power_kw: 80.0,
-                max_rpm: 5500.0,
-                torque_curve_nm: vec![[0.0, 200.0], [5500.0, 200.0]],
-            },
-        }
-    }
 
     #[test]
     fn the_thesis_car_is_valid() {

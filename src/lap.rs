@@ -46,7 +46,7 @@ pub struct ElementResult {
 }
 
 /// The headline numbers of a lap.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Lap time, s.
     pub lap_time_s: f64,

@@ -1,7 +1,7 @@
 //! The run summary: a JSON object (stdout with `--format json`, and `summary.json`) and a
 //! short readable text. Pure: values in, text out.
 
-use crate::lap::Lap;
+use crate::lap::{Lap, Summary};
 use serde::Serialize;
 
 /// What was run, beside the lap's numbers.
@@ -23,27 +23,13 @@ pub struct RunInfo {
     pub overrides: Vec<String>,
 }
 
-/// The summary object. The first eleven keys are a stable interface; more may follow.
+/// The summary object: the lap's [`Summary`] (its keys first, then `car` and `track`:
+/// the eleven keys scripts rely on), then what was run. Keys are only ever added.
 #[derive(Debug, Clone, Serialize)]
 pub struct SummaryJson<'a> {
-    /// Lap time, s.
-    pub lap_time_s: f64,
-    /// Lap length, m.
-    pub distance_m: f64,
-    /// Highest speed, m/s.
-    pub max_speed_mps: f64,
-    /// Lowest element-average speed, m/s.
-    pub min_speed_mps: f64,
-    /// Distance over lap time, m/s.
-    pub mean_speed_mps: f64,
-    /// Highest motor power, kW.
-    pub max_power_kw: f64,
-    /// Motor energy over the lap, kWh.
-    pub energy_kwh: f64,
-    /// Number of segments.
-    pub segments: usize,
-    /// Number of elements.
-    pub elements: usize,
+    /// Lap time, distance, speeds, power, energy, segment and element counts.
+    #[serde(flatten)]
+    pub lap: &'a Summary,
     /// Car name.
     pub car: &'a str,
     /// Track name.
@@ -63,18 +49,9 @@ pub struct SummaryJson<'a> {
 }
 
 /// The summary object of a run.
-pub fn summary_json<'a>(lap: &Lap, info: &'a RunInfo) -> SummaryJson<'a> {
-    let s = &lap.summary;
+pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
     SummaryJson {
-        lap_time_s: s.lap_time_s,
-        distance_m: s.distance_m,
-        max_speed_mps: s.max_speed_mps,
-        min_speed_mps: s.min_speed_mps,
-        mean_speed_mps: s.mean_speed_mps,
-        max_power_kw: s.max_power_kw,
-        energy_kwh: s.energy_kwh,
-        segments: s.segments,
-        elements: s.elements,
+        lap: &lap.summary,
         car: &info.car,
         track: &info.track,
         start: info.start,

@@ -99,30 +99,9 @@ impl VehicleModel for PointMass {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::car::{AeroSpec, PowertrainSpec, TireSpec};
 
     fn my20() -> PointMass {
-        PointMass::new(&CarSpec {
-            name: "MY20".into(),
-            mass_kg: 287.0,
-            gravity_mps2: 9.8,
-            aero: AeroSpec {
-                cda_m2: 1.4877,
-                cla_m2: 3.005,
-                air_density_kgpm3: 1.1455,
-            },
-            tire: TireSpec {
-                mu: 1.3,
-                radius_m: 0.2286,
-            },
-            powertrain: PowertrainSpec {
-                gear_ratio: 3.933,
-                efficiency: 0.99,
-                max_power_kw: 80.0,
-                max_rpm: 5500.0,
-                torque_curve_nm: vec![[0.0, 200.0], [5500.0, 200.0]],
-            },
-        })
+        PointMass::new(&crate::car::my20())
     }
 
     #[test]

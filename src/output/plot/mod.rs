@@ -16,6 +16,7 @@ use crate::error::{Error, Result};
 use crate::lap::Lap;
 use crate::logged::SpeedLog;
 use crate::track::Track;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::sync::Once;
@@ -99,6 +100,21 @@ fn render(draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<Vec<u8>> {
             message: format!("PNG encoding: {e}"),
         })?;
     Ok(png)
+}
+
+/// The legend box of a chart, in one style for every plot.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(font(TICK_PX))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
 }
 
 /// Turn any plotters error into text.

@@ -2,7 +2,7 @@
 //! (fastest) with a colour bar (thesis §2.7.2, fig. 3-11), or by segment with the apexes
 //! marked (thesis fig. 2-9).
 
-use super::{err, font, render, speed_colour, Area, AXIS_PX, TICK_PX, TITLE_PX};
+use super::{err, font, legend, render, speed_colour, Area, AXIS_PX, TICK_PX, TITLE_PX};
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::track::Track;
@@ -224,14 +224,7 @@ pub fn segments_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
             .label("apex")
             .legend(|(x, y)| Cross::new((x + 10, y), 9, BLACK.stroke_width(3)));
         mark_start(&mut chart, track)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(font(TICK_PX))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     })
 }

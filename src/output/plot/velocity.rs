@@ -1,7 +1,9 @@
 //! Speed against distance, time or element number (thesis §2.7.1, fig. 3-2 to 3-9), with
 //! the segment boundaries and the apexes marked.
 
-use super::{err, font, render, Area, APEX, AXIS_PX, BOUNDARY, LINE, LOGGED, TICK_PX, TITLE_PX};
+use super::{
+    err, font, legend, render, Area, APEX, AXIS_PX, BOUNDARY, LINE, LOGGED, TICK_PX, TITLE_PX,
+};
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::logged::SpeedLog;
@@ -161,13 +163,6 @@ fn draw(
         .map_err(err)?
         .label("apex")
         .legend(|(x, y)| Circle::new((x + 12, y), 7, APEX.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(font(TICK_PX))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
