@@ -4,7 +4,7 @@
 //! schema (unknown keys refused) and [`CarSpec::validate`], which refuses physically
 //! impossible values and names the offending key.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Standard gravity used when a car file does not give `gravity_mps2` (the thesis' 9.8).
 pub const DEFAULT_GRAVITY_MPS2: f64 = 9.8;
@@ -14,7 +14,7 @@ fn default_gravity() -> f64 {
 }
 
 /// A whole car file.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CarSpec {
     /// Display name, e.g. "MY20".
@@ -33,7 +33,7 @@ pub struct CarSpec {
 }
 
 /// Aerodynamic coefficients (already multiplied by the frontal area).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AeroSpec {
     /// Drag coefficient × frontal area, m².
@@ -45,7 +45,7 @@ pub struct AeroSpec {
 }
 
 /// Tyre–road contact.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TireSpec {
     /// Friction coefficient, constant (thesis assumption 5).
@@ -55,7 +55,7 @@ pub struct TireSpec {
 }
 
 /// Motor, gearing and drivetrain losses.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PowertrainSpec {
     /// Motor turns per wheel turn.

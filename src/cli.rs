@@ -33,6 +33,35 @@ pub enum Command {
     Sensitivity(SensitivityArgs),
     /// Run regression cases from a file; exit 1 when a lap time moved (for CI).
     Check(CheckArgs),
+    /// Compare a simulated lap with a logged one: correlation, RMSE, lap times; --fit
+    /// calibrates grip and power.
+    Compare(CompareArgs),
+}
+
+/// Flags of `lapsim compare`.
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// The logged lap: CSV with distance_m and a speed column (speed_mps, speed_kph or
+    /// speed_mph), optionally time_s.
+    #[arg(long, value_name = "FILE")]
+    pub log: PathBuf,
+    /// Fit grip and power factors that make the simulation match the log.
+    #[arg(long)]
+    pub fit: bool,
+    /// Write the fitted car here (implies --fit).
+    #[arg(long, value_name = "FILE.toml")]
+    pub fit_save: Option<PathBuf>,
+    /// Summary format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Folder for the comparison plots (compare_speed.png, compare_delta.png).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Do not write the plots.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// Flags of `lapsim check`.

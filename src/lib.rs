@@ -27,6 +27,7 @@
 
 pub mod car;
 pub mod check;
+pub mod compare;
 pub mod error;
 pub mod input;
 pub mod lap;

@@ -21,6 +21,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => app::sweep::run(args).map(|()| 0),
         Command::Sensitivity(args) => app::sensitivity::run(args).map(|()| 0),
         Command::Check(args) => app::check::run(args),
+        Command::Compare(args) => app::compare::run(args).map(|()| 0),
     });
     match result {
         Ok(Ok(code)) => ExitCode::from(code),

@@ -224,6 +224,19 @@ impl<'a> Sweep<'a> {
         let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
         Ok(summarize(self.track, &self.segments, profile, &vehicle))
     }
+
+    /// One case with every element's results (for comparing with a log).
+    pub fn lap(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<crate::lap::Lap> {
+        let car = self.base.with(overrides)?;
+        let vehicle = PointMass::new(&car);
+        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
+        Ok(crate::lap::Lap::new(
+            self.track,
+            self.segments.clone(),
+            profile,
+            &vehicle,
+        ))
+    }
 }
 
 /// A value as its CSV field: strings bare, everything else as TOML writes it.

@@ -2,6 +2,7 @@
 //! edge, runs the pure pipeline, and writes or prints the results.
 
 pub mod check;
+pub mod compare;
 pub mod run;
 pub mod sensitivity;
 pub mod sweep;

@@ -7,6 +7,8 @@ mod common;
 mod check;
 /// The command line: outputs, formats, errors and exit codes.
 mod cli;
+/// `lapsim compare`: correlation, alignment, fitting against known logs.
+mod compare;
 /// Tolerance and element length move the lap time as little as they should.
 mod convergence;
 /// An independent global forward/backward envelope agrees with the segment solver.

@@ -6,9 +6,11 @@
 //! licence is `DejaVu-LICENSE.txt` beside this file). Shared sizes, colours and fonts
 //! live here.
 
+mod delta;
 mod track_map;
 mod velocity;
 
+pub use delta::delta_png;
 pub use track_map::{segments_png, track_speed_png};
 pub use velocity::{velocity_png, VelocityAxis};
 

@@ -1,0 +1,184 @@
+//! `lapsim compare`: a simulated lap beside a logged one (thesis §3.4), and with `--fit`
+//! the grip and power factors that close the gap.
+
+use super::{load, print_stdout};
+use crate::cli::{CompareArgs, Format};
+use lapsim::compare::{self, Comparison, Fit};
+use lapsim::error::{Error, Result};
+use lapsim::logged::SpeedLog;
+use lapsim::output::{self, plot};
+use lapsim::solver::Workspace;
+use lapsim::sweep::Sweep;
+use serde::Serialize;
+
+#[derive(Serialize)]
+struct Json<'a> {
+    correlation: f64,
+    correlation_ci95: [f64; 2],
+    speed_rmse_mps: f64,
+    lap_time_sim_s: f64,
+    lap_time_log_s: f64,
+    samples: usize,
+    shift_m: f64,
+    car: &'a str,
+    track: &'a str,
+    log: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fit: Option<FitJson>,
+}
+
+#[derive(Serialize)]
+struct FitJson {
+    grip_factor: f64,
+    power_factor: f64,
+    grip_determined: bool,
+    power_determined: bool,
+    speed_rmse_mps: f64,
+    correlation: f64,
+    lap_time_sim_s: f64,
+    lap_time_error_s: f64,
+}
+
+/// Compare, optionally fit, print, write plots and the fitted car.
+pub fn run(args: &CompareArgs) -> Result<()> {
+    let l = load(&args.case)?;
+    let log = lapsim::input::log_csv::load(&args.log)?;
+    let car = l.base.with(&l.overrides)?;
+    let sweep = Sweep::new(&l.base, &l.track, l.opts);
+    let lap = sweep.lap(&mut Workspace::new(), &l.overrides)?;
+    let no_overlap = || Error::Parse {
+        path: args.log.clone(),
+        line: None,
+        message: format!(
+            "fewer than ten samples fall on the {:.0} m lap, even shifted by up to {} m",
+            l.track.length_m(),
+            compare::MAX_SHIFT_M
+        ),
+    };
+    let cmp = compare::compare(&lap, &log).ok_or_else(no_overlap)?;
+    let fitted = if args.fit || args.fit_save.is_some() {
+        Some(compare::fit(&sweep, &car, &l.overrides, &log)?.ok_or_else(no_overlap)?)
+    } else {
+        None
+    };
+    let log_name = args.log.file_name().map_or_else(
+        || args.log.display().to_string(),
+        |n| n.to_string_lossy().into(),
+    );
+    let title = format!("{} on {} vs {log_name}", car.name, l.track.name);
+    let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
+    if !args.no_plots {
+        let shifted = SpeedLog {
+            distance_m: log.distance_m.iter().map(|d| d + cmp.shift_m).collect(),
+            ..log.clone()
+        };
+        files.push((
+            "compare_speed.png",
+            plot::velocity_png(&lap, &title, plot::VelocityAxis::Distance, Some(&shifted))?,
+        ));
+        files.push(("compare_delta.png", plot::delta_png(&cmp, &title)?));
+    }
+    if let (Some(path), Some(f)) = (&args.fit_save, &fitted) {
+        output::write_file(
+            path,
+            fitted_car_toml(&l.base, &l.overrides, f, &args.log.display().to_string())?.as_bytes(),
+        )?;
+    }
+    if !files.is_empty() {
+        output::write_files(&args.out, &files)?;
+    }
+    let json = Json {
+        correlation: cmp.correlation,
+        correlation_ci95: [cmp.correlation_ci95.0, cmp.correlation_ci95.1],
+        speed_rmse_mps: cmp.speed_rmse_mps,
+        lap_time_sim_s: cmp.lap_time_sim_s,
+        lap_time_log_s: cmp.lap_time_log_s,
+        samples: cmp.samples,
+        shift_m: cmp.shift_m,
+        car: &car.name,
+        track: &l.track.name,
+        log: &log.source,
+        fit: fitted.as_ref().map(|f| FitJson {
+            grip_factor: f.grip_factor,
+            power_factor: f.power_factor,
+            grip_determined: f.grip_determined,
+            power_determined: f.power_determined,
+            speed_rmse_mps: f.after.speed_rmse_mps,
+            correlation: f.after.correlation,
+            lap_time_sim_s: f.after.lap_time_sim_s,
+            lap_time_error_s: f.after.lap_time_sim_s - f.after.lap_time_log_s,
+        }),
+    };
+    print_stdout(&match args.format {
+        Format::Json => serde_json::to_string_pretty(&json).expect("comparison JSON") + "\n",
+        Format::Text => text(&cmp, fitted.as_ref(), &title),
+    })
+}
+
+fn text(c: &Comparison, fit: Option<&Fit>, title: &str) -> String {
+    let mut s = format!(
+        "{title}\n\
+         samples          {:>9}   (log shifted {:+.2} m to line up)\n\
+         correlation      {:>9.4}   (95 % bounds {:.4} – {:.4})\n\
+         speed RMSE       {:>9.3} m/s\n\
+         lap time         {:>9.3} s simulated, {:.3} s logged ({:+.3} s)\n",
+        c.samples,
+        c.shift_m,
+        c.correlation,
+        c.correlation_ci95.0,
+        c.correlation_ci95.1,
+        c.speed_rmse_mps,
+        c.lap_time_sim_s,
+        c.lap_time_log_s,
+        c.lap_time_sim_s - c.lap_time_log_s
+    );
+    if let Some(f) = fit {
+        let pinned = |ok: bool| {
+            if ok {
+                ""
+            } else {
+                "  (not pinned down by this log)"
+            }
+        };
+        s.push_str(&format!(
+            "fit\n\
+             grip factor      {:>9.3}{}\n\
+             power factor     {:>9.3}{}\n\
+             speed RMSE       {:>9.3} m/s (was {:.3})\n\
+             correlation      {:>9.4} (was {:.4})\n\
+             lap time error   {:>+9.3} s (was {:+.3})\n",
+            f.grip_factor,
+            pinned(f.grip_determined),
+            f.power_factor,
+            pinned(f.power_determined),
+            f.after.speed_rmse_mps,
+            f.before.speed_rmse_mps,
+            f.after.correlation,
+            f.before.correlation,
+            f.after.lap_time_sim_s - f.after.lap_time_log_s,
+            f.before.lap_time_sim_s - f.before.lap_time_log_s
+        ));
+    }
+    s
+}
+
+/// The car file with the fitted factors applied, commented.
+fn fitted_car_toml(
+    base: &lapsim::input::CarBase,
+    set: &[lapsim::input::Override],
+    f: &Fit,
+    log: &str,
+) -> Result<String> {
+    let mut overrides = set.to_vec();
+    overrides.extend(f.overrides.iter().cloned());
+    let mut car = base.with(&overrides)?;
+    car.name = format!("{} (fitted)", car.name);
+    let body = toml::to_string(&car).map_err(|e| Error::Internal {
+        message: format!("car TOML: {e}"),
+    })?;
+    Ok(format!(
+        "# Calibrated by `lapsim compare --fit` against {log}:\n\
+         # grip factor {:.4}, power factor {:.4} (RMSE {:.3} → {:.3} m/s).\n{body}",
+        f.grip_factor, f.power_factor, f.before.speed_rmse_mps, f.after.speed_rmse_mps
+    ))
+}

@@ -1,0 +1,55 @@
+//! The time delta of a simulated lap against a logged one, along the distance (thesis
+//! §3.4): where the model gains or loses time on the driver.
+
+use super::{err, font, render, AXIS_PX, LINE, TICK_PX, TITLE_PX};
+use crate::compare::Comparison;
+use crate::error::Result;
+use plotters::prelude::*;
+
+/// Simulated minus logged time against distance; below zero the model is ahead.
+pub fn delta_png(cmp: &Comparison, title: &str) -> Result<Vec<u8>> {
+    render(|root| {
+        let trace = &cmp.trace;
+        let (d0, d1) = (
+            trace[0][0],
+            trace[trace.len() - 1][0].max(trace[0][0] + 1e-9),
+        );
+        let (lo, hi) = trace
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |(a, b), t| (a.min(t[3]), b.max(t[3])));
+        let pad = 0.08 * (hi - lo).max(0.1);
+        let caption = format!(
+            "{title} — time delta (sim − log), r = {:.3}, RMSE {:.2} m/s",
+            cmp.correlation, cmp.speed_rmse_mps
+        );
+        let mut chart = ChartBuilder::on(root)
+            .caption(caption, font(TITLE_PX))
+            .margin(24)
+            .x_label_area_size(70)
+            .y_label_area_size(90)
+            .build_cartesian_2d(d0..d1, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("Distance [m]")
+            .y_desc("Time delta [s]")
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series([PathElement::new(
+                vec![(d0, 0.0), (d1, 0.0)],
+                BLACK.stroke_width(1),
+            )])
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                trace.iter().map(|t| (t[0], t[3])),
+                LINE.stroke_width(2),
+            ))
+            .map_err(err)?;
+        Ok(())
+    })
+}
