@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 track=${1:-tracks/autocross.toml}
 cargo build --release --quiet --example solve_laps
-bin=target/release/examples/solve_laps
+bin="${CARGO_TARGET_DIR:-target}/release/examples/solve_laps"
 count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" "$1" "$track" 2>&1 |
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p'

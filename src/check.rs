@@ -198,7 +198,12 @@ pub fn junit(outcomes: &[Outcome]) -> String {
         match &o.verdict {
             Verdict::Holds => s.push_str("/>\n"),
             Verdict::Moved | Verdict::New => s.push_str(&format!(
-                ">\n    <failure message=\"lap time moved\">{}</failure>\n  </testcase>\n",
+                ">\n    <failure message=\"{}\">{}</failure>\n  </testcase>\n",
+                if o.verdict == Verdict::New {
+                    "no expected lap time yet"
+                } else {
+                    "lap time moved"
+                },
                 xml_escape(&detail)
             )),
             Verdict::Error(e) => s.push_str(&format!(

@@ -110,10 +110,10 @@ pub struct CaseArgs {
     #[arg(long, value_name = "FILE", default_value = DEFAULT_TRACK)]
     pub track: PathBuf,
     /// Distance-step tolerance, m/s.
-    #[arg(long, value_name = "MPS", default_value_t = lapsim::solver::DEFAULT_TOLERANCE_MPS)]
+    #[arg(long, value_name = "MPS", allow_negative_numbers = true, default_value_t = lapsim::solver::DEFAULT_TOLERANCE_MPS)]
     pub tolerance: f64,
     /// Element length, m.
-    #[arg(long, value_name = "M", default_value_t = lapsim::DEFAULT_ELEMENT_LENGTH_M)]
+    #[arg(long, value_name = "M", allow_negative_numbers = true, default_value_t = lapsim::DEFAULT_ELEMENT_LENGTH_M)]
     pub element_length: f64,
     /// Standing or flying start [default: standing on an open track, flying on a circuit].
     #[arg(long, value_enum)]
@@ -136,7 +136,7 @@ pub struct RunArgs {
     pub no_plots: bool,
     /// A logged lap to overlay on the velocity plots: CSV with distance_m and a speed
     /// column (speed_mps, speed_kph or speed_mph), optionally time_s.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "no_plots")]
     pub log: Option<PathBuf>,
 }
 

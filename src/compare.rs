@@ -70,9 +70,10 @@ pub fn fisher_ci95(r: f64, n: usize) -> (f64, f64) {
     if n <= 3 {
         return (-1.0, 1.0);
     }
-    let z = r.clamp(-0.999_999_999, 0.999_999_999).atanh();
+    let z = r.clamp(-1.0 + 1e-15, 1.0 - 1e-15).atanh();
     let half = 1.959_963_985 / ((n - 3) as f64).sqrt();
-    ((z - half).tanh(), (z + half).tanh())
+    // Rounding near |r| = 1 must not leave r outside its own bounds.
+    ((z - half).tanh().min(r), (z + half).tanh().max(r))
 }
 
 /// Pairs (log index, simulated speed) for the log shifted by `shift_m`, inside the lap.

@@ -290,7 +290,15 @@ pub fn row(case: &[Override], result: &Result<Summary>) -> Vec<String> {
         ]),
         Err(e) => {
             fields.extend(std::iter::repeat_n(String::new(), 4));
-            fields.push(e.to_string());
+            // The case's own values are overrides, but not typed as --set by the user.
+            let text = match e {
+                Error::Usage {
+                    flag: "set",
+                    message,
+                } => message.clone(),
+                other => other.to_string(),
+            };
+            fields.push(text);
         }
     }
     fields

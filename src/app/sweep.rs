@@ -28,6 +28,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .iter()
         .map(|v| Vary::parse(v))
         .collect::<Result<Vec<_>>>()?;
+    for v in &varies {
+        l.base.check_key(&v.key)?;
+    }
     let cases = sweep::cases(&varies, args.zip)?;
     let (range, first_shard) = match &args.shard {
         Some(s) => {

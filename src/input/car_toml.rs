@@ -43,6 +43,33 @@ impl CarBase {
         Ok(CarBase { car, table })
     }
 
+    /// Refuse a dotted key that is not a value of the car file's schema (a typo in
+    /// `--vary mass=…` must stop a sweep before it runs, not fill it with error rows).
+    pub fn check_key(&self, key: &str) -> Result<()> {
+        let known = toml::Table::try_from(&self.car).map_err(|e| Error::Internal {
+            message: e.to_string(),
+        })?;
+        let mut at: Option<&toml::Value> = None;
+        let mut table = &known;
+        for part in key.split('.') {
+            at = table.get(part);
+            match at {
+                Some(toml::Value::Table(t)) => table = t,
+                Some(_) => {}
+                None => break,
+            }
+        }
+        match at {
+            Some(v) if !v.is_table() => Ok(()),
+            _ => Err(Error::Usage {
+                flag: "vary",
+                message: format!(
+                    "`{key}` is not a value of the car file (e.g. mass_kg, aero.cla_m2, tire.mu)"
+                ),
+            }),
+        }
+    }
+
     /// The car with `overrides` applied in order; each is checked as it is applied (an
     /// unknown key, a wrong type or an impossible value names the override).
     pub fn with(&self, overrides: &[Override]) -> Result<CarSpec> {
@@ -56,7 +83,7 @@ impl CarBase {
             car = CarSpec::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
                 Error::Usage {
                     flag: "set",
-                    message: format!("{o}: {}", e.message().trim()),
+                    message: format!("{o}: {}", super::text::plain(e.message())),
                 }
             })?;
             car.validate().map_err(|bad| Error::Usage {

@@ -8,7 +8,7 @@
 pub mod car_toml;
 pub mod log_csv;
 pub mod overrides;
-mod text;
+pub(crate) mod text;
 pub mod track_toml;
 
 use crate::error::{Error, Result};

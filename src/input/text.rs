@@ -35,12 +35,41 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
+/// A serde message in a user's words: no Rust type names.
+pub fn plain(message: &str) -> String {
+    let mut m = message.trim().replace('\n', "; ");
+    for (rust, words) in [
+        ("expected f64", "expected a number"),
+        ("expected usize", "expected a whole number"),
+        ("expected a sequence", "expected a list"),
+    ] {
+        m = m.replace(rust, words);
+    }
+    // "expected struct AeroSpec" → "expected a table".
+    while let Some(i) = m.find("expected struct ") {
+        let end = m[i + 16..]
+            .find(|c: char| !c.is_alphanumeric())
+            .map_or(m.len(), |j| i + 16 + j);
+        m.replace_range(i..end, "expected a table");
+    }
+    m
+}
+
 /// Parse TOML text into `T`, refusing unknown keys, with the line of the problem.
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e| Error::Parse {
-        path: path.into(),
-        line: e.span().map(|s| line_of(text, s.start)),
-        message: e.message().trim().replace('\n', "; "),
+    toml::from_str(text).map_err(|e| {
+        let message = plain(e.message());
+        // A missing key has no line of its own (the parser points at the whole table).
+        let line = if message.starts_with("missing field") {
+            None
+        } else {
+            e.span().map(|s| line_of(text, s.start))
+        };
+        Error::Parse {
+            path: path.into(),
+            line,
+            message,
+        }
     })
 }
 

@@ -82,7 +82,7 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
     let mut text = format!(
         "{car} on {track} ({kind}, {start} start)\n\
          lap time      {t:9.3} s\n\
-         distance      {d:9.1} m   ({el} elements of {len} m, {seg} segments)\n\
+         distance      {d:9.1} m   ({el} elements of {len} m, {seg} segment{plural})\n\
          speed         {vmin:9.2} min  {vmean:.2} mean  {vmax:.2} max  m/s\n\
          motor power   {p:9.1} kW max\n\
          energy        {e:9.4} kWh\n",
@@ -94,6 +94,7 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
         el = s.elements,
         len = info.element_length_m,
         seg = s.segments,
+        plural = if s.segments == 1 { "" } else { "s" },
         vmin = s.min_speed_mps,
         vmean = s.mean_speed_mps,
         vmax = s.max_speed_mps,

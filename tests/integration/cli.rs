@@ -165,7 +165,11 @@ fn nan_in_a_number_is_refused() {
 #[test]
 fn a_wrong_type_and_a_missing_key_are_refused() {
     let car = car_with("in_type", "mu = 1.3", "mu = \"high\"");
-    refused("wrong_type", &["--car", &car], &[&car, "line 14", "f64"]);
+    refused(
+        "wrong_type",
+        &["--car", &car],
+        &[&car, "line 14", "expected a number"],
+    );
     let car = car_with("in_missing", "radius_m = 0.2286", "");
     refused(
         "missing_key",

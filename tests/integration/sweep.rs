@@ -390,3 +390,25 @@ fn a_key_varied_twice_is_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("varied twice"));
 }
+
+#[test]
+fn a_typo_in_a_varied_key_stops_the_sweep_before_it_runs() {
+    let o = lapsim(&["sweep", "--vary", "mass=250,260"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`mass` is not a value of the car file") && o.stdout.is_empty(),
+        "{err}"
+    );
+    // Every real key is accepted, the optional gravity too.
+    let o = lapsim(&[
+        "sweep",
+        "--track",
+        "tracks/acceleration.toml",
+        "--vary",
+        "gravity_mps2=9.8",
+        "--vary",
+        "aero.cla_m2=3.0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -93,7 +93,15 @@ fn draw(
     log: Option<&SpeedLog>,
 ) -> Result<(), String> {
     let n = lap.elements.len();
-    let x_max = axis.node(lap, n).max(1e-9);
+    let log_x_max = log.map_or(0.0, |l| {
+        let last = l.len().saturating_sub(1);
+        if l.is_empty() {
+            0.0
+        } else {
+            log_x(axis, lap, l.distance_m[last], l.time_s[last])
+        }
+    });
+    let x_max = axis.node(lap, n).max(log_x_max).max(1e-9);
     let log_v_max = log.map_or(0.0, |l| l.speed_mps.iter().copied().fold(0.0, f64::max));
     let v_max = lap.summary.max_speed_mps.max(log_v_max).max(1.0) * 1.08;
     let caption = format!("{title} — lap {:.3} s", lap.summary.lap_time_s);
