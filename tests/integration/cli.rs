@@ -234,6 +234,16 @@ fn bad_flags_are_refused() {
         &["--element-length"],
     );
     refused(
+        "element_length_spaced",
+        &["--element-length", "-1"],
+        &["--element-length", "between 0.01 and 50"],
+    );
+    refused(
+        "log_no_plots",
+        &["--log", "x.csv", "--no-plots"],
+        &["--log", "--no-plots"],
+    );
+    refused(
         "unknown_flag",
         &["--trak", "x.toml"],
         &["--trak", "--track"],
