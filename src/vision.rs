@@ -22,18 +22,20 @@ const TIE: f64 = 1e-6;
 /// straight. On a run of (near-)equal radii — a constant-radius turn — the middle of the
 /// first such run, the turn's geometric apex (any element of the run gives the same speeds).
 pub fn tightest(track: &Track, seg: &Segment) -> Option<usize> {
-    let k = |i: usize| track.elements[i].curvature_1pm.abs();
-    let k_max = seg.elements().map(k).fold(0.0, f64::max);
-    if k_max == 0.0 {
-        return None;
+    // One pass: the first run of (near-)maximal curvature, restarted by a tighter element.
+    let (mut k_max, mut first, mut last) = (0.0_f64, 0, 0);
+    let mut in_run = false;
+    for i in seg.elements() {
+        let k = track.elements[i].curvature_1pm.abs();
+        if k > k_max * (1.0 + TIE) {
+            (k_max, first, last, in_run) = (k, i, i, true);
+        } else if in_run && k >= k_max * (1.0 - TIE) {
+            last = i;
+        } else {
+            in_run = false;
+        }
     }
-    let is_max = |i: &usize| k(*i) >= k_max * (1.0 - TIE);
-    let first = seg.elements().find(is_max)?;
-    let last = (first..=seg.last)
-        .take_while(is_max)
-        .last()
-        .unwrap_or(first);
-    Some((first + last) / 2)
+    (k_max > 0.0).then_some((first + last) / 2)
 }
 
 #[cfg(test)]

@@ -1,9 +1,8 @@
 //! Forward mode (thesis §2.6.5 "Forward Distance Step", eq. 2.16): from the apex (or a
 //! straight's entry) to the segment's last element, accelerating flat out. Where that
-//! would take the car into an element faster than its limit
-//! (a turn that needs more grip than there is), the thesis lets the car shed speed by
-//! "negative acceleration"; here the element becomes a constraint and is reached by a
-//! braking repair (MODEL.md §5.4).
+//! would take the car into an element faster than its limit (a turn that needs more grip
+//! than there is), the thesis lets the car shed speed by "negative acceleration"; here the
+//! element becomes a constraint and is reached by a braking repair (MODEL.md §5.4).
 
 use super::{Mode, Solver};
 use crate::vehicle::VehicleModel;

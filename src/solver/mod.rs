@@ -323,8 +323,8 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Accelerating step over element `e` from `v_in_mps`.
     fn step_forward(&mut self, e: usize, v_in_mps: f64) -> f64 {
         let el = &self.track.elements[e];
-        let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
-        let accel = |v: f64| vehicle.accel_force_n(v, k) / m;
+        let (vehicle, k, inv_m) = (self.vehicle, el.curvature_1pm, 1.0 / self.vehicle.mass_kg());
+        let accel = |v: f64| vehicle.accel_force_n(v, k) * inv_m;
         let guess = self.guess_accel.predict();
         let stats = &mut self.stats.step;
         let (v, a) = step::solve(v_in_mps, el.length_m, guess, self.tol, stats, accel);
@@ -335,8 +335,8 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Braking step over element `e` backwards from `v_out_mps`.
     fn step_backward(&mut self, e: usize, v_out_mps: f64) -> f64 {
         let el = &self.track.elements[e];
-        let (vehicle, k, m) = (self.vehicle, el.curvature_1pm, self.vehicle.mass_kg());
-        let decel = |v: f64| vehicle.brake_force_n(v, k) / m;
+        let (vehicle, k, inv_m) = (self.vehicle, el.curvature_1pm, 1.0 / self.vehicle.mass_kg());
+        let decel = |v: f64| vehicle.brake_force_n(v, k) * inv_m;
         let guess = self.guess_decel.predict();
         let stats = &mut self.stats.step;
         let (v, a) = step::solve(v_out_mps, el.length_m, guess, self.tol, stats, decel);
