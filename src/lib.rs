@@ -13,6 +13,10 @@
 //! sits behind [`vehicle::VehicleModel`], so another model drops in without touching the
 //! solver.
 //!
+//! Around the pipeline, also pure: [`sweep`] (car variants for "what is a kilogram
+//! worth"), [`compare`] (a simulated lap against a logged one, and fitting grip and power
+//! to it) and [`check`] (lap-time regression verdicts for CI).
+//!
 //! # Example
 //! ```
 //! use lapsim::{car::CarSpec, track::{generate::TrackSpec, Track}, RunOptions};
