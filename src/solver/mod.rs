@@ -1,11 +1,11 @@
 //! Solver stage: the four-mode distance-step velocity solver (thesis §2.6.5; MODEL.md §5).
 //!
-//! Segments are solved in order. In each: the apex speed ([`start`]), braking steps back
-//! from the apex ([`backward`]) capped by the max-speed vector from the segment's entry
-//! ([`max_speed`]), accelerating steps on from the apex ([`forward`]), and braking repairs
-//! ([`backward_only`]) wherever a segment begins slower than the previous one ended, or a
-//! turn after the apex needs a lower speed than the car would reach. Speeds live on the nodes between elements, so
-//! v_out(n) = v_in(n + 1) holds by construction.
+//! Segments are solved in order. In each: the apex speed (`start`), braking steps back
+//! from the apex (`backward`) capped by the max-speed vector from the segment's entry
+//! (`max_speed`), accelerating steps on from the apex (`forward`), and braking repairs
+//! (`backward_only`) wherever a segment begins slower than the previous one ended, or a
+//! turn after the apex needs a lower speed than the car would reach. Speeds live on the
+//! nodes between elements, so v_out(n) = v_in(n + 1) holds by construction.
 //!
 //! Where the thesis departs from physics, MODEL.md decides: an element the car would
 //! reach too fast becomes a constraint reached by braking, and every speed is capped by
