@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::input::{CarBase, Override};
 use crate::lap::{summarize, Summary};
 use crate::segment::Segment;
-use crate::solver::Workspace;
+use crate::solver::{Profile, Workspace};
 use crate::track::Track;
 use crate::vehicle::PointMass;
 use crate::RunOptions;
@@ -219,23 +219,29 @@ impl<'a> Sweep<'a> {
 
     /// One case: the car with `overrides`, solved in `ws`.
     pub fn run(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<Summary> {
-        let car = self.base.with(overrides)?;
-        let vehicle = PointMass::new(&car);
-        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
+        let (vehicle, profile) = self.solve(ws, overrides)?;
         Ok(summarize(self.track, &self.segments, profile, &vehicle))
     }
 
     /// One case with every element's results (for comparing with a log).
     pub fn lap(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<crate::lap::Lap> {
-        let car = self.base.with(overrides)?;
-        let vehicle = PointMass::new(&car);
-        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
+        let (vehicle, profile) = self.solve(ws, overrides)?;
         Ok(crate::lap::Lap::new(
             self.track,
             self.segments.clone(),
             profile,
             &vehicle,
         ))
+    }
+
+    fn solve<'w>(
+        &self,
+        ws: &'w mut Workspace,
+        overrides: &[Override],
+    ) -> Result<(PointMass, &'w Profile)> {
+        let vehicle = PointMass::new(&self.base.with(overrides)?);
+        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
+        Ok((vehicle, profile))
     }
 }
 
