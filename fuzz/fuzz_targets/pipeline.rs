@@ -57,6 +57,7 @@ fuzz_target!(|data: &[u8]| {
         closed: None,
         log: None,
         notes: Vec::new(),
+        position_noise_m: None,
     };
     let mut car = lapsim_fuzz::my20();
     match variant % 4 {

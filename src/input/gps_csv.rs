@@ -485,6 +485,7 @@ impl GpsLog {
             closed,
             log,
             notes,
+            position_noise_m: None,
         })
     }
 }

@@ -148,6 +148,7 @@ pub fn from_bytes(
         closed: Some(found.closed),
         log: None,
         notes: notes.clone(),
+        position_noise_m: None,
     };
     let mut m_per_px = match scale {
         Scale::MetresPerPixel(m) => m,

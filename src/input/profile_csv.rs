@@ -170,6 +170,7 @@ pub(crate) fn profile_source(
         closed: Some(closed),
         log: None,
         notes,
+        position_noise_m: None,
     }
 }
 

@@ -197,6 +197,7 @@ fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
         closed: Some(track.closed),
         log: None,
         notes: Vec::new(),
+        position_noise_m: None,
     };
     let processing = processing(opts, &sidecar::Found::default())?;
     let reverse = opts.reverse.unwrap_or(false);

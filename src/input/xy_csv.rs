@@ -54,6 +54,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         closed: opts.closed,
         log: None,
         notes,
+        position_noise_m: None,
     })
 }
 

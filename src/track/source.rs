@@ -45,6 +45,10 @@ pub struct TrackSource {
     pub log: Option<SpeedLog>,
     /// What the importer assumed or dropped, one line each, for the user to read.
     pub notes: Vec<String>,
+    /// The importer's estimate of the standard deviation of its points' position error,
+    /// m (a course map's from its scale and line, a log's from its accuracy column);
+    /// `None` leaves it to the geometry estimator.
+    pub position_noise_m: Option<f64>,
 }
 
 /// How to turn a [`TrackSource`] into elements.
@@ -198,6 +202,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         closed,
         log,
         mut notes,
+        position_noise_m: _,
     } = source;
     let fail = |message: String| Error::Track {
         source_name: name.clone(),

@@ -131,6 +131,7 @@ fn loop_track() -> impl Strategy<Value = Track> {
                 closed: Some(true),
                 log: None,
                 notes: Vec::new(),
+                position_noise_m: None,
             };
             let processing = Processing {
                 element_length_m: 0.5,

@@ -309,6 +309,7 @@ fn to_track(canvas: &Canvas, ex: &Extraction) -> Built {
             closed: Some(ex.closed),
             log: None,
             notes: ex.notes.clone(),
+            position_noise_m: None,
         },
         &Processing {
             element_length_m: ELEMENT_M,
@@ -714,6 +715,7 @@ fn raster_tum_race_lines_match_their_csv() {
                 closed: Some(true),
                 log: None,
                 notes: vec![],
+                position_noise_m: None,
             },
             &Processing {
                 element_length_m: ELEMENT_M,
@@ -774,6 +776,7 @@ fn raster_fsae_autocross_map_is_one_course() {
             closed: Some(ex.closed),
             log: None,
             notes: vec![],
+            position_noise_m: None,
         },
         &Processing {
             element_length_m: ELEMENT_M,
