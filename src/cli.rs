@@ -369,6 +369,10 @@ pub struct RunArgs {
     /// column (speed_mps, speed_kph or speed_mph), optionally time_s.
     #[arg(long, value_name = "FILE", conflicts_with = "no_plots")]
     pub log: Option<PathBuf>,
+    /// Halve the element length (and tighten the step tolerance to match) until the
+    /// estimated discretisation error of the lap time is below S seconds.
+    #[arg(long, value_name = "S")]
+    pub lap_tolerance: Option<f64>,
 }
 
 /// Flags of `lapsim sweep`.

@@ -23,7 +23,7 @@
 //!
 //! let car: CarSpec = toml::from_str(include_str!("../cars/my20.toml")).unwrap();
 //! let spec: TrackSpec = toml::from_str(include_str!("../tracks/skidpad.toml")).unwrap();
-//! let track = Track::from_points(&spec.name, &spec.points(0.5).unwrap(), spec.closed).unwrap();
+//! let track = spec.track(0.5).unwrap();
 //! let lap = lapsim::simulate(&car, &track, &RunOptions::default()).unwrap();
 //! assert!(lap.summary.lap_time_s > 0.0);
 //! ```
@@ -70,6 +70,41 @@ pub struct RunOptions {
 /// vision, solver, lap assembly. The car must be valid ([`CarSpec::validate`]).
 pub fn simulate(car: &CarSpec, track: &Track, opts: &RunOptions) -> Result<Lap> {
     simulate_with(&PointMass::new(car), track, opts)
+}
+
+/// The estimated discretisation error of a lap time at `track`'s element length and the
+/// solver's step tolerance, s (MODEL.md §3). Two parts, added:
+/// - elements: the gap to the same lap on elements twice as long ([`Track::coarsened`]),
+///   which bounds the finer lap's error when the lap time converges as the element length
+///   or faster (on exact geometry it converges as its square, so this overstates it about
+///   three times);
+/// - steps: each element's speed is within the tolerance δv of its exact value, so its time
+///   is within δv / v of it: Σ dt · δv / v_ave over the lap.
+///
+/// `lap` is the lap already solved on `track` with `opts`.
+pub fn lap_time_error_s<V: vehicle::VehicleModel + ?Sized>(
+    vehicle: &V,
+    track: &Track,
+    opts: &RunOptions,
+    lap: &Lap,
+) -> Result<f64> {
+    let coarse = track.coarsened();
+    let mut segments = segment::split(&coarse, &opts.segment);
+    vision::mark_apexes(&coarse, &mut segments);
+    let profile = solver::solve(&coarse, &segments, vehicle, &opts.solver)?;
+    let coarse_s: f64 = coarse
+        .elements
+        .iter()
+        .zip(profile.v_mps.windows(2))
+        .map(|(e, v)| 2.0 * e.length_m / (v[0] + v[1]))
+        .sum();
+    let steps_s: f64 = track
+        .elements
+        .iter()
+        .zip(&lap.elements)
+        .map(|(e, r)| e.length_m * opts.solver.tolerance_mps / (r.v_ave_mps * r.v_ave_mps))
+        .sum();
+    Ok((coarse_s - lap.summary.lap_time_s).abs() + steps_s)
 }
 
 /// [`simulate`] with any vehicle model.

@@ -205,7 +205,7 @@ mod tests {
 
     fn track(pieces: &str) -> Track {
         let spec: TrackSpec = toml::from_str(&format!("name = \"t\"\n{pieces}")).unwrap();
-        Track::from_points("t", &spec.points(0.5).unwrap(), false).unwrap()
+        spec.track(0.5).unwrap()
     }
 
     const STRAIGHT: &str = "[[piece]]\nkind = \"straight\"\nlength_m = 30.0\n";

@@ -54,6 +54,18 @@ pub fn load(case: &CaseArgs) -> Result<Loaded> {
     })
 }
 
+/// The track `case` names, built again at another element length (its notes were shown
+/// when it was first loaded).
+pub fn load_track_at(case: &CaseArgs, element_length_m: f64) -> Result<Track> {
+    let track_opts = lapsim::input::TrackOptions {
+        element_length_m,
+        ..case.track.options()?
+    };
+    let loaded =
+        lapsim::input::tracks::load(&shipped_quiet(&case.track.track, "tracks"), &track_opts)?;
+    Ok(loaded.built.track)
+}
+
 /// A lap's error with the car and track files it was run on, so that "the car cannot
 /// complete the lap" names what to look at.
 pub fn on_lap(case: &CaseArgs) -> impl Fn(Error) -> Error + '_ {
@@ -85,9 +97,17 @@ pub fn start_name(start: Start) -> &'static str {
 /// A bare file name that is not here but is one of the shipped files (`--track
 /// fsae_autocross.png`, `--car my20.toml`, run from the lapsim folder) means that file.
 pub fn shipped(path: &Path, folder: &str) -> std::path::PathBuf {
+    let found = shipped_quiet(path, folder);
+    if found != path {
+        eprintln!("note: using the shipped {}", found.display());
+    }
+    found
+}
+
+/// [`shipped`] without the note.
+fn shipped_quiet(path: &Path, folder: &str) -> std::path::PathBuf {
     let shipped = Path::new(folder).join(path);
     if !path.exists() && path.components().count() == 1 && shipped.is_file() {
-        eprintln!("note: using the shipped {}", shipped.display());
         shipped
     } else {
         path.to_path_buf()

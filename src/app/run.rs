@@ -2,8 +2,9 @@
 
 use super::{load, on_lap, print_stdout, start_name};
 use crate::cli::{Format, RunArgs};
-use lapsim::error::Result;
+use lapsim::error::{Error, Result};
 use lapsim::output::{self, summary::RunInfo};
+use lapsim::track::MAX_ELEMENTS;
 
 /// Load, simulate, write files, print the summary.
 pub fn run(args: &RunArgs) -> Result<()> {
@@ -13,15 +14,19 @@ pub fn run(args: &RunArgs) -> Result<()> {
         None => l.log.clone(),
     };
     let car = l.base.with(&l.overrides)?;
-    let lap = lapsim::simulate(&car, &l.track, &l.opts).map_err(on_lap(&args.case))?;
+    let refined = refine(args, &car, l.track, l.opts)?;
+    let (lap, track, opts) = (refined.lap, refined.track, refined.opts);
+    let l = super::Loaded { track, opts, ..l };
     let info = RunInfo {
         car: car.name.clone(),
         track: l.track.name.clone(),
         start: start_name(l.opts.solver.start),
         closed: l.track.closed,
-        element_length_m: args.case.track.element_length,
+        element_length_m: refined.element_length_m,
         tolerance_mps: l.opts.solver.tolerance_mps,
         overrides: l.overrides.iter().map(|o| o.to_string()).collect(),
+        lap_time_error_s: refined.error_s,
+        lap_tolerance_s: args.lap_tolerance,
     };
     let json = output::summary::json_text(&lap, &info);
     let mut files = vec![
@@ -46,4 +51,88 @@ pub fn run(args: &RunArgs) -> Result<()> {
     };
     print_stdout(&text)?;
     Ok(())
+}
+
+/// A lap solved finely enough: the one asked for, or with `--lap-tolerance`, the first on
+/// halved elements (and a step tolerance to match) whose estimated error is below it.
+struct Refined {
+    lap: lapsim::lap::Lap,
+    track: lapsim::track::Track,
+    opts: lapsim::RunOptions,
+    element_length_m: f64,
+    error_s: f64,
+}
+
+/// Shortest element `--lap-tolerance` refines to, m (the `--element-length` floor).
+const FINEST_ELEMENT_M: f64 = 0.01;
+
+fn refine(
+    args: &RunArgs,
+    car: &lapsim::car::CarSpec,
+    track: lapsim::track::Track,
+    opts: lapsim::RunOptions,
+) -> Result<Refined> {
+    let solve = |track: &lapsim::track::Track,
+                 opts: &lapsim::RunOptions|
+     -> Result<(lapsim::lap::Lap, f64)> {
+        let vehicle = lapsim::vehicle::PointMass::new(car);
+        let lap = lapsim::simulate_with(&vehicle, track, opts).map_err(on_lap(&args.case))?;
+        let error_s =
+            lapsim::lap_time_error_s(&vehicle, track, opts, &lap).map_err(on_lap(&args.case))?;
+        Ok((lap, error_s))
+    };
+    let mut element_length_m = args.case.track.element_length;
+    let (mut track, mut opts) = (track, opts);
+    let (mut lap, mut error_s) = solve(&track, &opts)?;
+    let Some(goal_s) = args.lap_tolerance else {
+        return Ok(Refined {
+            lap,
+            track,
+            opts,
+            element_length_m,
+            error_s,
+        });
+    };
+    if !(goal_s.is_finite() && goal_s > 0.0) {
+        return Err(Error::Usage {
+            flag: "lap-tolerance",
+            message: format!("must be a time above 0 s (got {goal_s})"),
+        });
+    }
+    // A speed error below δv everywhere moves the lap by less than δv / v_mean of it:
+    // a tenth of the goal goes to the steps, the rest to the elements.
+    let asked_mps = opts.solver.tolerance_mps;
+    let step_mps = |lap: &lapsim::lap::Lap| {
+        let s = &lap.summary;
+        (0.1 * goal_s * s.mean_speed_mps / s.lap_time_s).clamp(1e-9, asked_mps)
+    };
+    loop {
+        let tolerance_mps = step_mps(&lap);
+        let converged = error_s <= goal_s && opts.solver.tolerance_mps <= tolerance_mps;
+        let finer_m = 0.5 * element_length_m;
+        if converged || finer_m < FINEST_ELEMENT_M || track.elements.len() * 2 > MAX_ELEMENTS {
+            if !converged {
+                super::note(&[format!(
+                    "--lap-tolerance {goal_s} s not reached: {error_s:.2e} s at the finest elements allowed ({element_length_m} m)"
+                )]);
+            }
+            super::note(&[format!(
+                "--lap-tolerance {goal_s} s: {element_length_m} m elements, step tolerance {:.1e} m/s, estimated error {error_s:.2e} s",
+                opts.solver.tolerance_mps
+            )]);
+            return Ok(Refined {
+                lap,
+                track,
+                opts,
+                element_length_m,
+                error_s,
+            });
+        }
+        if error_s > goal_s {
+            element_length_m = finer_m;
+            track = super::load_track_at(&args.case, element_length_m)?;
+        }
+        opts.solver.tolerance_mps = opts.solver.tolerance_mps.min(tolerance_mps);
+        (lap, error_s) = solve(&track, &opts)?;
+    }
 }

@@ -8,11 +8,10 @@ use crate::track::generate::{Piece, TrackSpec, Turn};
 use crate::track::Track;
 
 fn build(spec: &TrackSpec, element_length_m: f64) -> Result<Track> {
-    let points = spec.points(element_length_m).map_err(|bad| Error::Track {
+    spec.track(element_length_m).map_err(|bad| Error::Track {
         source_name: spec.name.clone(),
         message: format!("{}: {}", bad.key, bad.message),
-    })?;
-    Track::from_points(&spec.name, &points, false)
+    })
 }
 
 /// The acceleration run: the staging distance, then the timed length, in a straight line.

@@ -16,6 +16,12 @@ pub fn load(path: &Path, opts: &TrackOptions) -> Result<Track> {
 pub fn parse(path: &Path, text: &str, opts: &TrackOptions) -> Result<Track> {
     let spec: TrackSpec = parse_toml(path, text)?;
     spec.validate().map_err(|bad| invalid(path, text, bad))?;
+    if spec.points_m.is_none() {
+        // Pieces: elements cut at the joins, from the exact geometry.
+        return spec
+            .track(opts.element_length_m)
+            .map_err(|bad| invalid(path, text, bad));
+    }
     let points = spec
         .points(opts.element_length_m)
         .map_err(|bad| invalid(path, text, bad))?;

@@ -21,6 +21,10 @@ pub struct RunInfo {
     pub tolerance_mps: f64,
     /// `--set` overrides applied to the car file, as `KEY=VALUE`.
     pub overrides: Vec<String>,
+    /// Estimated discretisation error of the lap time, s ([`crate::lap_time_error_s`]).
+    pub lap_time_error_s: f64,
+    /// The lap tolerance asked for with `--lap-tolerance`, s, if any.
+    pub lap_tolerance_s: Option<f64>,
 }
 
 /// The summary object: the lap's [`Summary`] (its keys first, then `car` and `track`:
@@ -46,6 +50,10 @@ pub struct SummaryJson<'a> {
     pub lapsim_version: &'a str,
     /// `--set` overrides applied to the car file.
     pub overrides: &'a [String],
+    /// Estimated discretisation error of the lap time, s.
+    pub lap_time_error_s: f64,
+    /// The lap tolerance asked for, s (`null` without `--lap-tolerance`).
+    pub lap_tolerance_s: Option<f64>,
 }
 
 /// The summary object of a run.
@@ -60,6 +68,8 @@ pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         tolerance_mps: info.tolerance_mps,
         lapsim_version: env!("CARGO_PKG_VERSION"),
         overrides: &info.overrides,
+        lap_time_error_s: info.lap_time_error_s,
+        lap_tolerance_s: info.lap_tolerance_s,
     }
 }
 
@@ -69,6 +79,16 @@ pub fn json_text(lap: &Lap, info: &RunInfo) -> String {
     let mut text = serde_json::to_string_pretty(&summary_json(lap, info)).expect("summary JSON");
     text.push('\n');
     text
+}
+
+/// A small positive number to two significant figures (at least three decimals).
+fn two_figures(x: f64) -> String {
+    let decimals = if x > 0.0 && x.is_finite() {
+        (1.0 - x.log10().floor()).clamp(3.0, 12.0) as usize
+    } else {
+        3
+    };
+    format!("{x:.decimals$}")
 }
 
 /// A short readable summary.
@@ -81,7 +101,7 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
     };
     let mut text = format!(
         "{car} on {track} ({kind}, {start} start)\n\
-         lap time      {t:9.3} s\n\
+         lap time      {t:9.3} s   (± {err} s from the element length{tol})\n\
          distance      {d:9.1} m   ({el} elements of {len} m, {seg} segment{plural})\n\
          speed         {vmin:9.2} min  {vmean:.2} mean  {vmax:.2} max  m/s\n\
          motor power   {p:9.1} kW max\n\
@@ -90,6 +110,10 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
         track = info.track,
         start = info.start,
         t = s.lap_time_s,
+        err = two_figures(info.lap_time_error_s),
+        tol = info
+            .lap_tolerance_s
+            .map_or(String::new(), |t| format!(", asked {t} s")),
         d = s.distance_m,
         el = s.elements,
         len = info.element_length_m,

@@ -10,8 +10,8 @@ impl Track {
     /// Elements of about `element_length_m` along a profile of signed curvature
     /// `curvature_1pm` sampled at `distance_m` (increasing from 0, linear between samples;
     /// on a circuit the last sample joins the first at `length_m`). Each element takes the
-    /// curvature at its end, as [`Track::from_points`] does; positions (for plots) come
-    /// from integrating the heading exactly along each arc.
+    /// profile's mean over it, its own turning over its length (MODEL.md §3); positions
+    /// (for plots) come from integrating the heading exactly along each arc.
     pub fn from_curvature(
         name: &str,
         distance_m: &[f64],
@@ -79,12 +79,34 @@ impl Track {
                 curvature_1pm[curvature_1pm.len() - 1]
             }
         };
+        // The profile is linear between its samples, so its mean over an element is the
+        // trapezoid rule over the pieces the samples cut the element into: exact.
         let mut seg = 0;
+        let mut next_sample = 0;
+        let mut mean_over = |s_a: f64, s_b: f64| -> f64 {
+            let mut area = 0.0;
+            let (mut x0, mut k0) = (s_a, kappa_at(s_a, &mut seg));
+            while next_sample < distance_m.len() && distance_m[next_sample] <= s_a {
+                next_sample += 1;
+            }
+            while next_sample < distance_m.len() && distance_m[next_sample] < s_b {
+                let x1 = distance_m[next_sample];
+                let k1 = kappa_at(x1, &mut seg);
+                area += 0.5 * (k0 + k1) * (x1 - x0);
+                (x0, k0) = (x1, k1);
+                next_sample += 1;
+            }
+            let k1 = kappa_at(s_b, &mut seg);
+            area += 0.5 * (k0 + k1) * (s_b - x0);
+            area / (s_b - s_a)
+        };
         let (mut x, mut y, mut heading) = (0.0f64, 0.0f64, 0.0f64);
         let mut elements = Vec::with_capacity(n);
         for e in 0..n {
-            let s_end = (e + 1) as f64 * step;
-            let k = kappa_at(s_end.min(length_m), &mut seg);
+            let s_start = e as f64 * step;
+            let s_end = ((e + 1) as f64 * step).min(length_m);
+            // The element's own turning over its length (MODEL.md §3), not a sample.
+            let k = mean_over(s_start, s_end);
             let k = if k.abs() < 1e-9 { 0.0 } else { k };
             let turn = k * step;
             if turn.abs() > std::f64::consts::FRAC_PI_2 {

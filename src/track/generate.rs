@@ -2,10 +2,12 @@
 //! straights, constant-radius arcs and half-sine variable-radius turns laid end to end
 //! from the origin heading along +x, or a typed-in list of points.
 //!
-//! Pieces are sampled straight from their exact geometry at a uniform spacing, so that
-//! three-point radii (thesis eq. 2.4–2.6) reproduce each arc's radius exactly.
+//! Pieces become elements straight from their exact geometry: each piece is cut into
+//! whole elements of about the element length, so element boundaries fall on the joins
+//! and every element carries its own exact turning over its length (MODEL.md §3).
 
 use super::resample::resample;
+use super::{Element, Track};
 use crate::car::InvalidKey;
 use nalgebra::{Point2, Vector2};
 use serde::Deserialize;
@@ -219,6 +221,100 @@ impl TrackSpec {
         self.piece.iter().map(Piece::length_m).sum()
     }
 
+    /// The track's elements, each piece cut into `round(length / element_length_m)` (at
+    /// least one) equal elements, so that no element straddles a join. Each element's
+    /// curvature is its exact heading change over its length: 1/R on an arc, 0 on a
+    /// straight, the mean across a sine turn's element. A circuit's last element ends at
+    /// the start. Refuses too many elements, a circuit that does not close, and an element
+    /// that turns by more than 90° (a radius far below the element length), by key.
+    /// Call [`TrackSpec::validate`] first; a `points_m` line goes through
+    /// [`TrackSpec::points`] and [`Track::from_points`] instead.
+    pub fn track(&self, element_length_m: f64) -> Result<Track, InvalidKey> {
+        let total = self.length_m();
+        check_count(total, element_length_m, "piece")?;
+        let counts: Vec<usize> = self
+            .piece
+            .iter()
+            .map(|p| ((p.length_m() / element_length_m).round() as usize).max(1))
+            .collect();
+        let n: usize = counts.iter().sum();
+        if n > super::MAX_ELEMENTS {
+            return Err(bad(
+                "piece".into(),
+                format!(
+                    "{total:.0} m at {element_length_m} m per element is more than {} elements",
+                    super::MAX_ELEMENTS
+                ),
+            ));
+        }
+        let mut elements: Vec<Element> = Vec::with_capacity(n);
+        let (mut p0, mut h0, mut s0) = (Point2::origin(), 0.0_f64, 0.0);
+        for (index, (piece, &count)) in self.piece.iter().zip(&counts).enumerate() {
+            let len = piece.length_m();
+            let step = len / count as f64;
+            let mut from = (0.0, p0);
+            let mut heading_before = h0;
+            for k in 1..=count {
+                let s = if k == count { len } else { k as f64 * step };
+                let (p, h) = piece.at(p0, h0, s, from);
+                let turn = h - heading_before;
+                if turn.abs() > 0.5 * PI {
+                    return Err(bad(
+                        format!("piece[{}]", index + 1),
+                        format!(
+                            "turns {:.0}° within one {step:.3} m element: a radius this tight needs a shorter --element-length",
+                            turn.abs().to_degrees()
+                        ),
+                    ));
+                }
+                let k_1pm = turn / step;
+                elements.push(Element {
+                    length_m: step,
+                    curvature_1pm: if k_1pm.abs() < super::STRAIGHT_CURVATURE_1PM {
+                        0.0
+                    } else {
+                        k_1pm
+                    },
+                    end_distance_m: s0 + s,
+                    end: p,
+                });
+                from = (s, p);
+                heading_before = h;
+            }
+            (p0, h0, s0) = (from.1, heading_before, s0 + len);
+        }
+        if self.closed {
+            let gap = p0.coords.norm();
+            if gap > MAX_CLOSING_GAP_M {
+                return Err(self.open_gap(p0, gap));
+            }
+            if let Some(last) = elements.last_mut() {
+                last.end = Point2::origin();
+            }
+        }
+        let track = Track {
+            name: self.name.clone(),
+            closed: self.closed,
+            start: Point2::origin(),
+            elements,
+        };
+        track
+            .check_no_fold()
+            .map_err(|message| bad("piece".into(), message))?;
+        Ok(track)
+    }
+
+    fn open_gap(&self, end: Point2<f64>, gap: f64) -> InvalidKey {
+        bad(
+            "closed".into(),
+            format!(
+                "the pieces end {gap:.2} m from the start (at x = {:.2}, y = {:.2} m), more than \
+                 {MAX_CLOSING_GAP_M} m: a circuit must end where it began",
+                end.x, end.y
+            ),
+        )
+    }
+
     /// The centre line sampled every `element_length_m` (as near as divides the length).
     /// Closed tracks do not repeat the start point. Call [`TrackSpec::validate`] first.
     pub fn points(&self, element_length_m: f64) -> Result<Vec<Point2<f64>>, InvalidKey> {
@@ -250,14 +346,7 @@ impl TrackSpec {
         if self.closed {
             let gap = (p0 - out[0]).norm();
             if gap > MAX_CLOSING_GAP_M {
-                return Err(bad(
-                    "closed".into(),
-                    format!(
-                        "the pieces end {gap:.2} m from the start (at x = {:.2}, y = {:.2} m), more than \
-                         {MAX_CLOSING_GAP_M} m: a circuit must end where it began",
-                        p0.x, p0.y
-                    ),
-                ));
+                return Err(self.open_gap(p0, gap));
             }
         } else {
             out.push(p0);

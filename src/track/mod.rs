@@ -25,7 +25,7 @@ pub const MAX_COORDINATE_M: f64 = 1.0e7;
 
 /// |curvature| below this (a radius above 10⁹ m) is a straight: it absorbs the rounding
 /// noise of collinear points so that straights report `R = ∞`.
-const STRAIGHT_CURVATURE_1PM: f64 = 1e-9;
+pub(crate) const STRAIGHT_CURVATURE_1PM: f64 = 1e-9;
 
 /// One distance step: a piece of track of constant radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,6 +70,13 @@ impl Track {
     /// repeat the first point). Consecutive duplicate points are merged. Refuses
     /// non-finite coordinates, fewer than two distinct points (three on a circuit), zero
     /// length, and a line that turns back on itself (more than 90° between two elements).
+    ///
+    /// An element's curvature is its own turning over its length (MODEL.md §3): the
+    /// heading at each point is the tangent of the circle through it and its neighbours,
+    /// the element turns by the heading change between its two ends, and its length is that
+    /// of the arc through its ends with that turning. On a circle every element has its
+    /// radius; across a join an element takes the mean, and the turning of the whole line
+    /// is kept, so a corner is neither shortened nor moved.
     pub fn from_points(name: &str, points: &[Point2<f64>], closed: bool) -> Result<Track> {
         let fail = |message: String| Error::Track {
             source_name: name.to_string(),
@@ -125,21 +132,32 @@ impl Track {
             )));
         }
         let at = |i: usize| pts[i % pts.len()];
+        // Curvature of the circle through each node and its neighbours (MODEL.md §3); an
+        // open line's end nodes take the circle through the three points nearest them.
+        let n_pts = pts.len();
+        let node_curvature: Vec<f64> = (0..n_pts)
+            .map(|j| {
+                if closed {
+                    curvature(at(j + n_pts - 1), at(j), at(j + 1))
+                } else if n_pts < 3 {
+                    0.0
+                } else {
+                    let m = j.clamp(1, n_pts - 2);
+                    curvature(pts[m - 1], pts[m], pts[m + 1])
+                }
+            })
+            .collect();
         let mut elements = Vec::with_capacity(n_el);
         let mut distance_m = 0.0;
         for e in 0..n_el {
             let (a, b) = (at(e), at(e + 1));
-            let length_m = (b - a).norm();
+            let chord_m = (b - a).norm();
+            // The element's own turning (MODEL.md §3): the heading change between the
+            // tangents at its two nodes, each the tangent of that node's circle.
+            let turn = half_turn(node_curvature[e], chord_m)
+                + half_turn(node_curvature[(e + 1) % n_pts], chord_m);
+            let (length_m, curvature_1pm) = arc_through(chord_m, turn);
             distance_m += length_m;
-            // Radius at the element's end point (MODEL.md §3); an open track's last
-            // element has no point after it and takes the radius at its start.
-            let curvature_1pm = if closed || e + 2 < pts.len() {
-                curvature(a, b, at(e + 2))
-            } else if e >= 1 {
-                curvature(at(e - 1), a, b)
-            } else {
-                0.0
-            };
             elements.push(Element {
                 length_m,
                 curvature_1pm,
@@ -217,6 +235,41 @@ impl Track {
         })
     }
 
+    /// The same line in elements about twice as long: each pair of elements merged into
+    /// one with their length and their turning, except where the curvature jumps between
+    /// them (a join of pieces, kept where it is: merging across it would smear it). Solving
+    /// this and the track itself estimates the lap time's discretisation error
+    /// (Richardson), with no second import and the geometry unchanged.
+    pub fn coarsened(&self) -> Track {
+        let mut elements = Vec::with_capacity(self.elements.len() / 2 + 1);
+        let mut i = 0;
+        while i < self.elements.len() {
+            let a = self.elements[i];
+            match self.elements.get(i + 1) {
+                Some(b) if !curvature_jumps(a.curvature_1pm, b.curvature_1pm) => {
+                    let length_m = a.length_m + b.length_m;
+                    let turn = a.curvature_1pm * a.length_m + b.curvature_1pm * b.length_m;
+                    elements.push(Element {
+                        length_m,
+                        curvature_1pm: turn / length_m,
+                        ..*b
+                    });
+                    i += 2;
+                }
+                _ => {
+                    elements.push(a);
+                    i += 1;
+                }
+            }
+        }
+        Track {
+            name: self.name.clone(),
+            closed: self.closed,
+            start: self.start,
+            elements,
+        }
+    }
+
     /// Where element `e` begins.
     pub fn element_start(&self, e: usize) -> Point2<f64> {
         if e == 0 {
@@ -230,7 +283,7 @@ impl Track {
         (self.elements[e].end - self.element_start(e)) / self.elements[e].length_m
     }
 
-    fn check_no_fold(&self) -> std::result::Result<(), String> {
+    pub(crate) fn check_no_fold(&self) -> std::result::Result<(), String> {
         let n = self.elements.len();
         let joints = if self.closed { n } else { n - 1 };
         for j in 0..joints {
@@ -246,6 +299,40 @@ impl Track {
         }
         Ok(())
     }
+}
+
+/// The heading change between a chord of length `chord_m` and the tangent at either end
+/// of a circle of curvature `curvature_1pm` through both ends, rad (signed as the
+/// curvature). A circle tighter than the chord allows turns by a quarter.
+fn half_turn(curvature_1pm: f64, chord_m: f64) -> f64 {
+    (0.5 * curvature_1pm * chord_m).clamp(-1.0, 1.0).asin()
+}
+
+/// The element that turns by `turn` rad across a chord of `chord_m`: the length of the
+/// circular arc through its ends with that turning, m, and its curvature (the turning over
+/// that length), 1/m; 0 below the straight threshold.
+fn arc_through(chord_m: f64, turn: f64) -> (f64, f64) {
+    let half = 0.5 * turn;
+    let length_m = if half.abs() < 1e-6 {
+        chord_m * (1.0 + half * half / 6.0)
+    } else {
+        chord_m * half / half.sin()
+    };
+    let k = turn / length_m;
+    (
+        length_m,
+        if k.abs() < STRAIGHT_CURVATURE_1PM {
+            0.0
+        } else {
+            k
+        },
+    )
+}
+
+/// Two neighbouring curvatures, 1/m, differ by more than a quarter of the larger (and by
+/// more than a 1 km radius's): a break in the line, not its smooth change.
+fn curvature_jumps(a_1pm: f64, b_1pm: f64) -> bool {
+    (a_1pm - b_1pm).abs() > 0.25 * a_1pm.abs().max(b_1pm.abs()) + 1e-3
 }
 
 /// Signed curvature of the circle through three points, 1/m (left positive).
@@ -305,8 +392,8 @@ mod tests {
         for e in &t.elements {
             assert!((e.radius_m() - 20.0).abs() < 1e-9);
         }
-        let chord = 2.0 * 20.0 * (std::f64::consts::PI / 251.0).sin();
-        assert!((t.length_m() - 251.0 * chord).abs() < 1e-9);
+        // Each element is the arc between its points, so the lap is the circle's length.
+        assert!((t.length_m() - std::f64::consts::TAU * 20.0).abs() < 1e-9);
     }
 
     #[test]

@@ -54,8 +54,20 @@ fn a_moved_lap_time_fails_reports_junit_and_update_fixes_it() {
 
     let o = lapsim(&["check", file.to_str().unwrap(), "--update"]);
     assert_eq!(o.status.code(), Some(0));
+    // The update writes what the lap now takes, as a plain run computes it.
     let updated = std::fs::read_to_string(&file).unwrap();
-    assert!(updated.contains("lap_time_s = 8.21"), "{updated}");
+    let skidpad = lapsim::simulate(
+        &crate::common::my20(),
+        &crate::common::shipped("skidpad"),
+        &Default::default(),
+    )
+    .unwrap()
+    .summary
+    .lap_time_s;
+    assert!(
+        updated.contains(&format!("lap_time_s = {skidpad:.6}")),
+        "{skidpad} in {updated}"
+    );
     let o = lapsim(&["check", file.to_str().unwrap()]);
     assert_eq!(
         o.status.code(),

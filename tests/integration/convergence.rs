@@ -1,7 +1,9 @@
 //! Numerical settings move the answer only as much as they should.
 
-use crate::common::{my20, rel, shipped, shipped_at};
-use lapsim::solver::SolverOptions;
+use crate::common::{my20, rel, repo, shipped, Rng, SHIPPED_TRACKS};
+use lapsim::solver::{SolverOptions, Start};
+use lapsim::track::generate::{Piece, TrackSpec, Turn};
+use lapsim::track::{Element, Track};
 use lapsim::RunOptions;
 
 fn lap_time(track: &lapsim::track::Track, tolerance_mps: f64) -> (f64, f64) {
@@ -31,14 +33,185 @@ fn the_tolerance_moves_the_lap_time_less_than_it_allows() {
     }
 }
 
+/// The exact lap of a generated track, computed apart from lapsim's element builder:
+/// the test envelope (tests/integration/envelope.rs) on elements of at most 2 cm cut at
+/// the pieces' joins, each carrying the curvature its piece has there, written out here
+/// from the pieces' definitions (an arc's 1/R; a sine turn's κ_max sin(πs/L) averaged
+/// over the element in closed form).
+fn exact_lap_s(spec: &TrackSpec, car: &lapsim::car::CarSpec, start: Start) -> f64 {
+    const FINE_M: f64 = 0.02;
+    let mut elements = Vec::new();
+    let mut end_m = 0.0;
+    for piece in &spec.piece {
+        let (length_m, kappa_mean): (f64, Box<dyn Fn(f64, f64) -> f64>) = match *piece {
+            Piece::Straight { length_m } => (length_m, Box::new(|_, _| 0.0)),
+            Piece::Arc {
+                radius_m,
+                angle_deg,
+                turn,
+            } => {
+                let sign = if turn == Turn::Left { 1.0 } else { -1.0 };
+                (
+                    radius_m * angle_deg.to_radians(),
+                    Box::new(move |_, _| sign / radius_m),
+                )
+            }
+            Piece::Sine {
+                length_m,
+                angle_deg,
+                turn,
+            } => {
+                let sign = if turn == Turn::Left { 1.0 } else { -1.0 };
+                let k_max = std::f64::consts::PI * angle_deg.to_radians() / (2.0 * length_m);
+                let w = std::f64::consts::PI / length_m;
+                (
+                    length_m,
+                    Box::new(move |a: f64, b: f64| {
+                        sign * k_max * ((w * a).cos() - (w * b).cos()) / (w * (b - a))
+                    }),
+                )
+            }
+        };
+        let n = (length_m / FINE_M).ceil() as usize;
+        for k in 0..n {
+            let (a, b) = (
+                k as f64 * length_m / n as f64,
+                (k + 1) as f64 * length_m / n as f64,
+            );
+            end_m += b - a;
+            elements.push(Element {
+                length_m: b - a,
+                curvature_1pm: kappa_mean(a, b),
+                end_distance_m: end_m,
+                end: nalgebra::Point2::origin(),
+            });
+        }
+    }
+    let track = Track {
+        name: spec.name.clone(),
+        closed: spec.closed,
+        start: nalgebra::Point2::origin(),
+        elements,
+    };
+    crate::envelope::lap_time(&crate::envelope::envelope_nodes(car, &track, start), &track)
+}
+
+/// The default lap (0.5 m elements, default tolerance) and its estimated error.
+fn default_lap(track: &Track, start: Start) -> (f64, f64) {
+    let opts = RunOptions {
+        solver: SolverOptions {
+            start,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let lap = lapsim::simulate(&my20(), track, &opts).unwrap();
+    let vehicle = lapsim::vehicle::PointMass::new(&my20());
+    let error_s = lapsim::lap_time_error_s(&vehicle, track, &opts, &lap).unwrap();
+    (lap.summary.lap_time_s, error_s)
+}
+
+/// Within 0.05 % of the exact lap (MODEL.md §3), and the estimated error brackets the
+/// true one.
+fn assert_converged(label: &str, spec: &TrackSpec, track: &Track) {
+    let start = if spec.closed {
+        Start::Flying
+    } else {
+        Start::Standing
+    };
+    let exact = exact_lap_s(spec, &my20(), start);
+    let (t, error_s) = default_lap(track, start);
+    assert!(
+        rel(t, exact) < 5e-4,
+        "{label}: {t} s at 0.5 m, exact {exact} s ({:+.3} %)",
+        100.0 * (t / exact - 1.0)
+    );
+    assert!(
+        (t - exact).abs() <= error_s,
+        "{label}: estimated error {error_s} s, true {} s",
+        t - exact
+    );
+}
+
+fn spec_of(name: &str) -> TrackSpec {
+    let text = std::fs::read_to_string(repo(&format!("tracks/{name}.toml"))).unwrap();
+    toml::from_str(&text).unwrap()
+}
+
 #[test]
-fn halving_the_element_length_moves_the_lap_time_less_than_half_a_percent() {
-    for name in ["autocross", "u_turn_variable", "slalom", "acceleration"] {
-        let (t1, _) = lap_time(&shipped_at(name, 0.5), 1e-3);
-        let (t2, _) = lap_time(&shipped_at(name, 0.25), 1e-3);
+fn every_shipped_generated_track_is_within_0_05_percent_of_its_exact_lap() {
+    for name in SHIPPED_TRACKS.iter().copied().chain(["fsae_endurance"]) {
+        assert_converged(name, &spec_of(name), &shipped(name));
+    }
+}
+
+#[test]
+fn random_piece_tracks_with_joins_anywhere_are_within_0_05_percent_of_their_exact_lap() {
+    let mut rng = Rng::new(14);
+    for i in 0..16 {
+        // Piece lengths at any millimetre: the joins fall anywhere on a 0.5 m grid.
+        let pieces = (0..6 + rng.below(8))
+            .map(|_| match rng.below(4) {
+                0 => Piece::Straight {
+                    length_m: rng.range(2.0, 60.0),
+                },
+                1 => Piece::Sine {
+                    length_m: rng.range(8.0, 40.0),
+                    angle_deg: rng.range(20.0, 150.0),
+                    turn: if rng.below(2) == 0 {
+                        Turn::Left
+                    } else {
+                        Turn::Right
+                    },
+                },
+                _ => Piece::Arc {
+                    radius_m: rng.range(4.5, 25.0),
+                    angle_deg: rng.range(10.0, 180.0),
+                    turn: if rng.below(2) == 0 {
+                        Turn::Left
+                    } else {
+                        Turn::Right
+                    },
+                },
+            })
+            .collect();
+        let spec = TrackSpec {
+            name: format!("random {i}"),
+            closed: false,
+            piece: pieces,
+            points_m: None,
+        };
+        spec.validate().unwrap();
+        assert_converged(&spec.name, &spec, &spec.track(0.5).unwrap());
+    }
+}
+
+#[test]
+fn lines_of_continuous_curvature_converge_without_joins_and_within_their_estimate() {
+    // Sources with no joins to cut at: the sine turn's line given as points (elements take
+    // the turning between their points' tangents), and a smooth curvature profile
+    // (elements take its mean). Each at 0.5 m is within 0.05 % of itself at 0.05 m, and
+    // its estimated error covers the difference.
+    let spec = spec_of("u_turn_variable");
+    let points = |h: f64| Track::from_points("sine", &spec.points(h).unwrap(), false).unwrap();
+    let s: Vec<f64> = (0..=400).map(|i| i as f64).collect();
+    let k: Vec<f64> = s
+        .iter()
+        .map(|&x| 0.12 * (x / 23.0).sin() * (x / 61.0).cos())
+        .collect();
+    let profile = |h: f64| Track::from_curvature("profile", &s, &k, 400.0, false, h).unwrap();
+    let cases: [(&str, &dyn Fn(f64) -> Track); 2] =
+        [("sine points", &points), ("profile", &profile)];
+    for (label, at) in cases {
+        let (t, error_s) = default_lap(&at(0.5), Start::Standing);
+        let (fine, _) = default_lap(&at(0.05), Start::Standing);
         assert!(
-            rel(t1, t2) < 5e-3,
-            "{name}: {t1} s at 0.5 m, {t2} s at 0.25 m"
+            rel(t, fine) < 5e-4,
+            "{label}: {t} s at 0.5 m, {fine} s at 0.05 m"
+        );
+        assert!(
+            (t - fine).abs() <= error_s,
+            "{label}: {t} s at 0.5 m, {fine} s at 0.05 m, estimated error {error_s} s"
         );
     }
 }

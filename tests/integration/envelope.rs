@@ -180,7 +180,7 @@ pub fn envelope_nodes(car: &CarSpec, track: &Track, start: Start) -> Vec<f64> {
     }
 }
 
-fn lap_time(nodes: &[f64], track: &Track) -> f64 {
+pub fn lap_time(nodes: &[f64], track: &Track) -> f64 {
     track
         .elements
         .iter()

@@ -15,7 +15,7 @@ fn build(pieces: Vec<Piece>) -> Track {
         points_m: None,
     };
     spec.validate().unwrap();
-    Track::from_points("t", &spec.points(0.5).unwrap(), false).unwrap()
+    spec.track(0.5).unwrap()
 }
 
 /// The shipped car without aerodynamics.
@@ -92,13 +92,13 @@ fn without_aero_the_apex_speed_is_root_mu_g_r_and_braking_is_mu_g() {
         "{} vs {v_apex}",
         turn_start.v_ave_mps
     );
-    // Braking on the straight: v² = v_end² + 2 μ g s, s back from the last element that
-    // is straight (the one touching the turn has the junction's in-between radius).
+    // Braking on the straight: v² = v_end² + 2 μ g s, s back from the straight's last
+    // element, which the turn's first element follows (elements are cut at the join).
     let end = lap.elements[..turn_start.element]
         .iter()
         .rposition(|e| e.radius_m.is_infinite())
         .unwrap();
-    assert!(turn_start.element - end <= 3);
+    assert_eq!(turn_start.element - end, 1);
     let v_end = lap.elements[end].v_out_mps;
     for r in lap.elements[..end].iter().rev().take(40) {
         let s = lap.elements[end].distance_m - r.distance_m;
