@@ -101,7 +101,7 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
     };
     let mut text = format!(
         "{car} on {track} ({kind}, {start} start)\n\
-         lap time      {t:9.3} s   (± {err} s from the element length{tol})\n\
+         lap time      {t:9.3} s   (± {err} s discretisation{tol})\n\
          distance      {d:9.1} m   ({el} elements of {len} m, {seg} segment{plural})\n\
          speed         {vmin:9.2} min  {vmean:.2} mean  {vmax:.2} max  m/s\n\
          motor power   {p:9.1} kW max\n\
