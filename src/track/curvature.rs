@@ -56,8 +56,51 @@ impl Track {
                 "{n} elements is more than the limit of {MAX_ELEMENTS}"
             )));
         }
-        let n = n as usize;
-        let step = length_m / n as f64;
+        // Element boundaries: the breaks (a step in curvature written as a ramp much
+        // shorter than an element, as segment tables are), and between them whole elements
+        // of about the element length.
+        let mut bounds = vec![0.0];
+        for k in 1..distance_m.len() {
+            let (s0, s1) = (distance_m[k - 1], distance_m[k]);
+            let mid = 0.5 * (s0 + s1);
+            if s1 - s0 < 0.05 * element_length_m
+                && super::curvature_jumps(curvature_1pm[k - 1], curvature_1pm[k])
+                && mid > bounds[bounds.len() - 1] + 1e-9
+                && mid < length_m - 1e-9
+            {
+                bounds.push(mid);
+            }
+        }
+        bounds.push(length_m);
+        let spans: Vec<(f64, usize)> = bounds
+            .windows(2)
+            .map(|w| {
+                (
+                    w[0],
+                    ((w[1] - w[0]) / element_length_m).round().max(1.0) as usize,
+                )
+            })
+            .collect();
+        let n: usize = spans.iter().map(|&(_, count)| count).sum();
+        if n > MAX_ELEMENTS {
+            return Err(fail(format!(
+                "{n} elements is more than the limit of {MAX_ELEMENTS}"
+            )));
+        }
+        let ends_m: Vec<f64> = spans
+            .iter()
+            .zip(bounds.iter().skip(1))
+            .flat_map(|(&(start, count), &end)| {
+                let step = (end - start) / count as f64;
+                (1..=count).map(move |k| {
+                    if k == count {
+                        end
+                    } else {
+                        start + k as f64 * step
+                    }
+                })
+            })
+            .collect();
         let first = distance_m[0];
         let kappa_at = |s: f64, seg: &mut usize| -> f64 {
             while *seg + 1 < distance_m.len() && distance_m[*seg + 1] < s {
@@ -102,9 +145,9 @@ impl Track {
         };
         let (mut x, mut y, mut heading) = (0.0f64, 0.0f64, 0.0f64);
         let mut elements = Vec::with_capacity(n);
-        for e in 0..n {
-            let s_start = e as f64 * step;
-            let s_end = ((e + 1) as f64 * step).min(length_m);
+        let mut s_start = 0.0;
+        for &s_end in &ends_m {
+            let step = s_end - s_start;
             // The element's own turning over its length (MODEL.md §3), not a sample.
             let k = mean_over(s_start, s_end);
             let k = if k.abs() < 1e-9 { 0.0 } else { k };
@@ -130,6 +173,7 @@ impl Track {
                 end_distance_m: s_end,
                 end: Point2::new(x, y),
             });
+            s_start = s_end;
         }
         Ok(Track {
             name: name.to_string(),

@@ -331,7 +331,7 @@ fn arc_through(chord_m: f64, turn: f64) -> (f64, f64) {
 
 /// Two neighbouring curvatures, 1/m, differ by more than a quarter of the larger (and by
 /// more than a 1 km radius's): a break in the line, not its smooth change.
-fn curvature_jumps(a_1pm: f64, b_1pm: f64) -> bool {
+pub(crate) fn curvature_jumps(a_1pm: f64, b_1pm: f64) -> bool {
     (a_1pm - b_1pm).abs() > 0.25 * a_1pm.abs().max(b_1pm.abs()) + 1e-3
 }
 

@@ -145,44 +145,85 @@ fn every_shipped_generated_track_is_within_0_05_percent_of_its_exact_lap() {
     }
 }
 
+/// Random pieces with lengths at any millimetre, so that the joins fall anywhere on a
+/// 0.5 m grid; `sine` adds variable-radius turns.
+fn random_spec(rng: &mut Rng, name: String, sine: bool) -> TrackSpec {
+    let pieces = (0..6 + rng.below(8))
+        .map(|_| match rng.below(4) {
+            0 => Piece::Straight {
+                length_m: rng.range(2.0, 60.0),
+            },
+            1 if sine => Piece::Sine {
+                length_m: rng.range(8.0, 40.0),
+                angle_deg: rng.range(20.0, 150.0),
+                turn: if rng.below(2) == 0 {
+                    Turn::Left
+                } else {
+                    Turn::Right
+                },
+            },
+            1 => Piece::Straight {
+                length_m: rng.range(2.0, 60.0),
+            },
+            _ => Piece::Arc {
+                radius_m: rng.range(4.5, 25.0),
+                angle_deg: rng.range(10.0, 180.0),
+                turn: if rng.below(2) == 0 {
+                    Turn::Left
+                } else {
+                    Turn::Right
+                },
+            },
+        })
+        .collect();
+    let spec = TrackSpec {
+        name,
+        closed: false,
+        piece: pieces,
+        points_m: None,
+    };
+    spec.validate().unwrap();
+    spec
+}
+
 #[test]
 fn random_piece_tracks_with_joins_anywhere_are_within_0_05_percent_of_their_exact_lap() {
     let mut rng = Rng::new(14);
     for i in 0..16 {
-        // Piece lengths at any millimetre: the joins fall anywhere on a 0.5 m grid.
-        let pieces = (0..6 + rng.below(8))
-            .map(|_| match rng.below(4) {
-                0 => Piece::Straight {
-                    length_m: rng.range(2.0, 60.0),
-                },
-                1 => Piece::Sine {
-                    length_m: rng.range(8.0, 40.0),
-                    angle_deg: rng.range(20.0, 150.0),
-                    turn: if rng.below(2) == 0 {
-                        Turn::Left
-                    } else {
-                        Turn::Right
-                    },
-                },
-                _ => Piece::Arc {
-                    radius_m: rng.range(4.5, 25.0),
-                    angle_deg: rng.range(10.0, 180.0),
-                    turn: if rng.below(2) == 0 {
-                        Turn::Left
-                    } else {
-                        Turn::Right
-                    },
-                },
-            })
-            .collect();
-        let spec = TrackSpec {
-            name: format!("random {i}"),
-            closed: false,
-            piece: pieces,
-            points_m: None,
-        };
-        spec.validate().unwrap();
+        let spec = random_spec(&mut rng, format!("random {i}"), true);
         assert_converged(&spec.name, &spec, &spec.track(0.5).unwrap());
+    }
+}
+
+#[test]
+fn segment_tables_are_cut_at_their_joins_and_within_0_05_percent_of_their_exact_lap() {
+    // The same pieces written as an OptimumLap-style segment table and imported: its
+    // joins are breaks in the curvature profile, and elements are cut there.
+    let dir = crate::common::temp_dir("convergence_segments");
+    let mut rng = Rng::new(15);
+    for i in 0..8 {
+        let spec = random_spec(&mut rng, format!("segments {i}"), false);
+        let mut csv = String::from("type,length_m,radius_m\n");
+        for piece in &spec.piece {
+            csv += &match *piece {
+                Piece::Straight { length_m } => format!("straight,{length_m},\n"),
+                Piece::Arc {
+                    radius_m,
+                    angle_deg,
+                    turn,
+                } => format!(
+                    "{},{},{radius_m}\n",
+                    if turn == Turn::Left { "left" } else { "right" },
+                    radius_m * angle_deg.to_radians()
+                ),
+                Piece::Sine { .. } => unreachable!("no sine turns in a segment table"),
+            };
+        }
+        let path = dir.join(format!("segments_{i}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        let track = lapsim::input::load_track(&path, &Default::default()).unwrap();
+        assert!(!track.closed);
+        assert_converged(&spec.name, &spec, &track);
     }
 }
 
