@@ -8,6 +8,7 @@ use super::xy_csv::Table;
 use super::ImportOptions;
 use crate::error::{Error, Result};
 use crate::track::source::{Geometry, TrackSource};
+use crate::track::MAX_ELEMENTS;
 use std::path::Path;
 
 const DISTANCE: [&str; 6] = [
@@ -31,6 +32,15 @@ const CURVATURE: [&str; 5] = [
 const CLOSING_TURN_RAD: f64 = 0.2;
 /// See [`CLOSING_TURN_RAD`].
 const CLOSING_FRACTION: f64 = 0.02;
+
+/// Longest profile or segment table accepted, m: [`MAX_ELEMENTS`] elements at the longest
+/// element length (50 m, `--element-length`). Nothing longer can become a track, so it is
+/// refused before any loop walks it.
+pub(crate) const MAX_LENGTH_M: f64 = MAX_ELEMENTS as f64 * 50.0;
+
+/// Most integration steps [`closes_on_itself`] takes over the whole profile (beyond one
+/// per row): its steps are 1 m, or longer on a profile over this many metres.
+const CLOSING_STEPS: f64 = 1.0e6;
 
 /// Read a curvature profile. It is a circuit when `opts.closed` says so or when its
 /// curvature closes the line (a full turn that ends where it began); a circuit's length is
@@ -110,6 +120,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         open_m: last_m,
         circuit_m: last_m + steps[steps.len() / 2],
     };
+    check_length(path, None, lengths.open_m)?;
     Ok(profile_source(
         table.name(),
         distance_m,
@@ -118,6 +129,21 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         opts.closed,
         notes,
     ))
+}
+
+/// Refuse a course longer than [`MAX_LENGTH_M`] (before anything walks it); `line` is
+/// the row that takes it over, when one does.
+pub(crate) fn check_length(path: &Path, line: Option<usize>, length_m: f64) -> Result<()> {
+    if length_m <= MAX_LENGTH_M {
+        return Ok(());
+    }
+    Err(Error::Parse {
+        path: path.into(),
+        line,
+        message: format!(
+            "the course is {length_m:.3e} m long, over the limit of {MAX_LENGTH_M:.1e} m ({MAX_ELEMENTS} elements of at most 50 m): check the distances (metres?)"
+        ),
+    })
 }
 
 /// The length of a profile as an open course and as a circuit, m.
@@ -175,10 +201,17 @@ pub(crate) fn profile_source(
 }
 
 /// Whether a profile (linear between samples, the last joining the first at
-/// `length_m`) turns through ±360° and ends near where it began.
+/// `length_m`) turns through ±360° and ends near where it began. Steps of 1 m, longer on
+/// a profile over [`CLOSING_STEPS`] m, so the work is bounded by the row count plus
+/// [`CLOSING_STEPS`] whatever the distances say.
 pub(crate) fn closes_on_itself(distance_m: &[f64], curvature_1pm: &[f64], length_m: f64) -> bool {
     let (mut x, mut y, mut heading) = (0.0f64, 0.0f64, 0.0f64);
     let n = distance_m.len();
+    let total = length_m - distance_m[0];
+    if !(total.is_finite() && total > 0.0) {
+        return false;
+    }
+    let max_step_m = (total / CLOSING_STEPS).max(1.0);
     for i in 0..n {
         let (s0, k0) = (distance_m[i], curvature_1pm[i]);
         let (s1, k1) = if i + 1 < n {
@@ -186,8 +219,8 @@ pub(crate) fn closes_on_itself(distance_m: &[f64], curvature_1pm: &[f64], length
         } else {
             (length_m, curvature_1pm[0])
         };
-        // Sub-steps of at most 1 m: midpoint rule on the heading.
-        let parts = ((s1 - s0) / 1.0).ceil().max(1.0) as usize;
+        // Sub-steps of at most `max_step_m`: midpoint rule on the heading.
+        let parts = ((s1 - s0) / max_step_m).ceil().max(1.0) as usize;
         let ds = (s1 - s0) / parts as f64;
         for p in 0..parts {
             let t = (p as f64 + 0.5) / parts as f64;
@@ -198,7 +231,27 @@ pub(crate) fn closes_on_itself(distance_m: &[f64], curvature_1pm: &[f64], length
             heading += k * ds;
         }
     }
-    let total = length_m - distance_m[0];
     (heading.abs() - std::f64::consts::TAU).abs() < CLOSING_TURN_RAD
         && x.hypot(y) < CLOSING_FRACTION * total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// A circle closes at any size, also where the steps are longer than 1 m (a profile
+    /// over [`CLOSING_STEPS`] m); a straight and a half circle do not.
+    #[test]
+    fn circles_close_at_any_size_and_arcs_do_not() {
+        for r in [10.0, 1.0e3, 1.0e6, 3.0e7] {
+            let length = TAU * r;
+            let d = [0.0, length / 3.0, 2.0 * length / 3.0];
+            let k = [1.0 / r; 3];
+            assert!(closes_on_itself(&d, &k, length), "r = {r}");
+            let half = [0.0, length / 6.0, length / 3.0];
+            assert!(!closes_on_itself(&half, &k, length / 2.0), "half, r = {r}");
+            assert!(!closes_on_itself(&d, &[0.0; 3], length), "straight {r}");
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! §2): `type,length_m,radius_m` rows, type straight / left / right (case-insensitive),
 //! turned into an exact piecewise-constant curvature profile.
 
-use super::profile_csv::{profile_source, Lengths};
+use super::profile_csv::{check_length, profile_source, Lengths};
 use super::xy_csv::Table;
 use super::ImportOptions;
 use crate::error::{Error, Result};
@@ -94,6 +94,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                 }
             }
         };
+        check_length(path, Some(row.line), start_m + length)?;
         let edge = EDGE_M.min(0.25 * length);
         distance_m.extend([start_m + edge, start_m + length - edge]);
         curvature_1pm.extend([curvature, curvature]);

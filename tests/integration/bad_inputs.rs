@@ -566,6 +566,35 @@ fn cases() -> Vec<Case> {
                 "`zigzag`",
             ],
         ),
+        // Hangs (issue 15 defect 1): lengths from the file bound every loop before it
+        // starts, so these are refused at once instead of walking 1e15 m a metre at a time.
+        case(
+            "profile_1e15_m",
+            vec![(
+                "p.csv",
+                text("distance_m,curvature_1pm\n0,0\n1,0.01\n1e15,0\n"),
+            )],
+            &["run", "--track", "{d}/p.csv"],
+            &["{d}/p.csv", "1.000e15 m long", "over the limit of 2.5e8 m"],
+        ),
+        case(
+            "profile_1e8_m",
+            vec![(
+                "p.csv",
+                text("distance_m,curvature_1pm\n0,0\n1,0.01\n1e8,0\n"),
+            )],
+            &["run", "--track", "{d}/p.csv"],
+            &["{d}/p.csv", "elements is more than the limit of 5000000"],
+        ),
+        case(
+            "segments_1e15_m_straight",
+            vec![(
+                "s.csv",
+                text("type,length_m,radius_m\nleft,10,5\nstraight,1e15,\nleft,10,5\n"),
+            )],
+            &["run", "--track", "{d}/s.csv"],
+            &["{d}/s.csv", "line 3", "over the limit of 2.5e8 m"],
+        ),
         // Logged speed (--log, compare).
         case(
             "log_distance_backwards",
