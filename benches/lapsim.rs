@@ -251,6 +251,53 @@ fn main() {
         },
     );
     let _ = std::fs::remove_file(&big_png);
+    // A 10⁶-row GPS log (a 100 Hz logger over 2¾ hours): 250 laps of a 100 m circle,
+    // 4000 fixes a lap, with ±0.3 m of noise; its lap split, then the whole import (of
+    // the same circle without noise: the import's smoothing is not what is measured).
+    let gps_m: Vec<nalgebra::Point2<f64>> = {
+        let mut rng = 1u64;
+        let mut noise = move || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            0.6 * ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+        };
+        (0..1_000_000u32)
+            .map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i % 4000) / 4000.0;
+                nalgebra::Point2::new(100.0 * a.cos() + noise(), 100.0 * a.sin() + noise())
+            })
+            .collect()
+    };
+    case("gps: lap split", "10⁶ fixes".into(), &mut || {
+        black_box(lapsim::track::gps::split_laps(
+            &gps_m,
+            lapsim::track::gps::GATE_HALF_WIDTH_M,
+        ));
+    });
+    let gps_csv = std::env::temp_dir().join(format!("lapsim-bench-{}.csv", std::process::id()));
+    if "gps: import".contains(filter.as_str()) {
+        let (lat0, lon0) = (42.0_f64, -83.0_f64);
+        let mut s = String::from("time_s,latitude,longitude,speed_mps\n");
+        for i in 0..1_000_000u32 {
+            let a = std::f64::consts::TAU * f64::from(i % 4000) / 4000.0;
+            let lat = lat0 + 100.0 * a.sin() / 111_320.0;
+            let lon = lon0 + 100.0 * a.cos() / (111_320.0 * lat0.to_radians().cos());
+            s.push_str(&format!(
+                "{:.2},{lat:.7},{lon:.7},15.7\n",
+                f64::from(i) * 0.01
+            ));
+        }
+        std::fs::write(&gps_csv, s).unwrap();
+    }
+    case(
+        "gps: import, CSV → track",
+        "10⁶ rows".into(),
+        &mut || {
+            black_box(lapsim::input::tracks::load(&gps_csv, &TrackOptions::default()).unwrap());
+        },
+    );
+    let _ = std::fs::remove_file(&gps_csv);
     let out = std::env::temp_dir().join(format!("lapsim-bench-{}", std::process::id()));
     case(
         "lapsim run (process, all outputs)",

@@ -210,27 +210,127 @@ fn gate_at(points: &[Point2<f64>], index: usize, half_width_m: f64) -> Option<Ga
 /// Indices where the path crosses the gate forwards (the first point past it), after the
 /// gate's own point. Hysteresis: a crossing only counts once the path has been more than
 /// two gate widths away since the last one, so GPS jitter at the line counts once.
-fn crossings(points: &[Point2<f64>], gate: &Gate) -> Vec<usize> {
+///
+/// Only the segments [`SegmentGrid::near`] returns are looked at: a segment it leaves out
+/// starts more than two gate widths from the gate (so it arms it) and cannot cross it,
+/// which gives the same crossings as a walk over every segment.
+fn crossings(points: &[Point2<f64>], gate: &Gate, grid: &SegmentGrid) -> Vec<usize> {
     let normal = Vector2::new(-gate.heading.y, gate.heading.x);
     let along = |p: &Point2<f64>| (p - gate.at).dot(&gate.heading);
     let mut armed = false;
     let mut out = Vec::new();
-    for i in gate.index..points.len().saturating_sub(1) {
-        let (a, b) = (points[i], points[i + 1]);
-        if (a - gate.at).norm() > 2.0 * gate.half_width_m {
-            armed = true;
+    let mut next = gate.index;
+    for (first, end) in grid.near(gate.at, 2.0 * gate.half_width_m, gate.index) {
+        if first > next {
+            armed = true; // a segment left out in between started far from the gate
         }
-        let (sa, sb) = (along(&a), along(&b));
-        if armed && sa < 0.0 && sb >= 0.0 {
-            let f = -sa / (sb - sa);
-            let cross = a + f * (b - a);
-            if (cross - gate.at).dot(&normal).abs() <= gate.half_width_m {
-                out.push(i + 1);
-                armed = false;
+        for i in first..end {
+            let (a, b) = (points[i], points[i + 1]);
+            if (a - gate.at).norm() > 2.0 * gate.half_width_m {
+                armed = true;
+            }
+            let (sa, sb) = (along(&a), along(&b));
+            if armed && sa < 0.0 && sb >= 0.0 {
+                let f = -sa / (sb - sa);
+                let cross = a + f * (b - a);
+                if (cross - gate.at).dot(&normal).abs() <= gate.half_width_m {
+                    out.push(i + 1);
+                    armed = false;
+                }
             }
         }
+        next = end;
     }
     out
+}
+
+/// The path's segments (`i` joins points `i` and `i + 1`) filed by the square cells their
+/// bounding boxes touch, as runs of consecutive indices, so the segments near a point are
+/// found without a walk over the whole path. Segments whose boxes span more than
+/// [`SegmentGrid::MAX_SPAN`] cells a side (glitch-length steps) are kept in one list
+/// every query returns.
+struct SegmentGrid {
+    cell_m: f64,
+    cells: std::collections::HashMap<(i64, i64), Vec<(usize, usize)>>,
+    long: Vec<(usize, usize)>,
+    segments: usize,
+}
+
+impl SegmentGrid {
+    const MAX_SPAN: i64 = 4;
+
+    /// Cells of at least `min_cell_m`, and twice the median step (a sparse log's steps
+    /// stay within a few cells).
+    fn new(points: &[Point2<f64>], min_cell_m: f64) -> SegmentGrid {
+        let segments = points.len().saturating_sub(1);
+        let mut steps: Vec<f64> = points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        let median_m = if steps.is_empty() {
+            0.0
+        } else {
+            let k = steps.len() / 2;
+            *steps.select_nth_unstable_by(k, f64::total_cmp).1
+        };
+        let mut cell_m = min_cell_m.max(2.0 * median_m);
+        if !(cell_m.is_finite() && cell_m > 0.0) {
+            cell_m = 1.0;
+        }
+        let mut grid = SegmentGrid {
+            cell_m,
+            cells: std::collections::HashMap::new(),
+            long: Vec::new(),
+            segments,
+        };
+        let push = |runs: &mut Vec<(usize, usize)>, i: usize| match runs.last_mut() {
+            Some(run) if run.1 == i => run.1 = i + 1,
+            _ => runs.push((i, i + 1)),
+        };
+        for i in 0..segments {
+            let (a, b) = (points[i], points[i + 1]);
+            let (x0, x1) = (grid.cell(a.x.min(b.x)), grid.cell(a.x.max(b.x)));
+            let (y0, y1) = (grid.cell(a.y.min(b.y)), grid.cell(a.y.max(b.y)));
+            if x1 - x0 >= Self::MAX_SPAN || y1 - y0 >= Self::MAX_SPAN {
+                push(&mut grid.long, i);
+                continue;
+            }
+            for cx in x0..=x1 {
+                for cy in y0..=y1 {
+                    push(grid.cells.entry((cx, cy)).or_default(), i);
+                }
+            }
+        }
+        grid
+    }
+
+    fn cell(&self, v: f64) -> i64 {
+        (v / self.cell_m).floor() as i64
+    }
+
+    /// Runs `(first, end)` of segment indices from `from` on, in order and disjoint,
+    /// holding every segment whose box touches the square of half side `r_m` about `c`
+    /// (and perhaps others).
+    fn near(&self, c: Point2<f64>, r_m: f64, from: usize) -> Vec<(usize, usize)> {
+        let mut runs: Vec<(usize, usize)> = self.long.clone();
+        for cx in self.cell(c.x - r_m)..=self.cell(c.x + r_m) {
+            for cy in self.cell(c.y - r_m)..=self.cell(c.y + r_m) {
+                if let Some(r) = self.cells.get(&(cx, cy)) {
+                    runs.extend_from_slice(r);
+                }
+            }
+        }
+        runs.sort_unstable();
+        let mut merged: Vec<(usize, usize)> = Vec::with_capacity(runs.len());
+        for (first, end) in runs {
+            let (first, end) = (first.max(from), end.min(self.segments));
+            if first >= end {
+                continue;
+            }
+            match merged.last_mut() {
+                Some(last) if first <= last.1 => last.1 = last.1.max(end),
+                _ => merged.push((first, end)),
+            }
+        }
+        merged
+    }
 }
 
 /// Split a path into laps at a start gate of half width `half_width_m`.
@@ -252,6 +352,7 @@ pub fn split_laps(points: &[Point2<f64>], half_width_m: f64) -> LapSplit {
     }
     let total_m = path_length_m(points);
     let limit_m = (0.5 * total_m).min(MAX_SEARCH_M);
+    let grid = SegmentGrid::new(points, half_width_m);
     let mut best: Option<(Gate, f64, Vec<usize>)> = None;
     let (mut distance_m, mut next_m) = (0.0, 0.0);
     for i in 0..points.len() - 1 {
@@ -271,7 +372,7 @@ pub fn split_laps(points: &[Point2<f64>], half_width_m: f64) -> LapSplit {
         if none.gate.is_none() {
             none.gate = Some(gate);
         }
-        let found = crossings(points, &gate);
+        let found = crossings(points, &gate, &grid);
         if best.as_ref().is_none_or(|b| found.len() > b.2.len()) {
             best = Some((gate, distance_m, found));
         }
@@ -302,6 +403,84 @@ pub fn split_laps(points: &[Point2<f64>], half_width_m: f64) -> LapSplit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The walk over every segment that [`crossings`] shortens: the reference it must equal.
+    /// Indices where the path crosses the gate forwards (the first point past it), after the
+    /// gate's own point. Hysteresis: a crossing only counts once the path has been more than
+    /// two gate widths away since the last one, so GPS jitter at the line counts once.
+    fn crossings_by_walk(points: &[Point2<f64>], gate: &Gate) -> Vec<usize> {
+        let normal = Vector2::new(-gate.heading.y, gate.heading.x);
+        let along = |p: &Point2<f64>| (p - gate.at).dot(&gate.heading);
+        let mut armed = false;
+        let mut out = Vec::new();
+        for i in gate.index..points.len().saturating_sub(1) {
+            let (a, b) = (points[i], points[i + 1]);
+            if (a - gate.at).norm() > 2.0 * gate.half_width_m {
+                armed = true;
+            }
+            let (sa, sb) = (along(&a), along(&b));
+            if armed && sa < 0.0 && sb >= 0.0 {
+                let f = -sa / (sb - sa);
+                let cross = a + f * (b - a);
+                if (cross - gate.at).dot(&normal).abs() <= gate.half_width_m {
+                    out.push(i + 1);
+                    armed = false;
+                }
+            }
+        }
+        out
+    }
+
+    /// Random walks that keep coming back near the origin, and gates on them: the grid
+    /// finds exactly the crossings a walk over every segment finds.
+    #[test]
+    fn crossings_match_a_walk_over_every_segment() {
+        let mut state = 12345u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut total = 0;
+        for path in 0..20 {
+            let step_m = [0.2, 1.0, 7.0, 40.0][path % 4];
+            // Ten noisy laps of a circle of 300 steps, each at its own offset, with
+            // jitter along and across and a rare glitch far off.
+            let r_m = 300.0 * step_m / std::f64::consts::TAU;
+            let mut pts = Vec::new();
+            for _ in 0..10 {
+                let offset_m = (uniform() - 0.5) * 30.0;
+                for j in 0..300 {
+                    let t = std::f64::consts::TAU * (j as f64 + 2.0 * (uniform() - 0.5)) / 300.0;
+                    let r = r_m + offset_m + (uniform() - 0.5) * 3.0 * step_m;
+                    let glitch = if uniform() < 0.002 { 80.0 } else { 0.0 };
+                    pts.push(Point2::new(r * t.sin() + glitch, r_m - r * t.cos()));
+                }
+            }
+            for hw in [1.0, GATE_HALF_WIDTH_M, 25.0] {
+                let grid = SegmentGrid::new(&pts, hw);
+                for k in 0..30 {
+                    let index = (uniform() * 2900.0) as usize;
+                    let Some(gate) = gate_at(&pts, index, hw) else {
+                        continue;
+                    };
+                    let found = crossings(&pts, &gate, &grid);
+                    total += found.len();
+                    assert_eq!(
+                        found,
+                        crossings_by_walk(&pts, &gate),
+                        "path {path}, half width {hw}, gate {k} at {index}"
+                    );
+                }
+            }
+        }
+        eprintln!("{total} crossings");
+        assert!(
+            total > 1000,
+            "the walks come back through their gates: {total}"
+        );
+    }
 
     /// Fixes on a circle of radius `r_m` about (lat0, lon0), `n` per lap, `laps` laps.
     fn circle(lat0: f64, lon0: f64, r_m: f64, n: usize, laps: usize) -> Vec<LatLon> {

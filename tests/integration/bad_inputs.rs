@@ -1043,9 +1043,10 @@ fn an_output_folder_without_write_permission_is_refused() {
     assert!(files_under(&out).is_empty(), "{:?}", files_under(&out));
 }
 
-/// A GPS log with 10⁶ rows (a 100 Hz logger over 2¾ hours) imports and runs, fast.
+/// A GPS log with 10⁶ rows (a 100 Hz logger over 2¾ hours) imports and runs at its
+/// length. How fast is measured by `cargo bench -- gps:`, not here.
 #[test]
-fn a_gps_log_of_a_million_rows_runs_in_seconds() {
+fn a_gps_log_of_a_million_rows_imports_at_its_length() {
     let dir = temp_dir("big_gps");
     let path = dir.join("log.csv");
     let mut s = String::with_capacity(40_000_000);
@@ -1063,7 +1064,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
     }
     std::fs::write(&path, s).unwrap();
     let out = dir.join("out");
-    let t = std::time::Instant::now();
     let o = lapsim(&[
         "run",
         "--track",
@@ -1074,7 +1074,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let took = t.elapsed().as_secs_f64();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let length = json["distance_m"].as_f64().unwrap();
@@ -1083,8 +1082,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
         "{length}"
     );
     assert_eq!(json["closed"], true);
-    eprintln!("10⁶ GPS rows: {took:.2} s");
-    assert!(took < 15.0, "{took} s for 10⁶ rows");
 }
 
 /// A log in the middle of the Pacific and one across the antimeridian are real places:
