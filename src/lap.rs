@@ -100,7 +100,15 @@ fn rows<'a, V: VehicleModel + ?Sized>(
         let v_ave = 0.5 * (v_in + v_out);
         let dt = el.length_m / v_ave;
         let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
+        // The step solved m·a + drag = F(v_ave) to the solver's tolerance only, so the node
+        // speeds can imply a little more drive than the car has (80.0005 kW on an 80 kW
+        // car): the force the step used is at most the full-throttle force at v_ave.
         let force_n = vehicle.tyre_force_n(v_ave, a_long);
+        let force_n = if force_n > 0.0 {
+            force_n.min(vehicle.accel_force_n(v_ave, el.curvature_1pm) + vehicle.drag_n(v_ave))
+        } else {
+            force_n
+        };
         let power_kw = vehicle.motor_power_w(v_ave, force_n) / 1000.0;
         time_s += dt;
         energy_kj += power_kw * dt;

@@ -64,9 +64,11 @@ pub fn assert_physical_for(spec: &CarSpec, name: &str, track: &Track, lap: &Lap)
             r.element,
             r.v_ave_mps
         );
+        // Reported power never above the car's (issue 15 defect 5: it read 80.0005 kW),
+        // up to the rounding of P·η / v · v / η.
         let p_max = spec.powertrain.max_power_kw;
         assert!(
-            r.power_kw <= p_max * (1.0 + 1e-3) + 1e-3,
+            r.power_kw <= p_max * (1.0 + 1e-12),
             "{name}: power {} kW",
             r.power_kw
         );
