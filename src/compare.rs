@@ -9,13 +9,44 @@ use crate::logged::SpeedLog;
 /// How far, m, a log may be shifted along the track to line up with the simulation.
 pub const MAX_SHIFT_M: f64 = 25.0;
 
+/// Pearson correlation of simulated and logged speed with its 95 % confidence bounds
+/// (Fisher z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Correlation {
+    /// The correlation, in [−1, 1].
+    pub r: f64,
+    /// Its 95 % bounds.
+    pub ci95: (f64, f64),
+}
+
+/// Why a correlation cannot be computed: it needs speeds that vary on both sides (on a
+/// steady circle both are constant). Reported as undefined, never as a made-up 0 or NaN.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Undefined {
+    /// Every logged speed compared is the same.
+    LoggedConstant,
+    /// Every simulated speed compared is the same.
+    SimulatedConstant,
+    /// Both vary, yet the sums overflow (speeds far beyond any car's).
+    NotANumber,
+}
+
+impl Undefined {
+    /// The reason in words, for reports.
+    pub fn reason(self) -> &'static str {
+        match self {
+            Undefined::LoggedConstant => "the logged speed is constant",
+            Undefined::SimulatedConstant => "the simulated speed is constant",
+            Undefined::NotANumber => "it is not a number",
+        }
+    }
+}
+
 /// The result of comparing a simulated lap with a logged one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
-    /// Pearson correlation of simulated and logged speed.
-    pub correlation: f64,
-    /// 95 % confidence bounds of the correlation (Fisher z).
-    pub correlation_ci95: (f64, f64),
+    /// Correlation of simulated and logged speed, or why it has none.
+    pub correlation: std::result::Result<Correlation, Undefined>,
     /// Root-mean-square speed difference, m/s.
     pub speed_rmse_mps: f64,
     /// Simulated lap time, s.
@@ -49,8 +80,12 @@ fn sim_at(lap: &Lap, distance_m: f64) -> (f64, f64) {
     (v, t0 + f * (r.time_s - t0))
 }
 
-/// Pearson correlation of two equally long series.
-pub fn pearson(a: &[f64], b: &[f64]) -> f64 {
+/// Pearson correlation of two equally long series; `None` where it is undefined (fewer
+/// than two samples, either series constant, or sums that overflow).
+pub fn pearson(a: &[f64], b: &[f64]) -> Option<f64> {
+    if a.len() < 2 || a.len() != b.len() {
+        return None;
+    }
     let n = a.len() as f64;
     let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
     let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
@@ -59,10 +94,8 @@ pub fn pearson(a: &[f64], b: &[f64]) -> f64 {
         saa += (x - ma) * (x - ma);
         sbb += (y - mb) * (y - mb);
     }
-    if saa == 0.0 || sbb == 0.0 {
-        return 0.0;
-    }
-    sab / (saa * sbb).sqrt()
+    let r = sab / (saa * sbb).sqrt();
+    (saa > 0.0 && sbb > 0.0 && r.is_finite()).then(|| r.clamp(-1.0, 1.0))
 }
 
 /// 95 % bounds of a correlation `r` from `n` samples, by Fisher's z.
@@ -97,7 +130,7 @@ fn correlation_at(lap: &Lap, log: &SpeedLog, shift_m: f64) -> f64 {
     }
     let sim: Vec<f64> = p.iter().map(|x| x.1).collect();
     let logged: Vec<f64> = p.iter().map(|x| log.speed_mps[x.0]).collect();
-    pearson(&sim, &logged)
+    pearson(&sim, &logged).unwrap_or(f64::NEG_INFINITY)
 }
 
 /// The shift within ±[`MAX_SHIFT_M`] that correlates best: a coarse scan, then a finer one.
@@ -130,7 +163,16 @@ pub fn compare(lap: &Lap, log: &SpeedLog) -> Option<Comparison> {
     }
     let sim: Vec<f64> = p.iter().map(|x| x.1).collect();
     let logged: Vec<f64> = p.iter().map(|x| log.speed_mps[x.0]).collect();
-    let correlation = pearson(&sim, &logged);
+    let constant = |v: &[f64]| v.iter().all(|&x| x == v[0]);
+    let correlation = match pearson(&sim, &logged) {
+        Some(r) => Ok(Correlation {
+            r,
+            ci95: fisher_ci95(r, sim.len()),
+        }),
+        None if constant(&logged) => Err(Undefined::LoggedConstant),
+        None if constant(&sim) => Err(Undefined::SimulatedConstant),
+        None => Err(Undefined::NotANumber),
+    };
     let rmse = (sim
         .iter()
         .zip(&logged)
@@ -149,7 +191,6 @@ pub fn compare(lap: &Lap, log: &SpeedLog) -> Option<Comparison> {
         .collect();
     Some(Comparison {
         correlation,
-        correlation_ci95: fisher_ci95(correlation, sim.len()),
         speed_rmse_mps: rmse,
         lap_time_sim_s: last.2 - first.2,
         lap_time_log_s: log.time_s[last.0] - log_t0,
@@ -266,13 +307,26 @@ mod tests {
     #[test]
     fn pearson_and_fisher_bounds_match_hand_values() {
         let a = [1.0, 2.0, 3.0, 4.0, 5.0];
-        assert!((pearson(&a, &[2.0, 4.0, 6.0, 8.0, 10.0]) - 1.0).abs() < 1e-12);
-        assert!((pearson(&a, &[5.0, 4.0, 3.0, 2.0, 1.0]) + 1.0).abs() < 1e-12);
+        assert!((pearson(&a, &[2.0, 4.0, 6.0, 8.0, 10.0]).unwrap() - 1.0).abs() < 1e-12);
+        assert!((pearson(&a, &[5.0, 4.0, 3.0, 2.0, 1.0]).unwrap() + 1.0).abs() < 1e-12);
+        // x against x² about 0 has no linear part: exactly 0, a defined correlation.
+        let x = [-2.0, -1.0, 0.0, 1.0, 2.0];
+        assert_eq!(pearson(&x, &x.map(|v| v * v)), Some(0.0));
         // r = 0.8067 from 10 000 samples: bounds close around it (thesis §3.4 reports
         // 0.8028–0.8105 for its own sample count).
         let (lo, hi) = fisher_ci95(0.8067, 10_000);
         assert!(lo < 0.8067 && hi > 0.8067 && hi - lo < 0.02, "{lo} {hi}");
         let z = 0.8067_f64.atanh();
         assert!((lo - (z - 1.959963985 / (9997.0_f64).sqrt()).tanh()).abs() < 1e-12);
+    }
+
+    /// A constant series has no correlation with anything: `None`, not 0.
+    #[test]
+    fn a_constant_series_has_no_correlation() {
+        let a = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(pearson(&a, &[7.0; 4]), None);
+        assert_eq!(pearson(&[7.0; 4], &a), None);
+        assert_eq!(pearson(&[1.0], &[2.0]), None);
+        assert_eq!(pearson(&[0.0, 1e300], &[0.0, 1e300]), None, "overflow");
     }
 }

@@ -71,16 +71,15 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         ),
     };
     let cmp = compare::compare(&lap, &log).ok_or_else(no_overlap)?;
-    let undefined = undefined_correlation(&cmp, &log_path)?;
+    check_finite(&cmp, &log_path)?;
     let fitted = if args.fit || args.fit_save.is_some() {
         Some(compare::fit(&sweep, &car, &l.overrides, &log)?.ok_or_else(no_overlap)?)
     } else {
         None
     };
-    let fit_undefined = match &fitted {
-        Some(f) => undefined_correlation(&f.after, &log_path)?,
-        None => None,
-    };
+    if let Some(f) = &fitted {
+        check_finite(&f.after, &log_path)?;
+    }
     let log_name = log_path.file_name().map_or_else(
         || log_path.display().to_string(),
         |n| n.to_string_lossy().into(),
@@ -108,10 +107,8 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         output::write_files(&args.out, &files)?;
     }
     let json = Json {
-        correlation: undefined.is_none().then_some(cmp.correlation),
-        correlation_ci95: undefined
-            .is_none()
-            .then_some([cmp.correlation_ci95.0, cmp.correlation_ci95.1]),
+        correlation: cmp.correlation.ok().map(|c| c.r),
+        correlation_ci95: cmp.correlation.ok().map(|c| [c.ci95.0, c.ci95.1]),
         speed_rmse_mps: cmp.speed_rmse_mps,
         lap_time_sim_s: cmp.lap_time_sim_s,
         lap_time_log_s: cmp.lap_time_log_s,
@@ -126,22 +123,20 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             grip_determined: f.grip_determined,
             power_determined: f.power_determined,
             speed_rmse_mps: f.after.speed_rmse_mps,
-            correlation: fit_undefined.is_none().then_some(f.after.correlation),
+            correlation: f.after.correlation.ok().map(|c| c.r),
             lap_time_sim_s: f.after.lap_time_sim_s,
             lap_time_error_s: f.after.lap_time_sim_s - f.after.lap_time_log_s,
         }),
     };
     print_stdout(&match args.format {
         Format::Json => serde_json::to_string_pretty(&json).expect("comparison JSON") + "\n",
-        Format::Text => text(&cmp, undefined, fitted.as_ref(), fit_undefined, &title),
+        Format::Text => text(&cmp, fitted.as_ref(), &title),
     })
 }
 
-/// Why a comparison's correlation cannot be computed, if it cannot: it needs speeds that
-/// vary on both sides (on a steady circle both are constant). Such a correlation is
-/// reported as undefined (`null` in JSON), never as a made-up 0 or NaN. Any other number
-/// that is not finite is an error.
-fn undefined_correlation(c: &Comparison, log: &std::path::Path) -> Result<Option<&'static str>> {
+/// Refuse a comparison with a number that is not finite (the correlation's own gaps
+/// are [`compare::Undefined`], reported as undefined).
+fn check_finite(c: &Comparison, log: &std::path::Path) -> Result<()> {
     let numbers = [
         ("speed RMSE", c.speed_rmse_mps),
         ("simulated lap time", c.lap_time_sim_s),
@@ -155,34 +150,16 @@ fn undefined_correlation(c: &Comparison, log: &std::path::Path) -> Result<Option
             message: format!("the {what} cannot be computed against this log (got {v})"),
         });
     }
-    let constant = |k: usize| c.trace.iter().all(|r| r[k] == c.trace[0][k]);
-    Ok(if constant(2) {
-        Some("the logged speed is constant")
-    } else if constant(1) {
-        Some("the simulated speed is constant")
-    } else if !(c.correlation.is_finite()
-        && c.correlation_ci95.0.is_finite()
-        && c.correlation_ci95.1.is_finite())
-    {
-        Some("it is not a number")
-    } else {
-        None
-    })
+    Ok(())
 }
 
-fn text(
-    c: &Comparison,
-    undefined: Option<&str>,
-    fit: Option<&Fit>,
-    fit_undefined: Option<&str>,
-    title: &str,
-) -> String {
-    let correlation = match undefined {
-        None => format!(
+fn text(c: &Comparison, fit: Option<&Fit>, title: &str) -> String {
+    let correlation = match c.correlation {
+        Ok(r) => format!(
             "{:>9.4}   (95 % bounds {:.4} – {:.4})",
-            c.correlation, c.correlation_ci95.0, c.correlation_ci95.1
+            r.r, r.ci95.0, r.ci95.1
         ),
-        Some(why) => format!("{:>9}   ({why})", "undefined"),
+        Err(why) => format!("{:>9}   ({})", "undefined", why.reason()),
     };
     let mut s = format!(
         "{title}\n\
@@ -205,9 +182,9 @@ fn text(
                 "  (not pinned down by this log)"
             }
         };
-        let r = |r: f64, why: Option<&str>| match why {
-            None => format!("{r:.4}"),
-            Some(_) => "undefined".to_string(),
+        let r = |c: &Comparison| match c.correlation {
+            Ok(r) => format!("{:.4}", r.r),
+            Err(_) => "undefined".to_string(),
         };
         s.push_str(&format!(
             "fit\n\
@@ -222,8 +199,8 @@ fn text(
             pinned(f.power_determined),
             f.after.speed_rmse_mps,
             f.before.speed_rmse_mps,
-            r(f.after.correlation, fit_undefined),
-            r(f.before.correlation, undefined),
+            r(&f.after),
+            r(&f.before),
             f.after.lap_time_sim_s - f.after.lap_time_log_s,
             f.before.lap_time_sim_s - f.before.lap_time_log_s
         ));

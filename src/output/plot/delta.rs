@@ -18,9 +18,13 @@ pub fn delta_png(cmp: &Comparison, title: &str) -> Result<Vec<u8>> {
             .iter()
             .fold((0.0_f64, 0.0_f64), |(a, b), t| (a.min(t[3]), b.max(t[3])));
         let pad = 0.08 * (hi - lo).max(0.1);
+        let r = match cmp.correlation {
+            Ok(c) => format!("{:.3}", c.r),
+            Err(_) => "undefined".into(),
+        };
         let caption = format!(
-            "{title} — time delta (sim − log), r = {:.3}, RMSE {:.2} m/s",
-            cmp.correlation, cmp.speed_rmse_mps
+            "{title} — time delta (sim − log), r = {r}, RMSE {:.2} m/s",
+            cmp.speed_rmse_mps
         );
         let mut chart = ChartBuilder::on(root)
             .caption(caption, font(TITLE_PX))
