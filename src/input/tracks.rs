@@ -401,13 +401,19 @@ pub fn reversed(mut source: TrackSource) -> TrackSource {
     source
 }
 
-/// A sidecar passed as the track: point at the map it belongs to.
+/// A sidecar passed as the track: point at the map it belongs to. It is one when the
+/// track TOML does not parse, a map of the same name stands beside it, and the file
+/// parses as a [`sidecar::Sidecar`] with at least one setting.
 fn sidecar_hint(path: &Path, e: Error) -> Error {
     let png = path.with_extension("png");
+    let is_sidecar = || {
+        super::text::read_text(path)
+            .ok()
+            .and_then(|t| toml::from_str::<sidecar::Sidecar>(&t).ok())
+            .is_some_and(|s| s != sidecar::Sidecar::default())
+    };
     match e {
-        Error::Parse { message, .. } | Error::ParseAt { message, .. }
-            if png.is_file() && message.contains("unknown field") =>
-        {
+        Error::Parse { .. } | Error::ParseAt { .. } if png.is_file() && is_sidecar() => {
             Error::Parse {
                 path: path.to_path_buf(),
                 line: None,

@@ -406,6 +406,46 @@ fn cases() -> Vec<Case> {
             &["run", "--track", "{d}/map.png", "--track-color", "#D62728"],
             &["{d}/map.png", "no scale", "--scale"],
         ),
+        // A map's sidecar passed as the track is pointed at its map; a track TOML with a
+        // typo beside a map is not taken for a sidecar (issue 15 defect 7: told apart by
+        // parsing, not by the error's text).
+        case(
+            "sidecar_as_track",
+            vec![
+                (
+                    "map.png",
+                    std::fs::read(repo("tracks/fsae_autocross.png")).unwrap(),
+                ),
+                (
+                    "map.toml",
+                    std::fs::read(repo("tracks/fsae_autocross.toml")).unwrap(),
+                ),
+            ],
+            &["run", "--track", "{d}/map.toml"],
+            &[
+                "{d}/map.toml",
+                "is the sidecar of the course map",
+                "pass --track {d}/map.png",
+            ],
+        ),
+        case(
+            "track_typo_beside_a_map",
+            vec![
+                (
+                    "map.png",
+                    std::fs::read(repo("tracks/fsae_autocross.png")).unwrap(),
+                ),
+                (
+                    "map.toml",
+                    std::fs::read_to_string(repo(U_TURN))
+                        .unwrap()
+                        .replacen("radius_m = 9.125", "radius = 9.125", 1)
+                        .into_bytes(),
+                ),
+            ],
+            &["run", "--track", "{d}/map.toml"],
+            &["{d}/map.toml", "unknown field `radius`"],
+        ),
         // GPS logs.
         case(
             "gps_no_fix",
