@@ -5,8 +5,15 @@ use crate::error::{Error, Result};
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
-/// Read a whole file; a folder given where a file belongs is named as such.
+/// Largest input file read, bytes (2 GiB): every input is read whole, so a mistaken
+/// path (a disk image, a video) is refused with one line instead of filling the memory.
+pub const MAX_INPUT_BYTES: u64 = 2 << 30;
+
+/// Read a whole file; a folder given where a file belongs is named as such, and a file
+/// over [`MAX_INPUT_BYTES`] is refused before it is read (and never read past the limit,
+/// should it grow or be a device).
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    use std::io::Read;
     if path.is_dir() {
         return Err(Error::Parse {
             path: path.into(),
@@ -14,11 +21,31 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
             message: "is a folder, expected a file".into(),
         });
     }
-    std::fs::read(path).map_err(|source| Error::Io {
+    let io = |source| Error::Io {
         path: path.into(),
         action: "cannot read",
         source,
-    })
+    };
+    let too_big = |bytes: u64| Error::Parse {
+        path: path.into(),
+        line: None,
+        message: format!(
+            "is {bytes} bytes, over the limit of {MAX_INPUT_BYTES} bytes (2 GiB) for an input file"
+        ),
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    if len > MAX_INPUT_BYTES {
+        return Err(too_big(len));
+    }
+    let mut bytes = Vec::with_capacity(len as usize);
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
 }
 
 /// Read a whole file as UTF-8 text.

@@ -1083,6 +1083,37 @@ fn an_output_folder_without_write_permission_is_refused() {
     assert!(files_under(&out).is_empty(), "{:?}", files_under(&out));
 }
 
+/// An input over 2 GiB is refused with one line before it is read (issue 15 defect 10):
+/// a sparse file, so the test writes nothing to disk and takes no time.
+#[test]
+fn an_input_file_over_2_gib_is_refused_unread() {
+    let dir = temp_dir("bad_huge_input");
+    for (name, flag) in [("huge.csv", "--track"), ("huge.toml", "--car")] {
+        let path = dir.join(name);
+        let file = std::fs::File::create(&path).unwrap();
+        file.set_len((2 << 30) + 1).unwrap();
+        let out = dir.join("out");
+        let o = lapsim(&[
+            "run",
+            flag,
+            path.to_str().unwrap(),
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(
+            err.contains(path.to_str().unwrap())
+                && err.contains("over the limit of 2147483648 bytes (2 GiB)"),
+            "{name}: {err}"
+        );
+        assert!(o.stdout.is_empty() && !out.exists(), "{name}");
+        std::fs::remove_file(&path).unwrap();
+    }
+}
+
 /// A GPS log with 10⁶ rows (a 100 Hz logger over 2¾ hours) imports and runs at its
 /// length. How fast is measured by `cargo bench -- gps:`, not here.
 #[test]
