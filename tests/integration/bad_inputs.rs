@@ -406,6 +406,46 @@ fn cases() -> Vec<Case> {
             &["run", "--track", "{d}/map.png", "--track-color", "#D62728"],
             &["{d}/map.png", "no scale", "--scale"],
         ),
+        // A map's sidecar passed as the track is pointed at its map; a track TOML with a
+        // typo beside a map is not taken for a sidecar (issue 15 defect 7: told apart by
+        // parsing, not by the error's text).
+        case(
+            "sidecar_as_track",
+            vec![
+                (
+                    "map.png",
+                    std::fs::read(repo("tracks/fsae_autocross.png")).unwrap(),
+                ),
+                (
+                    "map.toml",
+                    std::fs::read(repo("tracks/fsae_autocross.toml")).unwrap(),
+                ),
+            ],
+            &["run", "--track", "{d}/map.toml"],
+            &[
+                "{d}/map.toml",
+                "is the sidecar of the course map",
+                "pass --track {d}/map.png",
+            ],
+        ),
+        case(
+            "track_typo_beside_a_map",
+            vec![
+                (
+                    "map.png",
+                    std::fs::read(repo("tracks/fsae_autocross.png")).unwrap(),
+                ),
+                (
+                    "map.toml",
+                    std::fs::read_to_string(repo(U_TURN))
+                        .unwrap()
+                        .replacen("radius_m = 9.125", "radius = 9.125", 1)
+                        .into_bytes(),
+                ),
+            ],
+            &["run", "--track", "{d}/map.toml"],
+            &["{d}/map.toml", "unknown field `radius`"],
+        ),
         // GPS logs.
         case(
             "gps_no_fix",
@@ -565,6 +605,35 @@ fn cases() -> Vec<Case> {
                 "straight, left or right",
                 "`zigzag`",
             ],
+        ),
+        // Hangs (issue 15 defect 1): lengths from the file bound every loop before it
+        // starts, so these are refused at once instead of walking 1e15 m a metre at a time.
+        case(
+            "profile_1e15_m",
+            vec![(
+                "p.csv",
+                text("distance_m,curvature_1pm\n0,0\n1,0.01\n1e15,0\n"),
+            )],
+            &["run", "--track", "{d}/p.csv"],
+            &["{d}/p.csv", "1.000e15 m long", "over the limit of 2.5e8 m"],
+        ),
+        case(
+            "profile_1e8_m",
+            vec![(
+                "p.csv",
+                text("distance_m,curvature_1pm\n0,0\n1,0.01\n1e8,0\n"),
+            )],
+            &["run", "--track", "{d}/p.csv"],
+            &["{d}/p.csv", "elements is more than the limit of 5000000"],
+        ),
+        case(
+            "segments_1e15_m_straight",
+            vec![(
+                "s.csv",
+                text("type,length_m,radius_m\nleft,10,5\nstraight,1e15,\nleft,10,5\n"),
+            )],
+            &["run", "--track", "{d}/s.csv"],
+            &["{d}/s.csv", "line 3", "over the limit of 2.5e8 m"],
         ),
         // Logged speed (--log, compare).
         case(
@@ -1014,9 +1083,41 @@ fn an_output_folder_without_write_permission_is_refused() {
     assert!(files_under(&out).is_empty(), "{:?}", files_under(&out));
 }
 
-/// A GPS log with 10⁶ rows (a 100 Hz logger over 2¾ hours) imports and runs, fast.
+/// An input over 2 GiB is refused with one line before it is read (issue 15 defect 10):
+/// a sparse file, so the test writes nothing to disk and takes no time.
 #[test]
-fn a_gps_log_of_a_million_rows_runs_in_seconds() {
+fn an_input_file_over_2_gib_is_refused_unread() {
+    let dir = temp_dir("bad_huge_input");
+    for (name, flag) in [("huge.csv", "--track"), ("huge.toml", "--car")] {
+        let path = dir.join(name);
+        let file = std::fs::File::create(&path).unwrap();
+        file.set_len((2 << 30) + 1).unwrap();
+        let out = dir.join("out");
+        let o = lapsim(&[
+            "run",
+            flag,
+            path.to_str().unwrap(),
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(
+            err.contains(path.to_str().unwrap())
+                && err.contains("over the limit of 2147483648 bytes (2 GiB)"),
+            "{name}: {err}"
+        );
+        assert!(o.stdout.is_empty() && !out.exists(), "{name}");
+        std::fs::remove_file(&path).unwrap();
+    }
+}
+
+/// A GPS log with 10⁶ rows (a 100 Hz logger over 2¾ hours) imports and runs at its
+/// length. How fast is measured by `cargo bench -- gps:`, not here.
+#[test]
+fn a_gps_log_of_a_million_rows_imports_at_its_length() {
     let dir = temp_dir("big_gps");
     let path = dir.join("log.csv");
     let mut s = String::with_capacity(40_000_000);
@@ -1034,7 +1135,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
     }
     std::fs::write(&path, s).unwrap();
     let out = dir.join("out");
-    let t = std::time::Instant::now();
     let o = lapsim(&[
         "run",
         "--track",
@@ -1045,7 +1145,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let took = t.elapsed().as_secs_f64();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let length = json["distance_m"].as_f64().unwrap();
@@ -1054,8 +1153,6 @@ fn a_gps_log_of_a_million_rows_runs_in_seconds() {
         "{length}"
     );
     assert_eq!(json["closed"], true);
-    eprintln!("10⁶ GPS rows: {took:.2} s");
-    assert!(took < 15.0, "{took} s for 10⁶ rows");
 }
 
 /// A log in the middle of the Pacific and one across the antimeridian are real places:
