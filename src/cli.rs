@@ -371,7 +371,7 @@ pub struct RunArgs {
     pub log: Option<PathBuf>,
     /// Halve the element length (and tighten the step tolerance to match) until the
     /// estimated discretisation error of the lap time is below S seconds.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub lap_tolerance: Option<f64>,
 }
 

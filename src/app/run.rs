@@ -8,6 +8,12 @@ use lapsim::track::MAX_ELEMENTS;
 
 /// Load, simulate, write files, print the summary.
 pub fn run(args: &RunArgs) -> Result<()> {
+    if let Some(goal_s) = args.lap_tolerance.filter(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err(Error::Usage {
+            flag: "lap-tolerance",
+            message: format!("must be a time above 0 s (got {goal_s})"),
+        });
+    }
     let l = load(&args.case)?;
     let log = match args.log.as_deref() {
         Some(path) => Some(lapsim::input::log_csv::load(path)?),
@@ -93,12 +99,6 @@ fn refine(
             error_s,
         });
     };
-    if !(goal_s.is_finite() && goal_s > 0.0) {
-        return Err(Error::Usage {
-            flag: "lap-tolerance",
-            message: format!("must be a time above 0 s (got {goal_s})"),
-        });
-    }
     // A speed error below δv everywhere moves the lap by less than δv / v_mean of it:
     // a tenth of the goal goes to the steps, the rest to the elements.
     let asked_mps = opts.solver.tolerance_mps;

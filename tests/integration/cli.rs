@@ -316,3 +316,65 @@ fn a_typed_in_centre_line_is_resampled_and_run() {
         (length / 0.5).round() as u64
     );
 }
+
+#[test]
+fn lap_tolerance_refines_until_the_estimated_error_is_below_it_and_says_what_it_chose() {
+    let out = temp_dir("lap_tolerance");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--track",
+            "tracks/slalom.toml",
+            "--no-plots",
+            "--format",
+            "json",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = lapsim(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (json, String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    let (plain, _) = run(&[]);
+    assert!(plain["lap_tolerance_s"].is_null());
+    let default_error_s = plain["lap_time_error_s"].as_f64().unwrap();
+    assert!(default_error_s > 0.0);
+    // Asked for a tenth of the default's error, it must refine: finer elements or steps.
+    let goal_s = 0.1 * default_error_s;
+    let (fine, notes) = run(&["--lap-tolerance", &goal_s.to_string()]);
+    assert!(
+        fine["lap_time_error_s"].as_f64().unwrap() <= goal_s,
+        "{fine}"
+    );
+    assert_eq!(fine["lap_tolerance_s"].as_f64(), Some(goal_s));
+    let refined = fine["element_length_m"].as_f64().unwrap() < 0.5
+        || fine["tolerance_mps"].as_f64().unwrap() < 1e-3;
+    assert!(refined, "{fine}");
+    assert!(
+        notes.contains("--lap-tolerance") && notes.contains("elements"),
+        "{notes}"
+    );
+    // The refined lap agrees with the default one within the default's error bar.
+    let (t0, t1) = (
+        plain["lap_time_s"].as_f64().unwrap(),
+        fine["lap_time_s"].as_f64().unwrap(),
+    );
+    assert!((t0 - t1).abs() <= default_error_s, "{t0} vs {t1}");
+    for bad in ["0", "-1", "nan"] {
+        let o = lapsim(&[
+            "run",
+            "--track",
+            "tracks/slalom.toml",
+            "--no-plots",
+            "--lap-tolerance",
+            bad,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("lap-tolerance"), "{err}");
+    }
+}
