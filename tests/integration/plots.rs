@@ -4,11 +4,17 @@ use crate::common::{lapsim, my20, shipped, temp_dir};
 use lapsim::output::plot::{self, SIZE_PX};
 use lapsim::RunOptions;
 
+/// A plot decoded: the plots' height, and their width or (a map fitted to its track)
+/// between the height and it.
 fn decode(png: &[u8]) -> image::RgbImage {
     let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
         .unwrap()
         .to_rgb8();
-    assert_eq!(img.dimensions(), SIZE_PX);
+    let (w, h) = img.dimensions();
+    assert!(
+        h == SIZE_PX.1 && (SIZE_PX.1..=SIZE_PX.0).contains(&w),
+        "{w} × {h}"
+    );
     img
 }
 
@@ -34,6 +40,9 @@ fn every_plot_of_the_autocross_decodes_and_shows_its_content() {
     );
     for (name, png) in &plots {
         let img = decode(png);
+        if name.starts_with("velocity") {
+            assert_eq!(img.dimensions(), SIZE_PX, "{name}");
+        }
         let dark = count(&img, |[r, g, b]| r < 90 && g < 90 && b < 90);
         assert!(
             dark > 2000,
@@ -69,6 +78,11 @@ fn every_plot_of_the_autocross_decodes_and_shows_its_content() {
             count(&segments, |p| p == c) > 100,
             "segment colour {c:?} drawn"
         );
+    }
+    // The autocross is about as tall as wide: its maps are narrower than the velocity
+    // plots, not a third empty.
+    for map in [&speed_map, &segments] {
+        assert!(map.width() < SIZE_PX.0 * 9 / 10, "{} px wide", map.width());
     }
 }
 

@@ -2,7 +2,9 @@
 //! (fastest) with a colour bar (thesis §2.7.2, fig. 3-11), or by segment with the apexes
 //! marked (thesis fig. 2-9).
 
-use super::{err, font, legend, render, speed_colour, Area, AXIS_PX, PALETTE, TICK_PX, TITLE_PX};
+use super::{
+    err, font, legend, render_on, speed_colour, Area, AXIS_PX, PALETTE, SIZE_PX, TICK_PX, TITLE_PX,
+};
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::track::Track;
@@ -19,16 +21,7 @@ const TRACK_WIDTH_PX: u32 = 6;
 /// x and y ranges, padded so that one metre is as many pixels in x as in y on a plot
 /// area of `w` × `h` px.
 fn equal_ranges(track: &Track, w: u32, h: u32) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
-    let pts = std::iter::once(track.start).chain(track.elements.iter().map(|e| e.end));
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for p in pts {
-        (x0, x1, y0, y1) = (x0.min(p.x), x1.max(p.x), y0.min(p.y), y1.max(p.y));
-    }
+    let (x0, x1, y0, y1) = bounds(track);
     let pad = 0.05 * (x1 - x0).max(y1 - y0).max(1.0);
     let (mut dx, mut dy) = (x1 - x0 + 2.0 * pad, y1 - y0 + 2.0 * pad);
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
@@ -39,6 +32,70 @@ fn equal_ranges(track: &Track, w: u32, h: u32) -> (std::ops::Range<f64>, std::op
         dy = dx / aspect;
     }
     (cx - dx / 2.0..cx + dx / 2.0, cy - dy / 2.0..cy + dy / 2.0)
+}
+
+/// Bounding box of the track's points: (x0, x1, y0, y1), m.
+fn bounds(track: &Track) -> (f64, f64, f64, f64) {
+    std::iter::once(track.start)
+        .chain(track.elements.iter().map(|e| e.end))
+        .fold(
+            (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ),
+            |(x0, x1, y0, y1), p| (x0.min(p.x), x1.max(p.x), y0.min(p.y), y1.max(p.y)),
+        )
+}
+
+/// Canvas width for a map of `track` at the plots' height, px: as wide as the track at
+/// equal scale needs (plus `extra_px` beside the map, and room for the title), so a
+/// square course does not leave a third of a wide canvas empty; at most [`SIZE_PX`]'s.
+fn fitted_width(track: &Track, extra_px: u32, title: &str) -> u32 {
+    let (x0, x1, y0, y1) = bounds(track);
+    let span = (x1 - x0).max(y1 - y0).max(1.0);
+    let (dx, dy) = (x1 - x0 + 0.1 * span, y1 - y0 + 0.1 * span);
+    let plot_h = SIZE_PX.1 - (2 * MARGIN_PX + TITLE_AREA_PX + X_LABELS_PX);
+    let plot_w = (plot_h as f64 * dx / dy).ceil() as u32;
+    let title_px = title.chars().count() as u32 * TITLE_PX * 6 / 10 + 2 * MARGIN_PX;
+    (plot_w + 2 * MARGIN_PX + Y_LABELS_PX + extra_px)
+        .max(title_px)
+        .clamp(SIZE_PX.1, SIZE_PX.0)
+}
+
+/// Draw on a white canvas `w` px wide and the plots' height.
+fn render_map(w: u32, draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<Vec<u8>> {
+    let h = SIZE_PX.1;
+    render_on(w, h, vec![255u8; (w * h * 3) as usize], draw)
+}
+
+/// Arrowheads along the line, one about every tenth of its length (none at the very
+/// start, where the start mark is), pointing the way the car drives.
+fn direction_arrows(chart: &mut MapChart, track: &Track) -> Result<(), String> {
+    let n = track.elements.len();
+    if n < 20 {
+        return Ok(());
+    }
+    let (xr, _) = (chart.x_range(), chart.y_range());
+    let plot_w = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
+    let m_per_px = (xr.end - xr.start) / plot_w;
+    let size_m = 14.0 * m_per_px;
+    let arrows = (1..10).map(|k| {
+        let e = k * n / 10;
+        let (a, b) = (track.element_start(e), track.elements[e].end);
+        let d = (b - a) / (b - a).norm().max(1e-12);
+        let normal = nalgebra::Vector2::new(-d.y, d.x);
+        let tip = b + d * size_m;
+        let left = b - d * (0.3 * size_m) + normal * (0.6 * size_m);
+        let right = b - d * (0.3 * size_m) - normal * (0.6 * size_m);
+        Polygon::new(
+            vec![(tip.x, tip.y), (left.x, left.y), (right.x, right.y)],
+            BLACK.filled(),
+        )
+    });
+    chart.draw_series(arrows).map_err(err)?;
+    Ok(())
 }
 
 type MapChart<'a, 'b> =
@@ -113,14 +170,15 @@ fn mark_start(chart: &mut MapChart, track: &Track) -> Result<(), String> {
 
 /// The track coloured by average speed per element, with a colour bar in m/s.
 pub fn track_speed_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
-    render(|root| {
-        let (map, bar) = root.split_horizontally(SIZE_BAR_SPLIT);
+    let caption = format!(
+        "{title} — speed on track, lap {:.3} s",
+        lap.summary.lap_time_s
+    );
+    let w = fitted_width(track, BAR_PX, &caption);
+    render_map(w, |root| {
+        let (map, bar) = root.split_horizontally(w - BAR_PX);
         let lo = lap.summary.min_speed_mps;
         let hi = lap.elements.iter().map(|r| r.v_ave_mps).fold(lo, f64::max);
-        let caption = format!(
-            "{title} — speed on track, lap {:.3} s",
-            lap.summary.lap_time_s
-        );
         draw_title(root, &caption)?;
         let mut chart = map_chart(&map, track, "")?;
         chart
@@ -130,13 +188,14 @@ pub fn track_speed_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>>
                     .map(|r| element_line(track, r.element, speed_colour(r.v_ave_mps, lo, hi))),
             )
             .map_err(err)?;
+        direction_arrows(&mut chart, track)?;
         mark_start(&mut chart, track)?;
         colour_bar(&bar, lo, hi)
     })
 }
 
-/// Width of the map part of the speed plot, px (the colour bar takes the rest).
-const SIZE_BAR_SPLIT: u32 = 1440;
+/// Width of the speed plot's colour bar, px.
+const BAR_PX: u32 = 160;
 
 fn colour_bar(area: &Area, lo: f64, hi: f64) -> Result<(), String> {
     let hi = if hi > lo { hi } else { lo + 1.0 };
@@ -184,9 +243,15 @@ fn colour_bar(area: &Area, lo: f64, hi: f64) -> Result<(), String> {
 
 /// The track with each segment in its own colour and each apex marked.
 pub fn segments_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
-    render(|root| {
-        let apexes = lap.segments.iter().filter(|s| s.apex.is_some()).count();
-        let caption = format!("{title} — {} segments, {apexes} apexes", lap.segments.len());
+    let apexes = lap.segments.iter().filter(|s| s.apex.is_some()).count();
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "es" });
+    let caption = format!(
+        "{title} — {} segment{}, {}",
+        lap.segments.len(),
+        if lap.segments.len() == 1 { "" } else { "s" },
+        plural(apexes, "apex")
+    );
+    render_map(fitted_width(track, 0, &caption), |root| {
         let mut chart = map_chart(root, track, &caption)?;
         for (i, seg) in lap.segments.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
@@ -203,6 +268,16 @@ pub fn segments_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
             .map_err(err)?
             .label("apex")
             .legend(|(x, y)| Cross::new((x + 10, y), 9, BLACK.stroke_width(3)));
+        // Each segment's number (its `segment` in velocity.csv) beside its middle.
+        let numbers = lap.segments.iter().enumerate().map(|(i, seg)| {
+            let r = seg.elements();
+            let mid = (r.start() + r.end()) / 2;
+            let p = track.elements[mid].end;
+            let style = font(TICK_PX).pos(Pos::new(HPos::Left, VPos::Bottom));
+            Text::new(format!(" {i}"), (p.x, p.y), style)
+        });
+        chart.draw_series(numbers).map_err(err)?;
+        direction_arrows(&mut chart, track)?;
         mark_start(&mut chart, track)?;
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
