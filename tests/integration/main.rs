@@ -35,6 +35,8 @@ mod plots;
 mod properties;
 /// Course-map images → centre line → track: rendered geometry and real maps.
 mod raster;
+/// The README's example commands print what it shows.
+mod readme;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.
