@@ -157,13 +157,9 @@ fn main() {
     case("plots: all five PNGs", "1600 × 900".into(), &mut || {
         black_box(plot::all(&lap, &autocross, "MY20 on autocross", None).unwrap());
     });
-    let base = lapsim::input::CarBase::load(Path::new("cars/my20.toml")).unwrap();
-    let sweep = lapsim::sweep::Sweep::new(&base, &autocross, RunOptions::default());
-    let masses: Vec<lapsim::input::Override> = (0..1000)
-        .map(|i| lapsim::input::Override {
-            key: "mass_kg".into(),
-            value: toml::Value::Float(200.0 + 0.1 * i as f64),
-        })
+    let course = lapsim::prepared::Prepared::new(&autocross, RunOptions::default());
+    let masses: Vec<lapsim::car::Override> = (0..1000)
+        .map(|i| lapsim::car::Override::number("mass_kg", 200.0 + 0.1 * i as f64).unwrap())
         .collect();
     case(
         "sweep: 1000 cases, all cores",
@@ -173,7 +169,8 @@ fn main() {
             let times: Vec<f64> = masses
                 .par_iter()
                 .map_init(lapsim::solver::Workspace::new, |ws, o| {
-                    sweep.run(ws, std::slice::from_ref(o)).unwrap().lap_time_s
+                    let variant = car.with(std::slice::from_ref(o)).unwrap();
+                    course.case(ws, &variant).unwrap().lap_time_s
                 })
                 .collect();
             black_box(times);
@@ -189,8 +186,7 @@ fn main() {
     .unwrap();
     let courses =
         lapsim::events::Courses::new(&rules, autocross.clone(), endurance, None, 0.5).unwrap();
-    let competition =
-        lapsim::events::Competition::new(&base, &courses, &rules, &field, 1e-3).unwrap();
+    let competition = lapsim::events::Competition::new(&courses, &rules, &field, 1e-3).unwrap();
     let mut ws = lapsim::solver::Workspace::new();
     let driven = courses.acceleration.elements.len()
         + courses.skidpad.elements.len()
@@ -200,7 +196,7 @@ fn main() {
         "events: all five, scored",
         format!("{driven} elements"),
         &mut || {
-            black_box(competition.run(&mut ws, &[]).unwrap());
+            black_box(competition.run(&mut ws, &car).unwrap());
         },
     );
     let (map_w, map_h, map) = course_map();

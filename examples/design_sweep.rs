@@ -2,29 +2,29 @@
 //! (CdA and ClA scaled together) and motor power, the curves a team reads "what is a
 //! kilogram worth" from. `cargo run --release --example design_sweep`.
 
-use lapsim::input::{load_track, CarBase, Override, TrackOptions};
+use lapsim::car::Override;
+use lapsim::input::{load_car, load_track, TrackOptions};
+use lapsim::prepared::{CaseResult, Prepared};
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 use lapsim::RunOptions;
 use std::path::Path;
 
 fn set(key: &str, value: f64) -> Override {
-    Override {
-        key: key.into(),
-        value: toml::Value::Float(value),
-    }
+    Override::number(key, value).expect("a car parameter")
 }
 
 fn main() -> lapsim::Result<()> {
-    let base = CarBase::load(Path::new("cars/my20.toml"))?;
+    let car = load_car(Path::new("cars/my20.toml"))?;
     let track = load_track(Path::new("tracks/autocross.toml"), &TrackOptions::default())?;
-    let sweep = Sweep::new(&base, &track, RunOptions::default());
+    let course = Prepared::new(&track, RunOptions::default());
     let mut ws = Workspace::new();
-    let car = &base.car;
+    let mut run = |case: &[Override]| -> lapsim::Result<CaseResult> {
+        course.case(&mut ws, &car.with(case)?)
+    };
 
     println!("mass [kg]   lap [s]   energy [kWh]");
     for m in (230..=330).step_by(20) {
-        let s = sweep.run(&mut ws, &[set("mass_kg", m as f64)])?;
+        let s = run(&[set("mass_kg", m as f64)])?;
         println!("{m:>9} {:>9.3} {:>14.4}", s.lap_time_s, s.energy_kwh);
     }
     println!("\naero scale (CdA and ClA)   lap [s]   energy [kWh]");
@@ -33,12 +33,12 @@ fn main() -> lapsim::Result<()> {
             set("aero.cda_m2", k * car.aero.cda_m2),
             set("aero.cla_m2", k * car.aero.cla_m2),
         ];
-        let s = sweep.run(&mut ws, &case)?;
+        let s = run(&case)?;
         println!("{k:>26.1} {:>9.3} {:>14.4}", s.lap_time_s, s.energy_kwh);
     }
     println!("\npower [kW]   lap [s]   energy [kWh]");
     for p in (40..=100).step_by(10) {
-        let s = sweep.run(&mut ws, &[set("powertrain.max_power_kw", p as f64)])?;
+        let s = run(&[set("powertrain.max_power_kw", p as f64)])?;
         println!("{p:>10} {:>9.3} {:>14.4}", s.lap_time_s, s.energy_kwh);
     }
     Ok(())

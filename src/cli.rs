@@ -2,8 +2,9 @@
 //! library's options. The only module that knows about flags.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use lapsim::car::Override;
 use lapsim::error::{Error, Result};
-use lapsim::input::{GpsOptions, MapOptions, Override, Scale, TrackOptions};
+use lapsim::input::{GpsOptions, MapOptions, Scale, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
 use lapsim::RunOptions;
 use std::path::PathBuf;
@@ -426,7 +427,7 @@ impl CaseArgs {
 
     /// The `--set` overrides, parsed.
     pub fn overrides(&self) -> Result<Vec<Override>> {
-        self.set.iter().map(|s| Override::parse(s)).collect()
+        lapsim::input::overrides::parse_set(&self.set)
     }
 }
 

@@ -180,8 +180,8 @@ pub struct Fit {
     pub before: Comparison,
     /// The comparison with the fitted factors.
     pub after: Comparison,
-    /// The overrides that make the fitted car (`tire.mu`, `powertrain.max_power_kw`).
-    pub overrides: Vec<crate::input::Override>,
+    /// The settings that make the fitted car (`tire.mu`, `powertrain.max_power_kw`).
+    pub overrides: Vec<crate::car::Override>,
 }
 
 /// Minimum of `f` on `[lo, hi]` by golden-section search (24 rounds: 1e-5 of the range).
@@ -206,29 +206,23 @@ fn golden(lo: f64, hi: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
 
 /// Fit grip and power factors that minimise the speed RMSE against `log`, within
 /// [`GRIP_FACTOR_RANGE`] and [`POWER_FACTOR_RANGE`], by alternating golden-section
-/// searches. `base` are the overrides already applied (`--set`).
+/// searches, on `course` from `car` (the car file with `--set` made).
 pub fn fit(
-    sweep: &crate::sweep::Sweep,
+    course: &crate::prepared::Prepared,
     car: &crate::car::CarSpec,
-    base: &[crate::input::Override],
     log: &SpeedLog,
 ) -> crate::Result<Option<Fit>> {
-    use crate::input::Override;
+    use crate::car::Override;
     let mut ws = crate::solver::Workspace::new();
-    let overrides = |g: f64, p: f64| {
-        let mut o = base.to_vec();
-        o.push(Override {
-            key: "tire.mu".into(),
-            value: toml::Value::Float(car.tire.mu * g),
-        });
-        o.push(Override {
-            key: "powertrain.max_power_kw".into(),
-            value: toml::Value::Float(car.powertrain.max_power_kw * p),
-        });
-        o
+    let overrides = |g: f64, p: f64| -> crate::Result<Vec<Override>> {
+        Ok(vec![
+            Override::number("tire.mu", car.tire.mu * g)?,
+            Override::number("powertrain.max_power_kw", car.powertrain.max_power_kw * p)?,
+        ])
     };
     let mut run = |g: f64, p: f64| -> Option<Comparison> {
-        let lap = sweep.lap(&mut ws, &overrides(g, p)).ok()?;
+        let fitted = car.with(&overrides(g, p).ok()?).ok()?;
+        let lap = course.lap(&mut ws, &fitted).ok()?;
         compare(&lap, log)
     };
     let Some(before) = run(1.0, 1.0) else {
@@ -255,7 +249,7 @@ pub fn fit(
         power_determined,
         before,
         after,
-        overrides: overrides(g, p)[base.len()..].to_vec(),
+        overrides: overrides(g, p)?,
     }))
 }
 

@@ -80,6 +80,10 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
+    /// A car setting that cannot be made (a sweep's case, an events variant): the setting
+    /// and why. Settings the user typed are [`Error::Usage`] of their flag instead.
+    #[error(transparent)]
+    Setting(#[from] crate::car::SettingError),
     /// The car cannot complete the lap (no drive force, a corner it cannot take at any speed).
     #[error("the car cannot complete the lap: {message}")]
     Unfinishable {

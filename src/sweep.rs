@@ -1,40 +1,18 @@
 //! Parameter sweeps (thesis §3.5.2): the grid of car variants, one lap each, for "what is a
-//! kilogram worth" questions. Pure: cases in, summaries out; running them in parallel and
-//! writing the CSV is the binary's job.
+//! kilogram worth" questions. Pure: `--vary` texts in, cases out; solving them is
+//! [`crate::prepared::Prepared`], running them in parallel and writing the CSV
+//! ([`crate::output::sweep_csv`]) the binary's job.
 //!
-//! Each case is a list of `--set` overrides applied to one car file; the track is loaded,
-//! segmented and seen by driver vision once (none of that depends on the car).
+//! A case is computed from its index ([`Grid::case`]), so a shard of a huge grid touches
+//! only its own cases: neither the grid nor a range's values are ever built whole.
 
+use crate::car::params::{self, Kind, Override, Param, Value};
 use crate::error::{Error, Result};
-use crate::input::{CarBase, Override};
-use crate::lap::{summarize, Summary};
-use crate::segment::Segment;
-use crate::solver::{Profile, Workspace};
-use crate::track::Track;
-use crate::vehicle::PointMass;
-use crate::RunOptions;
+use crate::input::overrides::parse_value;
 use std::ops::Range;
 
 /// Largest number of cases a sweep may have.
 pub const MAX_CASES: usize = 10_000_000;
-
-/// The columns after the varied keys, in order.
-pub const RESULT_COLUMNS: [&str; 5] = [
-    "lap_time_s",
-    "max_speed_mps",
-    "energy_kwh",
-    "max_power_kw",
-    "status",
-];
-
-/// One varied key and its values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vary {
-    /// Dotted car key.
-    pub key: String,
-    /// Values in order.
-    pub values: Vec<toml::Value>,
-}
 
 fn usage(message: String) -> Error {
     Error::Usage {
@@ -43,44 +21,113 @@ fn usage(message: String) -> Error {
     }
 }
 
+/// The values of one varied key.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values {
+    /// `START:STOP:STEP`: `count` numbers `start + i·step`, each rounded to 12
+    /// significant digits so that 0.1 steps print as 0.3, not 0.30000000000000004.
+    Range {
+        /// First value.
+        start: f64,
+        /// Step between values.
+        step: f64,
+        /// How many (STOP inclusive).
+        count: usize,
+    },
+    /// `v1,v2,…` as given.
+    List(Vec<Value>),
+}
+
+impl Values {
+    /// How many values.
+    pub fn len(&self) -> usize {
+        match self {
+            Values::Range { count, .. } => *count,
+            Values::List(list) => list.len(),
+        }
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The `i`-th value (`i < len`).
+    pub fn get(&self, i: usize) -> Value {
+        match self {
+            Values::Range { start, step, .. } => Value::Number(round12(start + i as f64 * step)),
+            Values::List(list) => list[i].clone(),
+        }
+    }
+}
+
+/// `v` to 12 significant digits (the nearest double to that decimal).
+fn round12(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let digits = 11 - v.abs().log10().floor() as i32;
+    match digits {
+        0..=22 => {
+            let scale = 10f64.powi(digits);
+            (v * scale).round() / scale
+        }
+        -22..=-1 => {
+            let scale = 10f64.powi(-digits);
+            (v / scale).round() * scale
+        }
+        _ => v,
+    }
+}
+
+/// One varied key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// The car parameter.
+    pub param: &'static Param,
+    /// Its values in order.
+    pub values: Values,
+}
+
 impl Vary {
-    /// Parse `KEY=START:STOP:STEP` (STOP inclusive) or `KEY=v1,v2,v3`.
+    /// Parse `KEY=START:STOP:STEP` (STOP inclusive, numbers only) or `KEY=v1,v2,v3`;
+    /// the key must be a car parameter and every listed value of its type.
     pub fn parse(text: &str) -> Result<Vary> {
         let (key, spec) = text.split_once('=').ok_or_else(|| {
             usage(format!(
                 "`{text}`: expected KEY=START:STOP:STEP or KEY=v1,v2,…"
             ))
         })?;
-        let values = if spec.contains(':') && !spec.trim_start().starts_with(['[', '"', '\'']) {
+        let key = key.trim();
+        let param = params::find(key).ok_or_else(|| {
+            usage(format!(
+                "`{key}` is not a value of the car file (e.g. mass_kg, aero.cla_m2, tire.mu; all: {})",
+                params::keys()
+            ))
+        })?;
+        let is_number = matches!(param.kind, Kind::Number { .. });
+        let values = if is_number
+            && spec.contains(':')
+            && !spec.trim_start().starts_with(['[', '"', '\''])
+        {
             range(text, spec)?
         } else {
-            let list: Result<Vec<_>> = split_list(spec)
+            let list = split_list(spec)
                 .iter()
-                .map(|v| {
-                    Override::parse(&format!("{key}={v}"))
-                        .map(|o| o.value)
-                        .map_err(as_vary)
-                })
-                .collect();
-            list?
+                .map(|v| parse_value(&format!("{key}={v}"), param, v))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| e.on_flag("vary"))?;
+            Values::List(list)
         };
-        // The key is checked the same way an override is.
-        let key = Override::parse(&format!("{key}=0")).map_err(as_vary)?.key;
         if values.is_empty() {
             return Err(usage(format!("`{text}`: no values")));
         }
-        Ok(Vary { key, values })
+        Ok(Vary { param, values })
     }
-}
 
-/// An override's error, as the `--vary` flag's.
-fn as_vary(e: Error) -> Error {
-    match e {
-        Error::Usage {
-            flag: "set",
-            message,
-        } => usage(message),
-        other => other,
+    /// The dotted key.
+    pub fn key(&self) -> &'static str {
+        self.param.key
     }
 }
 
@@ -106,9 +153,8 @@ fn split_list(spec: &str) -> Vec<&str> {
     parts
 }
 
-/// `START:STOP:STEP`, STOP inclusive, values rounded to 12 significant digits so that
-/// 0.1 steps print as 0.3, not 0.30000000000000004.
-fn range(text: &str, spec: &str) -> Result<Vec<toml::Value>> {
+/// `START:STOP:STEP`, STOP inclusive.
+fn range(text: &str, spec: &str) -> Result<Values> {
     let parts: Vec<&str> = spec.split(':').collect();
     let nums: Vec<f64> = parts
         .iter()
@@ -136,84 +182,108 @@ fn range(text: &str, spec: &str) -> Result<Vec<toml::Value>> {
             "`{text}`: {count} values is more than {MAX_CASES}"
         )));
     }
-    Ok((0..count as usize)
-        .map(|i| {
-            let v = start + i as f64 * step;
-            toml::Value::Float(format!("{v:.12e}").parse().unwrap_or(v))
-        })
-        .collect())
+    Ok(Values::Range {
+        start,
+        step,
+        count: count as usize,
+    })
 }
 
-/// The cases of a sweep, in grid order: the first `--vary` is the outermost loop. With
-/// `zip`, the lists are paired instead and must have one length.
-pub fn cases(varies: &[Vary], zip: bool) -> Result<Vec<Vec<Override>>> {
-    if varies.is_empty() {
-        return Err(usage("give at least one --vary KEY=…".into()));
-    }
-    for (i, v) in varies.iter().enumerate() {
-        if varies[..i].iter().any(|w| w.key == v.key) {
-            return Err(usage(format!(
-                "{} is varied twice: give its values in one --vary",
-                v.key
-            )));
-        }
-    }
-    let to_override = |v: &Vary, i: usize| Override {
-        key: v.key.clone(),
-        value: v.values[i].clone(),
-    };
-    if zip {
-        let n = varies[0].values.len();
-        if let Some(v) = varies.iter().find(|v| v.values.len() != n) {
-            return Err(usage(format!(
-                "--zip needs lists of one length: {} has {}, {} has {n}",
-                v.key,
-                v.values.len(),
-                varies[0].key
-            )));
-        }
-        return Ok((0..n)
-            .map(|i| varies.iter().map(|v| to_override(v, i)).collect())
-            .collect());
-    }
-    let total = varies
-        .iter()
-        .try_fold(1usize, |acc, v| acc.checked_mul(v.values.len()))
-        .filter(|&t| t <= MAX_CASES);
-    let total = total.ok_or_else(|| usage(format!("the grid has more than {MAX_CASES} cases")))?;
-    Ok((0..total)
-        .map(|mut i| {
-            let mut case: Vec<Override> = varies
-                .iter()
-                .rev()
-                .map(|v| {
-                    let o = to_override(v, i % v.values.len());
-                    i /= v.values.len();
-                    o
-                })
-                .collect();
-            case.reverse();
-            case
-        })
-        .collect())
-}
-
-/// The `--vary` texts parsed, their keys checked against the car file `base`, and the
-/// cases of their grid (or zip).
-pub fn grid(
-    base: &CarBase,
-    texts: &[String],
+/// The cases of a sweep, in grid order (the first `--vary` is the outermost loop) or, with
+/// `zip`, the lists paired; each case computed from its index, never all held at once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    varies: Vec<Vary>,
     zip: bool,
-) -> Result<(Vec<Vary>, Vec<Vec<Override>>)> {
-    let varies = texts
-        .iter()
-        .map(|v| Vary::parse(v))
-        .collect::<Result<Vec<_>>>()?;
-    for v in &varies {
-        base.check_key(&v.key)?;
+    len: usize,
+}
+
+impl Grid {
+    /// Parse the `--vary` texts and check that they make a grid (or a zip) of at most
+    /// [`MAX_CASES`] cases.
+    pub fn parse(texts: &[String], zip: bool) -> Result<Grid> {
+        let varies = texts
+            .iter()
+            .map(|v| Vary::parse(v))
+            .collect::<Result<Vec<_>>>()?;
+        Grid::new(varies, zip)
     }
-    let cases = cases(&varies, zip)?;
-    Ok((varies, cases))
+
+    /// The grid (or zip) of `varies`.
+    pub fn new(varies: Vec<Vary>, zip: bool) -> Result<Grid> {
+        if varies.is_empty() {
+            return Err(usage("give at least one --vary KEY=…".into()));
+        }
+        for (i, v) in varies.iter().enumerate() {
+            if varies[..i].iter().any(|w| w.param == v.param) {
+                return Err(usage(format!(
+                    "{} is varied twice: give its values in one --vary",
+                    v.key()
+                )));
+            }
+        }
+        let len = if zip {
+            let n = varies[0].values.len();
+            if let Some(v) = varies.iter().find(|v| v.values.len() != n) {
+                return Err(usage(format!(
+                    "--zip needs lists of one length: {} has {}, {} has {n}",
+                    v.key(),
+                    v.values.len(),
+                    varies[0].key()
+                )));
+            }
+            n
+        } else {
+            varies
+                .iter()
+                .try_fold(1usize, |acc, v| acc.checked_mul(v.values.len()))
+                .filter(|&t| t <= MAX_CASES)
+                .ok_or_else(|| usage(format!("the grid has more than {MAX_CASES} cases")))?
+        };
+        Ok(Grid { varies, zip, len })
+    }
+
+    /// The varied keys, in `--vary` order.
+    pub fn varies(&self) -> &[Vary] {
+        &self.varies
+    }
+
+    /// Number of cases.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no cases (never: every key has a value).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Case `i` (`i < len`): one setting per varied key, in `--vary` order.
+    pub fn case(&self, i: usize) -> Vec<Override> {
+        assert!(i < self.len, "case {i} of a grid of {}", self.len);
+        let mut rest = i;
+        let mut case: Vec<Override> = self
+            .varies
+            .iter()
+            .rev()
+            .map(|v| {
+                let n = v.values.len();
+                let j = if self.zip { i } else { rest % n };
+                rest /= n;
+                Override {
+                    param: v.param,
+                    value: v.values.get(j),
+                }
+            })
+            .collect();
+        case.reverse();
+        case
+    }
+
+    /// The cases of `range`, in order.
+    pub fn cases(&self, range: Range<usize>) -> impl Iterator<Item = Vec<Override>> + '_ {
+        range.map(|i| self.case(i))
+    }
 }
 
 /// The `k`-th of `n` contiguous, deterministic slices of `total` cases (k from 1), so
@@ -229,162 +299,100 @@ pub fn shard(total: usize, k: usize, n: usize) -> Result<Range<usize>> {
     Ok(at(k - 1)..at(k))
 }
 
-/// What a sweep runs each case against: one car file, one prepared track.
-pub struct Sweep<'a> {
-    base: &'a CarBase,
-    track: &'a Track,
-    segments: Vec<Segment>,
-    opts: RunOptions,
-}
-
-impl<'a> Sweep<'a> {
-    /// Segment the track and mark its apexes once.
-    pub fn new(base: &'a CarBase, track: &'a Track, opts: RunOptions) -> Self {
-        let mut segments = crate::segment::split(track, &opts.segment);
-        crate::vision::mark_apexes(track, &mut segments);
-        Sweep {
-            base,
-            track,
-            segments,
-            opts,
-        }
-    }
-
-    /// One case: the car with `overrides`, solved in `ws`.
-    pub fn run(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<Summary> {
-        let (vehicle, profile) = self.solve(ws, overrides)?;
-        summarize(self.track, &self.segments, profile, &vehicle).computed()
-    }
-
-    /// One case with every element's results (for comparing with a log).
-    pub fn lap(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<crate::lap::Lap> {
-        let (vehicle, profile) = self.solve(ws, overrides)?;
-        crate::lap::Lap::new(self.track, self.segments.clone(), profile, &vehicle).computed()
-    }
-
-    fn solve<'w>(
-        &self,
-        ws: &'w mut Workspace,
-        overrides: &[Override],
-    ) -> Result<(PointMass, &'w Profile)> {
-        let vehicle = PointMass::new(&self.base.with(overrides)?);
-        let profile = ws.solve(self.track, &self.segments, &vehicle, &self.opts.solver)?;
-        Ok((vehicle, profile))
-    }
-}
-
-/// A value as its CSV field: strings bare, everything else as TOML writes it.
-pub fn value_text(value: &toml::Value) -> String {
-    match value {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
-/// One canonical text per value, so that `250` and `250.0` are the same case.
-fn canonical(field: &str) -> String {
-    match field.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => format!("{v}"),
-        _ => field.to_string(),
-    }
-}
-
-/// The key identifying a case (for `--resume`): its values, canonical.
-pub fn case_key(case: &[Override]) -> Vec<String> {
-    case.iter()
-        .map(|o| canonical(&value_text(&o.value)))
-        .collect()
-}
-
-/// The key of a row read back from a sweep's CSV: its key fields, canonical.
-pub fn key_of_fields(fields: &[String]) -> Vec<String> {
-    fields.iter().map(|f| canonical(f)).collect()
-}
-
-/// The CSV header of a sweep over `varies`.
-pub fn header(varies: &[Vary]) -> Vec<String> {
-    varies
-        .iter()
-        .map(|v| v.key.clone())
-        .chain(RESULT_COLUMNS.iter().map(|c| c.to_string()))
-        .collect()
-}
-
-/// A case's error as its row says it: the case's own values are overrides, but not typed
-/// as `--set` by the user, so that flag is not named.
-pub fn case_error(e: &Error) -> String {
-    match e {
-        Error::Usage {
-            flag: "set",
-            message,
-        } => message.clone(),
-        other => other.to_string(),
-    }
-}
-
-/// The CSV fields of one case: its values, then the results or, for a case that failed,
-/// empty results and the error in `status`.
-pub fn row(case: &[Override], result: &Result<Summary>) -> Vec<String> {
-    let mut fields: Vec<String> = case.iter().map(|o| value_text(&o.value)).collect();
-    // A number that cannot be computed is the case's error, never `NaN` in a column.
-    let checked = result.as_ref().map(|s| s.computed());
-    match checked {
-        Ok(Ok(s)) => fields.extend([
-            format!("{:.6}", s.lap_time_s),
-            format!("{:.6}", s.max_speed_mps),
-            format!("{:.6}", s.energy_kwh),
-            format!("{:.4}", s.max_power_kw),
-            "ok".to_string(),
-        ]),
-        Ok(Err(e)) => {
-            fields.extend(std::iter::repeat_n(String::new(), 4));
-            fields.push(e.to_string());
-        }
-        Err(e) => {
-            fields.extend(std::iter::repeat_n(String::new(), 4));
-            fields.push(case_error(e));
-        }
-    }
-    fields
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn floats(v: &Vary) -> Vec<f64> {
-        v.values
-            .iter()
-            .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)).unwrap())
+    fn numbers(v: &Vary) -> Vec<f64> {
+        (0..v.values.len())
+            .map(|i| match v.values.get(i) {
+                Value::Number(x) => x,
+                other => panic!("{other:?}"),
+            })
+            .collect()
+    }
+
+    fn texts(grid: &Grid, range: Range<usize>) -> Vec<String> {
+        grid.cases(range)
+            .map(|c| {
+                c.iter()
+                    .map(|o| o.value.to_string())
+                    .collect::<Vec<_>>()
+                    .join("/")
+            })
             .collect()
     }
 
     #[test]
     fn ranges_include_their_stop_and_print_cleanly() {
         let v = Vary::parse("mass_kg=250:300:10").unwrap();
-        assert_eq!(floats(&v), [250.0, 260.0, 270.0, 280.0, 290.0, 300.0]);
+        assert_eq!(numbers(&v), [250.0, 260.0, 270.0, 280.0, 290.0, 300.0]);
         let v = Vary::parse("aero.cla_m2=0.1:0.3:0.1").unwrap();
-        assert_eq!(v.values[2].to_string(), "0.3");
+        assert_eq!(v.values.get(2).to_string(), "0.3");
         let v = Vary::parse("mass_kg=300:250:-25").unwrap();
-        assert_eq!(floats(&v), [300.0, 275.0, 250.0]);
+        assert_eq!(numbers(&v), [300.0, 275.0, 250.0]);
         assert!(Vary::parse("mass_kg=250:300:-10").is_err());
         assert!(Vary::parse("mass_kg=250:300:0").is_err());
         assert!(Vary::parse("mass_kg=1:2").is_err());
+        assert!(Vary::parse("mass=1,2").is_err());
+        assert!(Vary::parse("mass_kg=heavy").is_err());
+    }
+
+    #[test]
+    fn rounding_to_12_digits_is_the_decimal_it_prints() {
+        for (v, text) in [
+            (0.1 + 0.2, "0.3"),
+            (2.0000000000001, "2"),
+            (123456.78901234, "123456.789012"),
+            (1.0e-7 * 3.0, "0.0000003"),
+            (-45.00000000000001, "-45"),
+            (1.0e30 / 3.0, "333333333333000000000000000000"),
+        ] {
+            assert_eq!(round12(v).to_string(), text, "{v}");
+        }
     }
 
     #[test]
     fn the_grid_runs_the_first_key_outermost_and_zip_pairs() {
         let a = Vary::parse("mass_kg=1,2").unwrap();
         let b = Vary::parse("tire.mu=3,4,5").unwrap();
-        let grid = cases(&[a.clone(), b.clone()], false).unwrap();
-        let text: Vec<String> = grid
-            .iter()
-            .map(|c| format!("{}/{}", c[0].value, c[1].value))
-            .collect();
-        assert_eq!(text, ["1/3", "1/4", "1/5", "2/3", "2/4", "2/5"]);
-        assert!(cases(&[a.clone(), b], true).is_err());
+        let grid = Grid::new(vec![a.clone(), b.clone()], false).unwrap();
+        assert_eq!(
+            texts(&grid, 0..grid.len()),
+            ["1/3", "1/4", "1/5", "2/3", "2/4", "2/5"]
+        );
+        assert!(Grid::new(vec![a.clone(), b], true).is_err());
         let c = Vary::parse("tire.mu=7,8").unwrap();
-        assert_eq!(cases(&[a, c], true).unwrap().len(), 2);
+        let zipped = Grid::new(vec![a.clone(), c], true).unwrap();
+        assert_eq!(texts(&zipped, 0..2), ["1/7", "2/8"]);
+        assert!(Grid::new(vec![a.clone(), a], false).is_err());
+    }
+
+    /// Issue 15 defect 2: a shard of a 10⁷-case grid computes its cases from their
+    /// indices; the grid (1000 × 10000 values) is never built, so this is instant.
+    #[test]
+    fn a_shard_of_a_ten_million_case_grid_computes_only_its_own_cases() {
+        let grid = Grid::parse(
+            &[
+                "mass_kg=200:299.9:0.1".to_string(),
+                "aero.cla_m2=2:2.9999:0.0001".to_string(),
+            ],
+            false,
+        )
+        .unwrap();
+        assert_eq!(grid.len(), 10_000_000);
+        let range = shard(grid.len(), 1_000_000, 1_000_000).unwrap();
+        assert_eq!(range, 9_999_990..10_000_000);
+        let last = texts(&grid, range.clone());
+        assert_eq!(last.len(), 10);
+        assert_eq!(last[0], "299.9/2.999");
+        assert_eq!(last[9], "299.9/2.9999");
+        // Index arithmetic: case i is (200 + 0.1·(i / 10⁴), 2 + 0.0001·(i mod 10⁴)).
+        let i = 4_321_987;
+        assert_eq!(texts(&grid, i..i + 1), ["243.2/2.1987"]);
+        let s = shard(grid.len(), 1, 1_000_000).unwrap();
+        let first = texts(&grid, s);
+        assert_eq!((&first[0][..], &first[9][..]), ("200/2", "200/2.0009"));
     }
 
     #[test]
@@ -394,55 +402,10 @@ mod tests {
         let v = Vary::parse(r#"name="a,b",c"#).unwrap();
         assert_eq!(
             v.values,
-            [
-                toml::Value::String("a,b".into()),
-                toml::Value::String("c".into())
-            ]
+            Values::List(vec![Value::Text("a,b".into()), Value::Text("c".into())])
         );
         assert!(Vary::parse("mass_kg=").is_err());
         assert!(Vary::parse("mass_kg=1,,2").is_err());
-    }
-
-    #[test]
-    fn keys_are_canonical_so_250_and_250_0_are_one_case() {
-        let a = Vary::parse("mass_kg=250").unwrap();
-        let b = Vary::parse("mass_kg=250:250:1").unwrap();
-        assert_eq!(
-            case_key(&cases(&[a], false).unwrap()[0]),
-            case_key(&cases(&[b], false).unwrap()[0])
-        );
-    }
-
-    #[test]
-    fn a_summary_with_a_number_that_cannot_be_computed_is_an_error_row_not_nan() {
-        let case = cases(&[Vary::parse("mass_kg=250").unwrap()], false).unwrap();
-        let good = Summary {
-            lap_time_s: 10.0,
-            distance_m: 100.0,
-            max_speed_mps: 20.0,
-            min_speed_mps: 5.0,
-            mean_speed_mps: 10.0,
-            max_power_kw: 80.0,
-            energy_kwh: 0.1,
-            segments: 1,
-            elements: 200,
-        };
-        assert_eq!(row(&case[0], &Ok(good))[5], "ok");
-        for bad in [
-            Summary {
-                lap_time_s: f64::INFINITY,
-                ..good
-            },
-            Summary {
-                energy_kwh: f64::NAN,
-                ..good
-            },
-        ] {
-            let fields = row(&case[0], &Ok(bad));
-            assert_eq!(fields.len(), 6);
-            assert!(fields[1..5].iter().all(String::is_empty), "{fields:?}");
-            assert!(fields[5].contains("cannot be computed"), "{fields:?}");
-        }
     }
 
     #[test]

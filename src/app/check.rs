@@ -6,7 +6,7 @@ use super::print_stdout;
 use crate::cli::CheckArgs;
 use lapsim::check::{self, CheckCase, CheckFile, Outcome, StartSpec, Verdict};
 use lapsim::error::Result;
-use lapsim::input::{CarBase, Override, TrackOptions};
+use lapsim::input::TrackOptions;
 use lapsim::solver::{SolverOptions, Start};
 use lapsim::RunOptions;
 use rayon::prelude::*;
@@ -103,12 +103,8 @@ fn updated_text(path: &Path, text: &str, file: &CheckFile, outcomes: &[Outcome])
 
 /// Simulate one case, its paths taken relative to the check file's folder.
 fn lap_time(dir: &Path, case: &CheckCase) -> Result<f64> {
-    let overrides = case
-        .set
-        .iter()
-        .map(|s| Override::parse(s))
-        .collect::<Result<Vec<_>>>()?;
-    let car = CarBase::load(&dir.join(&case.car))?.with(&overrides)?;
+    let overrides = lapsim::input::overrides::parse_set(&case.set)?;
+    let car = lapsim::input::load_car_with(&dir.join(&case.car), &overrides)?;
     let track_opts = TrackOptions {
         element_length_m: case
             .element_length_m

@@ -7,8 +7,8 @@ use lapsim::compare::{self, Comparison, Fit};
 use lapsim::error::{Error, Result};
 use lapsim::logged::SpeedLog;
 use lapsim::output::{self, plot};
+use lapsim::prepared::Prepared;
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -56,10 +56,10 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             })
         }
     };
-    let car = l.base.with(&l.overrides)?;
-    let sweep = Sweep::new(&l.base, &l.track, l.opts);
-    let lap = sweep
-        .lap(&mut Workspace::new(), &l.overrides)
+    let car = &l.car;
+    let course = Prepared::new(&l.track, l.opts);
+    let lap = course
+        .lap(&mut Workspace::new(), car)
         .map_err(on_lap(&args.case))?;
     let no_overlap = || Error::Parse {
         path: log_path.clone(),
@@ -73,7 +73,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let cmp = compare::compare(&lap, &log).ok_or_else(no_overlap)?;
     let undefined = undefined_correlation(&cmp, &log_path)?;
     let fitted = if args.fit || args.fit_save.is_some() {
-        Some(compare::fit(&sweep, &car, &l.overrides, &log)?.ok_or_else(no_overlap)?)
+        Some(compare::fit(&course, car, &log)?.ok_or_else(no_overlap)?)
     } else {
         None
     };
@@ -101,7 +101,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     if let (Some(path), Some(f)) = (&args.fit_save, &fitted) {
         output::write_file(
             path,
-            fitted_car_toml(&l.base, &l.overrides, f, &log_path.display().to_string())?.as_bytes(),
+            fitted_car_toml(car, f, &log_path.display().to_string())?.as_bytes(),
         )?;
     }
     if !files.is_empty() {
@@ -232,15 +232,8 @@ fn text(
 }
 
 /// The car file with the fitted factors applied, commented.
-fn fitted_car_toml(
-    base: &lapsim::input::CarBase,
-    set: &[lapsim::input::Override],
-    f: &Fit,
-    log: &str,
-) -> Result<String> {
-    let mut overrides = set.to_vec();
-    overrides.extend(f.overrides.iter().cloned());
-    let mut car = base.with(&overrides)?;
+fn fitted_car_toml(car: &lapsim::car::CarSpec, f: &Fit, log: &str) -> Result<String> {
+    let mut car = car.with(&f.overrides)?;
     car.name = format!("{} (fitted)", car.name);
     let body = toml::to_string(&car).map_err(|e| Error::Internal {
         message: format!("car TOML: {e}"),

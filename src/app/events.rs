@@ -5,13 +5,15 @@
 use super::{check_default, note, print_stdout, shipped};
 use crate::cli::{self, EventsArgs, Format};
 use lapsim::car::CarSpec;
+use lapsim::car::Override;
 use lapsim::error::{Error, Result};
 use lapsim::events::rules::{Field, Rules};
 use lapsim::events::{Budget, Competition, Courses, Event, EventLaps, Outcome};
-use lapsim::input::{CarBase, Override, TrackOptions};
+use lapsim::input::TrackOptions;
 use lapsim::output;
+use lapsim::sensitivity::{self, Difference, Probe};
 use lapsim::solver::Workspace;
-use lapsim::sweep::{self, Vary};
+use lapsim::sweep::Grid;
 use lapsim::track::Track;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -19,8 +21,7 @@ use std::path::Path;
 
 /// What every mode needs: the car, the rules, the field and the courses.
 struct Setup {
-    base: CarBase,
-    overrides: Vec<Override>,
+    /// The car file with the `--set` settings made.
     car: CarSpec,
     rules: Rules,
     field: Field,
@@ -61,13 +62,8 @@ fn setup(args: &EventsArgs) -> Result<Setup> {
     check_default(&args.endurance, cli::DEFAULT_ENDURANCE, "endurance")?;
     check_default(&args.rules, cli::DEFAULT_RULES, "rules")?;
     check_default(&args.field, cli::DEFAULT_FIELD, "field")?;
-    let overrides = args
-        .set
-        .iter()
-        .map(|s| Override::parse(s))
-        .collect::<Result<Vec<_>>>()?;
-    let base = CarBase::load(&shipped(&args.car, "cars"))?;
-    let car = base.with(&overrides)?;
+    let overrides = lapsim::input::overrides::parse_set(&args.set)?;
+    let car = lapsim::input::load_car_with(&shipped(&args.car, "cars"), &overrides)?;
     let rules = lapsim::input::events_toml::load_rules(&shipped(&args.rules, "rules"))?;
     let field = lapsim::input::events_toml::load_field(&shipped(&args.field, "fields"))?;
     let opts = TrackOptions {
@@ -123,8 +119,6 @@ fn setup(args: &EventsArgs) -> Result<Setup> {
         element_length_m,
     )?;
     Ok(Setup {
-        base,
-        overrides,
         car,
         rules,
         field,
@@ -151,13 +145,11 @@ struct Report<'a> {
 }
 
 fn competition(args: &EventsArgs, s: &Setup) -> Result<()> {
-    let comp = Competition::new(&s.base, &s.courses, &s.rules, &s.field, args.tolerance)?;
+    let comp = Competition::new(&s.courses, &s.rules, &s.field, args.tolerance)?;
     let mut ws = Workspace::new();
-    let (outcome, laps) = comp.run(&mut ws, &s.overrides)?;
+    let (outcome, laps) = comp.run(&mut ws, &s.car)?;
     let budget = match args.energy_budget_kwh {
-        Some(kwh) => {
-            Some(comp.energy_budget(&mut ws, &s.overrides, s.car.powertrain.max_power_kw, kwh)?)
-        }
+        Some(kwh) => Some(comp.energy_budget(&mut ws, &s.car, kwh)?),
         None => None,
     };
     let report = Report {
@@ -355,18 +347,18 @@ struct CaseResult {
 }
 
 fn vary(args: &EventsArgs, s: &Setup) -> Result<()> {
-    let (varies, cases) = sweep::grid(&s.base, &args.vary, args.zip)?;
-    let comp = Competition::new(&s.base, &s.courses, &s.rules, &s.field, args.tolerance)?;
-    let results: Vec<CaseResult> = cases
-        .par_iter()
-        .map_init(Workspace::new, |ws, case| {
-            let mut overrides = s.overrides.clone();
-            overrides.extend(case.iter().cloned());
+    let grid = Grid::parse(&args.vary, args.zip)?;
+    let comp = Competition::new(&s.courses, &s.rules, &s.field, args.tolerance)?;
+    let results: Vec<(Vec<Override>, CaseResult)> = (0..grid.len())
+        .into_par_iter()
+        .map_init(Workspace::new, |ws, i| {
+            let case = grid.case(i);
             let values = case
                 .iter()
-                .map(|o| (o.key.clone(), json_value(&o.value)))
+                .map(|o| (o.param.key.to_string(), json_value(&o.value)))
                 .collect();
-            match comp.run(ws, &overrides) {
+            let outcome = s.car.with(&case).map_err(Error::from);
+            let result = match outcome.and_then(|car| comp.run(ws, &car)) {
                 Ok((o, _)) => CaseResult {
                     values,
                     events: Some(o.events),
@@ -377,14 +369,18 @@ fn vary(args: &EventsArgs, s: &Setup) -> Result<()> {
                     values,
                     events: None,
                     total_points: None,
-                    error: Some(sweep::case_error(&e)),
+                    error: Some(e.to_string()),
                 },
-            }
+            };
+            (case, result)
         })
         .collect();
     print_stdout(&match args.format {
-        Format::Json => labelled_json(s, serde_json::json!({ "cases": results })),
-        Format::Text => vary_text(s, &varies, &cases, &results),
+        Format::Json => {
+            let cases: Vec<&CaseResult> = results.iter().map(|r| &r.1).collect();
+            labelled_json(s, serde_json::json!({ "cases": cases }))
+        }
+        Format::Text => vary_text(s, &grid, &results),
     })
 }
 
@@ -400,35 +396,32 @@ fn labelled_json(s: &Setup, body: serde_json::Value) -> String {
     serde_json::to_string_pretty(&out).expect("events JSON") + "\n"
 }
 
-fn json_value(v: &toml::Value) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
+fn json_value(v: &lapsim::car::Value) -> serde_json::Value {
+    use lapsim::car::Value;
+    match v {
+        Value::Number(x) => serde_json::json!(x),
+        Value::Text(t) => serde_json::json!(t),
+        Value::Points(p) => serde_json::json!(p),
+    }
 }
 
-fn vary_text(
-    s: &Setup,
-    varies: &[Vary],
-    cases: &[Vec<Override>],
-    results: &[CaseResult],
-) -> String {
+fn vary_text(s: &Setup, grid: &Grid, results: &[(Vec<Override>, CaseResult)]) -> String {
+    let varies = grid.varies();
     let mut t = format!(
         "{} at {} ({}): points\n\n",
         s.car.name, s.field.name, s.rules.name
     );
     let width = |k: &str| k.len().max(10) + 2;
     for v in varies {
-        t.push_str(&format!("{:<w$}", v.key, w = width(&v.key)));
+        t.push_str(&format!("{:<w$}", v.key(), w = width(v.key())));
     }
     for e in Event::ALL {
         t.push_str(&format!("{:>13}", e.name()));
     }
     t.push_str(&format!("{:>9}\n", "total"));
-    for (case, r) in cases.iter().zip(results) {
+    for (case, r) in results {
         for (o, v) in case.iter().zip(varies) {
-            t.push_str(&format!(
-                "{:<w$}",
-                sweep::value_text(&o.value),
-                w = width(&v.key)
-            ));
+            t.push_str(&format!("{:<w$}", o.value.to_string(), w = width(v.key())));
         }
         match (&r.events, r.total_points) {
             (Some(events), Some(total)) => {
@@ -446,53 +439,18 @@ fn vary_text(
     t
 }
 
-/// One parameter of `--sensitivity`: its key, its value in a car, the step of the central
-/// difference, and how much of it a row reports (and that amount's label).
-struct Parameter {
-    key: &'static str,
-    value: fn(&CarSpec) -> f64,
-    step: f64,
-    many: f64,
-    per: &'static str,
-}
-
-const PARAMETERS: [Parameter; 5] = [
-    Parameter {
-        key: "mass_kg",
-        value: |c| c.mass_kg,
-        step: 1.0,
-        many: 1.0,
-        per: "per kg",
-    },
-    Parameter {
-        key: "aero.cla_m2",
-        value: |c| c.aero.cla_m2,
-        step: 0.05,
-        many: 0.1,
-        per: "per 0.1 m²",
-    },
-    Parameter {
-        key: "aero.cda_m2",
-        value: |c| c.aero.cda_m2,
-        step: 0.05,
-        many: 0.1,
-        per: "per 0.1 m²",
-    },
-    Parameter {
-        key: "powertrain.max_power_kw",
-        value: |c| c.powertrain.max_power_kw,
-        step: 1.0,
-        many: 10.0,
-        per: "per 10 kW",
-    },
-    Parameter {
-        key: "tire.mu",
-        value: |c| c.tire.mu,
-        step: 0.01,
-        many: 0.1,
-        per: "per 0.1",
-    },
+/// The parameters of `--sensitivity`, their steps, and how much of each a row reports.
+const PROBES: [Probe; 5] = [
+    probe("mass_kg", 1.0, 1.0),
+    probe("aero.cla_m2", 0.05, 0.1),
+    probe("aero.cda_m2", 0.05, 0.1),
+    probe("powertrain.max_power_kw", 1.0, 10.0),
+    probe("tire.mu", 0.01, 0.1),
 ];
+
+const fn probe(key: &'static str, step: f64, many: f64) -> Probe {
+    Probe { key, step, many }
+}
 
 /// Finer than the default, so that differences of nearby cars are not step noise.
 const SENSITIVITY_TOLERANCE_MPS: f64 = 1e-6;
@@ -501,12 +459,13 @@ const SENSITIVITY_TOLERANCE_MPS: f64 = 1e-6;
 struct SensitivityRow {
     key: &'static str,
     value: f64,
-    per: &'static str,
+    per: String,
     /// `central`, or `forward` / `backward` where one side is not a valid car.
-    difference: &'static str,
+    difference: Difference,
     /// Points gained per `per`, event by event, in [`Event::ALL`] order.
     #[serde(skip_serializing_if = "Option::is_none")]
     points: Option<serde_json::Map<String, serde_json::Value>>,
+    /// Their sum.
     #[serde(skip_serializing_if = "Option::is_none")]
     total_points: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -515,63 +474,43 @@ struct SensitivityRow {
 
 fn sensitivity(args: &EventsArgs, s: &Setup) -> Result<()> {
     let tolerance = args.tolerance.min(SENSITIVITY_TOLERANCE_MPS);
-    let comp = Competition::new(&s.base, &s.courses, &s.rules, &s.field, tolerance)?;
+    let comp = Competition::new(&s.courses, &s.rules, &s.field, tolerance)?;
     let mut ws = Workspace::new();
-    let points = |ws: &mut Workspace, extra: Option<(&str, f64)>| -> Result<Vec<f64>> {
-        let mut overrides = s.overrides.clone();
-        overrides.extend(extra.map(|(key, v)| Override {
-            key: key.into(),
-            value: toml::Value::Float(v),
-        }));
-        let (o, _) = comp.run(ws, &overrides)?;
-        let mut p: Vec<f64> = o.events.iter().map(|e| e.points).collect();
-        p.push(o.total_points);
-        Ok(p)
+    // The points of each event, in Event::ALL order (the total is their sum).
+    let mut points = |car: &CarSpec| -> Result<Vec<f64>> {
+        let (o, _) = comp.run(&mut ws, car)?;
+        Ok(o.events.iter().map(|e| e.points).collect())
     };
-    let base = points(&mut ws, None)?;
+    let base = points(&s.car)?;
+    let base_total: f64 = base.iter().sum();
     let mut rows = Vec::new();
-    for &Parameter {
-        key,
-        value,
-        step,
-        many,
-        per,
-    } in &PARAMETERS
-    {
-        let x = value(&s.car);
-        let up = points(&mut ws, Some((key, x + step)));
-        let down = points(&mut ws, Some((key, x - step)));
-        let slope = |a: &[f64], b: &[f64], h: f64| -> Vec<f64> {
-            a.iter().zip(b).map(|(a, b)| (a - b) / h * many).collect()
-        };
-        let (d, difference) = match (&up, &down) {
-            (Ok(u), Ok(dn)) => (Ok(slope(u, dn, 2.0 * step)), "central"),
-            (Ok(u), Err(_)) => (Ok(slope(u, &base, step)), "forward"),
-            (Err(_), Ok(dn)) => (Ok(slope(&base, dn, step)), "backward"),
-            (Err(e), Err(_)) => (Err(e.to_string()), "none"),
-        };
+    for p in &PROBES {
+        let slope = sensitivity::slope(&s.car, p, &base, &mut points)?;
+        let shown = slope
+            .per_unit
+            .map(|d| d.iter().map(|x| x * p.many).collect::<Vec<f64>>());
         rows.push(SensitivityRow {
-            key,
-            value: x,
-            per,
-            difference,
-            points: d.as_ref().ok().map(|d| {
+            key: p.key,
+            value: slope.value,
+            per: p.per(),
+            difference: slope.difference,
+            points: shown.as_ref().ok().map(|d| {
                 Event::ALL
                     .iter()
                     .zip(d)
-                    .map(|(e, p)| (e.name().to_string(), serde_json::json!(p)))
+                    .map(|(e, x)| (e.name().to_string(), serde_json::json!(x)))
                     .collect()
             }),
-            total_points: d.as_ref().ok().map(|d| d[5]),
-            error: d.err(),
+            total_points: shown.as_ref().ok().map(|d| d.iter().sum()),
+            error: shown.err(),
         });
     }
     print_stdout(&match args.format {
         Format::Json => labelled_json(
             s,
-            serde_json::json!({ "total_points": base[5], "parameters": rows }),
+            serde_json::json!({ "total_points": base_total, "parameters": rows }),
         ),
-        Format::Text => sensitivity_text(s, base[5], &rows),
+        Format::Text => sensitivity_text(s, base_total, &rows),
     })
 }
 
@@ -593,8 +532,8 @@ fn sensitivity_text(s: &Setup, total: f64, rows: &[SensitivityRow]) -> String {
                     t.push_str(&format!("{v:>13.3}"));
                 }
                 t.push_str(&format!("{total:>9.3}"));
-                if r.difference != "central" {
-                    t.push_str(&format!("  ({} difference)", r.difference));
+                if r.difference != Difference::Central {
+                    t.push_str(&format!("  ({} difference)", r.difference.name()));
                 }
                 t.push('\n');
             }

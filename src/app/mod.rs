@@ -10,8 +10,8 @@ pub mod sweep;
 pub mod track;
 
 use crate::cli::{self, CaseArgs};
+use lapsim::car::{CarSpec, Override};
 use lapsim::error::{Error, Result};
-use lapsim::input::{CarBase, Override};
 use lapsim::solver::Start;
 use lapsim::track::Track;
 use lapsim::RunOptions;
@@ -20,9 +20,9 @@ use std::path::Path;
 
 /// The inputs of a command, loaded and checked.
 pub struct Loaded {
-    /// The car file.
-    pub base: CarBase,
-    /// `--set` overrides.
+    /// The car: its file with the `--set` settings made.
+    pub car: CarSpec,
+    /// The `--set` settings.
     pub overrides: Vec<Override>,
     /// The track.
     pub track: Track,
@@ -38,15 +38,14 @@ pub fn load(case: &CaseArgs) -> Result<Loaded> {
     let overrides = case.overrides()?;
     check_default(&case.car, cli::DEFAULT_CAR, "car")?;
     check_default(&case.track.track, cli::DEFAULT_TRACK, "track")?;
-    let base = CarBase::load(&shipped(&case.car, "cars"))?;
-    base.with(&overrides)?;
+    let car = lapsim::input::load_car_with(&shipped(&case.car, "cars"), &overrides)?;
     let track = lapsim::input::tracks::load(&shipped(&case.track.track, "tracks"), &track_opts)?;
     note(&track.built.notes);
     let log = track.built.log;
     let track = track.built.track;
     let opts = case.run_options(track.closed)?;
     Ok(Loaded {
-        base,
+        car,
         overrides,
         track,
         opts,

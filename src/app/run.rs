@@ -12,8 +12,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Some(path) => Some(lapsim::input::log_csv::load(path)?),
         None => l.log.clone(),
     };
-    let car = l.base.with(&l.overrides)?;
-    let lap = lapsim::simulate(&car, &l.track, &l.opts).map_err(on_lap(&args.case))?;
+    let car = &l.car;
+    let lap = lapsim::simulate(car, &l.track, &l.opts).map_err(on_lap(&args.case))?;
     let info = RunInfo {
         car: car.name.clone(),
         track: l.track.name.clone(),

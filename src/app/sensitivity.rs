@@ -1,24 +1,28 @@
 //! `lapsim sensitivity`: the lap-time change per unit of each main car parameter, by
-//! central differences (thesis §3.5.2: "the impact on performance that every kilogram
-//! makes").
+//! central differences ([`lapsim::sensitivity`]; thesis §3.5.2: "the impact on performance
+//! that every kilogram makes").
 
 use super::{load, on_lap, print_stdout};
 use crate::cli::{Format, SensitivityArgs};
 use lapsim::error::Result;
-use lapsim::input::Override;
+use lapsim::prepared::Prepared;
+use lapsim::sensitivity::{self, Difference, Probe};
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 use serde::Serialize;
 
-/// (key, step, unit, how many units a row also reports, label of that many)
-const PARAMETERS: [(&str, f64, &str, f64, &str); 6] = [
-    ("mass_kg", 1.0, "kg", 10.0, "per 10 kg"),
-    ("aero.cda_m2", 0.05, "m²", 0.1, "per 0.1 m²"),
-    ("aero.cla_m2", 0.05, "m²", 0.1, "per 0.1 m²"),
-    ("tire.mu", 0.01, "", 0.1, "per 0.1"),
-    ("powertrain.max_power_kw", 1.0, "kW", 10.0, "per 10 kW"),
-    ("powertrain.gear_ratio", 0.05, "", 0.1, "per 0.1"),
+/// The parameters, their steps, and how many units a row also reports.
+const PROBES: [Probe; 6] = [
+    probe("mass_kg", 1.0, 10.0),
+    probe("aero.cda_m2", 0.05, 0.1),
+    probe("aero.cla_m2", 0.05, 0.1),
+    probe("tire.mu", 0.01, 0.1),
+    probe("powertrain.max_power_kw", 1.0, 10.0),
+    probe("powertrain.gear_ratio", 0.05, 0.1),
 ];
+
+const fn probe(key: &'static str, step: f64, many: f64) -> Probe {
+    Probe { key, step, many }
+}
 
 /// Finer than the default, so that differences of nearby laps are not step noise.
 const TOLERANCE_MPS: f64 = 1e-6;
@@ -30,9 +34,13 @@ struct Row {
     step: f64,
     unit: &'static str,
     /// `central`, or `forward` / `backward` where one side is not a valid car.
-    difference: &'static str,
+    difference: Difference,
     lap_time_s_per_unit: Option<f64>,
     error: Option<String>,
+    #[serde(skip)]
+    many: f64,
+    #[serde(skip)]
+    per: String,
 }
 
 #[derive(Serialize)]
@@ -47,58 +55,32 @@ struct Table {
 pub fn run(args: &SensitivityArgs) -> Result<()> {
     let mut l = load(&args.case)?;
     l.opts.solver.tolerance_mps = l.opts.solver.tolerance_mps.min(TOLERANCE_MPS);
-    let car = l.base.with(&l.overrides)?;
-    let prepared = Sweep::new(&l.base, &l.track, l.opts);
+    let course = Prepared::new(&l.track, l.opts);
     let mut ws = Workspace::new();
-    let lap_time = |ws: &mut Workspace, extra: Option<Override>| -> Result<f64> {
-        let mut overrides = l.overrides.clone();
-        overrides.extend(extra);
-        Ok(prepared.run(ws, &overrides)?.lap_time_s)
+    let mut lap_time = |car: &lapsim::car::CarSpec| -> Result<Vec<f64>> {
+        Ok(vec![course.case(&mut ws, car)?.lap_time_s])
     };
-    let t0 = lap_time(&mut ws, None).map_err(on_lap(&args.case))?;
-    let values = value_of(&car);
+    let t0 = lap_time(&l.car).map_err(on_lap(&args.case))?;
     let mut rows = Vec::new();
-    for (i, &(key, step, unit, _, _)) in PARAMETERS.iter().enumerate() {
-        let x = values[i];
-        let at = |ws: &mut Workspace, v: f64| {
-            lap_time(
-                ws,
-                Some(Override {
-                    key: key.into(),
-                    value: toml::Value::Float(v),
-                }),
-            )
-        };
-        // Central where both sides are valid cars, one-sided where only one is.
-        let (up, down) = (at(&mut ws, x + step), at(&mut ws, x - step));
-        let (slope, difference) = match (&up, &down) {
-            (Ok(u), Ok(d)) => (Ok((u - d) / (2.0 * step)), "central"),
-            (Ok(u), Err(_)) => (Ok((u - t0) / step), "forward"),
-            (Err(_), Ok(d)) => (Ok((t0 - d) / step), "backward"),
-            (Err(e), Err(_)) => (Err(e.to_string()), "none"),
-        };
-        // A difference that is not a number is reported as one that cannot be made.
-        let slope = slope.and_then(|s: f64| {
-            if s.is_finite() {
-                Ok(s)
-            } else {
-                Err(format!("the difference cannot be computed (got {s})"))
-            }
-        });
+    for p in &PROBES {
+        let s = sensitivity::slope(&l.car, p, &t0, &mut lap_time)?;
+        let unit = p.param()?.unit();
         rows.push(Row {
-            key,
-            value: x,
-            step,
+            key: p.key,
+            value: s.value,
+            step: p.step,
             unit,
-            difference,
-            lap_time_s_per_unit: slope.as_ref().ok().copied(),
-            error: slope.err(),
+            difference: s.difference,
+            lap_time_s_per_unit: s.per_unit.as_ref().ok().map(|d| d[0]),
+            error: s.per_unit.err(),
+            many: p.many,
+            per: p.per(),
         });
     }
     let table = Table {
-        car: car.name.clone(),
+        car: l.car.name.clone(),
         track: l.track.name.clone(),
-        lap_time_s: t0,
+        lap_time_s: t0[0],
         parameters: rows,
     };
     print_stdout(&match args.format {
@@ -108,41 +90,30 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     Ok(())
 }
 
-fn value_of(car: &lapsim::car::CarSpec) -> [f64; 6] {
-    [
-        car.mass_kg,
-        car.aero.cda_m2,
-        car.aero.cla_m2,
-        car.tire.mu,
-        car.powertrain.max_power_kw,
-        car.powertrain.gear_ratio,
-    ]
-}
-
 fn text(t: &Table) -> String {
     let mut s = format!(
         "{} on {}: lap time {:.3} s\nlap-time change by central differences (step stated; one-sided where marked)\n\n\
          {:<26}{:>12}{:>9}{:>14}{:>22}\n",
         t.car, t.track, t.lap_time_s, "parameter", "value", "step", "s per unit", "s per step shown"
     );
-    for (row, &(_, _, _, many, label)) in t.parameters.iter().zip(&PARAMETERS) {
+    for row in &t.parameters {
         let unit = if row.unit.is_empty() {
             String::new()
         } else {
             format!(" {}", row.unit)
         };
         let step = format!("{}{unit}", row.step);
-        let sided = if row.difference == "central" {
-            String::new()
-        } else {
-            format!("  ({} difference)", row.difference)
+        let sided = match row.difference {
+            Difference::Central => String::new(),
+            other => format!("  ({} difference)", other.name()),
         };
         match row.lap_time_s_per_unit {
             Some(d) => s.push_str(&format!(
-                "{:<26}{:>12.4}{step:>9}{d:>14.5}{:>12.4} s {label}{sided}\n",
+                "{:<26}{:>12.4}{step:>9}{d:>14.5}{:>12.4} s {}{sided}\n",
                 row.key,
                 row.value,
-                d * many
+                d * row.many,
+                row.per
             )),
             None => s.push_str(&format!(
                 "{:<26}{:>12.4}  cannot vary: {}\n",

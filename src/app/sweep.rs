@@ -1,13 +1,16 @@
 //! `lapsim sweep`: the grid of car variants on all cores, one CSV row per case, written in
 //! grid order as soon as every earlier case is done (flushed), so a sweep killed half way
-//! keeps its finished rows and `--resume` carries on from them.
+//! keeps its finished rows and `--resume` carries on from them. A shard computes only its
+//! own cases, each from its index: memory grows with the shard, not the grid.
 
 use super::load;
 use crate::cli::{parse_shard, SweepArgs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lapsim::error::{Error, Result};
+use lapsim::output::sweep_csv;
+use lapsim::prepared::Prepared;
 use lapsim::solver::Workspace;
-use lapsim::sweep::{self, Sweep};
+use lapsim::sweep::{self, Grid};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::fs::OpenOptions;
@@ -23,18 +26,20 @@ type KeyCounts = HashMap<Vec<String>, usize>;
 /// Run the sweep.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let l = load(&args.case)?;
-    let (varies, cases) = sweep::grid(&l.base, &args.vary, args.zip)?;
+    let grid = Grid::parse(&args.vary, args.zip)?;
     let (range, first_shard) = match &args.shard {
         Some(s) => {
             let (k, n) = parse_shard(s)?;
-            (sweep::shard(cases.len(), k, n)?, k == 1)
+            (sweep::shard(grid.len(), k, n)?, k == 1)
         }
-        None => (0..cases.len(), true),
+        None => (0..grid.len(), true),
     };
-    let header = sweep::header(&varies);
+    let header = sweep_csv::header(grid.varies());
     let mut wanted = KeyCounts::new();
-    for case in &cases[range.clone()] {
-        *wanted.entry(sweep::case_key(case)).or_default() += 1;
+    if args.resume {
+        for case in grid.cases(range.clone()) {
+            *wanted.entry(sweep_csv::case_key(&case)).or_default() += 1;
+        }
     }
     let (mut sink, mut done, empty): (Box<dyn Write>, KeyCounts, bool) = match &args.output {
         None => (Box::new(std::io::stdout()), KeyCounts::new(), true),
@@ -74,23 +79,26 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         return Ok(());
     }
     let todo: Vec<usize> = range
-        .filter(|&i| match done.get_mut(&sweep::case_key(&cases[i])) {
-            Some(n) if *n > 0 => {
-                *n -= 1;
-                false
-            }
-            _ => true,
+        .filter(|&i| {
+            done.is_empty()
+                || match done.get_mut(&sweep_csv::case_key(&grid.case(i))) {
+                    Some(n) if *n > 0 => {
+                        *n -= 1;
+                        false
+                    }
+                    _ => true,
+                }
         })
         .collect();
     progress.set_length(todo.len() as u64);
-    let prepared = Sweep::new(&l.base, &l.track, l.opts);
+    let course = Prepared::new(&l.track, l.opts);
     for chunk in todo.chunks(CHUNK) {
         let rows: Vec<Vec<String>> = chunk
             .par_iter()
             .map_init(Workspace::new, |ws, &i| {
-                let mut overrides = l.overrides.clone();
-                overrides.extend(cases[i].iter().cloned());
-                sweep::row(&cases[i], &prepared.run(ws, &overrides))
+                let case = grid.case(i);
+                let car = l.car.with(&case).map_err(Error::from);
+                sweep_csv::row(&case, &car.and_then(|car| course.case(ws, &car)))
             })
             .collect();
         if !emit(&rows)? {
@@ -167,7 +175,8 @@ fn open_resumed(
                 ),
             ));
         }
-        let key = sweep::key_of_fields(&fields[..header.len() - sweep::RESULT_COLUMNS.len()]);
+        let key =
+            sweep_csv::key_of_fields(&fields[..header.len() - sweep_csv::RESULT_COLUMNS.len()]);
         let count = done.entry(key.clone()).or_default();
         *count += 1;
         if *count > wanted.get(&key).copied().unwrap_or(0) {

@@ -14,11 +14,11 @@
 pub mod courses;
 pub mod rules;
 
+use crate::car::CarSpec;
 use crate::error::Result;
-use crate::input::{CarBase, Override};
 use crate::lap::Lap;
+use crate::prepared::Prepared;
 use crate::solver::{SolverOptions, Start, Workspace};
-use crate::sweep::Sweep;
 use crate::track::Track;
 use crate::RunOptions;
 use rules::{EfficiencyScore, Field, Rules};
@@ -212,22 +212,21 @@ pub struct EventLaps {
 }
 
 /// A competition ready to score cars: the courses segmented and seen by driver vision
-/// once, then any number of car variants (`--set` overrides of one car file).
+/// once, then any number of cars (variants of one car file).
 pub struct Competition<'a> {
     rules: &'a Rules,
     field: &'a Field,
     courses: &'a Courses,
-    acceleration: Sweep<'a>,
-    skidpad: Sweep<'a>,
-    autocross: Sweep<'a>,
-    endurance: Sweep<'a>,
+    acceleration: Prepared<'a>,
+    skidpad: Prepared<'a>,
+    autocross: Prepared<'a>,
+    endurance: Prepared<'a>,
 }
 
 impl<'a> Competition<'a> {
-    /// Prepare the four driven events of `courses` for cars from `base`, every run from a
-    /// standing start, solved to `tolerance_mps`.
+    /// Prepare the four driven events of `courses`, every run from a standing start,
+    /// solved to `tolerance_mps`.
     pub fn new(
-        base: &'a CarBase,
         courses: &'a Courses,
         rules: &'a Rules,
         field: &'a Field,
@@ -245,10 +244,10 @@ impl<'a> Competition<'a> {
             rules,
             field,
             courses,
-            acceleration: Sweep::new(base, &courses.acceleration, opts),
-            skidpad: Sweep::new(base, &courses.skidpad, opts),
-            autocross: Sweep::new(base, &courses.autocross, opts),
-            endurance: Sweep::new(base, &courses.endurance, opts),
+            acceleration: Prepared::new(&courses.acceleration, opts),
+            skidpad: Prepared::new(&courses.skidpad, opts),
+            autocross: Prepared::new(&courses.autocross, opts),
+            endurance: Prepared::new(&courses.endurance, opts),
         })
     }
 
@@ -257,13 +256,11 @@ impl<'a> Competition<'a> {
         self.courses
     }
 
-    /// Drive every event with the car and `overrides`, and score it.
-    pub fn run(&self, ws: &mut Workspace, overrides: &[Override]) -> Result<(Outcome, EventLaps)> {
+    /// Drive every event with `car`, and score it.
+    pub fn run(&self, ws: &mut Workspace, car: &CarSpec) -> Result<(Outcome, EventLaps)> {
         let c = self.courses;
-        let mut drive = |event: Event, sweep: &Sweep, track: &Track| {
-            sweep
-                .lap(ws, overrides)
-                .map_err(|e| in_event(event, track, e))
+        let mut drive = |event: Event, course: &Prepared, track: &Track| {
+            course.lap(ws, car).map_err(|e| in_event(event, track, e))
         };
         let laps = EventLaps {
             acceleration: drive(Event::Acceleration, &self.acceleration, &c.acceleration)?,
@@ -279,11 +276,11 @@ impl<'a> Competition<'a> {
     pub fn endurance_only(
         &self,
         ws: &mut Workspace,
-        overrides: &[Override],
+        car: &CarSpec,
     ) -> Result<(EnduranceDetail, f64, EfficiencyScore)> {
         let lap = self
             .endurance
-            .lap(ws, overrides)
+            .lap(ws, car)
             .map_err(|e| in_event(Event::Endurance, &self.courses.endurance, e))?;
         let detail = self.endurance_detail(&lap);
         let (points, efficiency) = self.endurance_points(&detail);
@@ -433,9 +430,6 @@ pub struct Budget {
     pub efficiency: EfficiencyScore,
 }
 
-/// The key a power limit is set by.
-pub const POWER_KEY: &str = "powertrain.max_power_kw";
-
 /// Lowest power limit an energy budget searches down to, kW.
 pub const MIN_POWER_KW: f64 = 1.0;
 
@@ -443,24 +437,21 @@ pub const MIN_POWER_KW: f64 = 1.0;
 pub const POWER_RESOLUTION_KW: f64 = 0.01;
 
 impl Competition<'_> {
-    /// The highest power limit, between [`MIN_POWER_KW`] and `car_power_kw`, with which
+    /// The highest power limit, between [`MIN_POWER_KW`] and `car`'s own, with which
     /// endurance uses at most `budget_kwh`, by bisection (less power never uses more
     /// energy over the same laps: the car only goes slower where power limits it).
     /// Refused when even the lowest limit does not fit.
     pub fn energy_budget(
         &self,
         ws: &mut Workspace,
-        overrides: &[Override],
-        car_power_kw: f64,
+        car: &CarSpec,
         budget_kwh: f64,
     ) -> Result<Budget> {
+        let car_power_kw = car.powertrain.max_power_kw;
+        let mut limited = car.clone();
         let mut at = |kw: f64| {
-            let mut o = overrides.to_vec();
-            o.push(Override {
-                key: POWER_KEY.into(),
-                value: toml::Value::Float(kw),
-            });
-            self.endurance_only(ws, &o)
+            limited.powertrain.max_power_kw = kw;
+            self.endurance_only(ws, &limited)
         };
         let budget = |kw: f64, (endurance, endurance_points, efficiency)| Budget {
             budget_kwh,

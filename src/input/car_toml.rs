@@ -1,10 +1,10 @@
-//! Car files: TOML text → validated [`CarSpec`] (thesis §2.6.1).
+//! Car files: TOML text → validated [`CarSpec`] (thesis §2.6.1). The file's structure
+//! (unknown keys, missing keys, wrong types) is refused here with its line; its values are
+//! checked by the car's parameter table ([`crate::car::params`]).
 
-use super::overrides::Override;
 use super::text::{invalid, parse_toml, read_text};
-use crate::car::CarSpec;
-use crate::error::{Error, Result};
-use serde::Deserialize;
+use crate::car::{CarSpec, Override};
+use crate::error::Result;
 use std::path::Path;
 
 /// Read, parse and validate a car file. Unknown keys, missing keys, wrong types and
@@ -21,76 +21,10 @@ pub fn parse_car(path: &Path, text: &str) -> Result<CarSpec> {
     Ok(car)
 }
 
-/// Read a car file and apply `--set` overrides in order (see [`CarBase::with`]).
+/// Read a car file and make `--set` settings in order (an impossible value names the
+/// `--set` flag and the setting).
 pub fn load_car_with(path: &Path, overrides: &[Override]) -> Result<CarSpec> {
-    CarBase::load(path)?.with(overrides)
-}
-
-/// A car file read once, to which different overrides can be applied (a sweep's cases).
-#[derive(Debug, Clone)]
-pub struct CarBase {
-    /// The car as the file gives it.
-    pub car: CarSpec,
-    table: toml::Table,
-}
-
-impl CarBase {
-    /// Read, parse and validate a car file.
-    pub fn load(path: &Path) -> Result<CarBase> {
-        let text = read_text(path)?;
-        let car = parse_car(path, &text)?;
-        let table = parse_toml(path, &text)?;
-        Ok(CarBase { car, table })
-    }
-
-    /// Refuse a dotted key that is not a value of the car file's schema (a typo in
-    /// `--vary mass=…` must stop a sweep before it runs, not fill it with error rows).
-    pub fn check_key(&self, key: &str) -> Result<()> {
-        let known = toml::Table::try_from(&self.car).map_err(|e| Error::Internal {
-            message: e.to_string(),
-        })?;
-        let mut at: Option<&toml::Value> = None;
-        let mut table = &known;
-        for part in key.split('.') {
-            at = table.get(part);
-            match at {
-                Some(toml::Value::Table(t)) => table = t,
-                Some(_) => {}
-                None => break,
-            }
-        }
-        match at {
-            Some(v) if !v.is_table() => Ok(()),
-            _ => Err(Error::Usage {
-                flag: "vary",
-                message: format!(
-                    "`{key}` is not a value of the car file (e.g. mass_kg, aero.cla_m2, tire.mu)"
-                ),
-            }),
-        }
-    }
-
-    /// The car with `overrides` applied in order; each is checked as it is applied (an
-    /// unknown key, a wrong type or an impossible value names the override).
-    pub fn with(&self, overrides: &[Override]) -> Result<CarSpec> {
-        if overrides.is_empty() {
-            return Ok(self.car.clone());
-        }
-        let mut table = self.table.clone();
-        let mut car = self.car.clone();
-        for o in overrides {
-            o.apply(&mut table)?;
-            car = CarSpec::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-                Error::Usage {
-                    flag: "set",
-                    message: format!("{o}: {}", super::text::plain(e.message())),
-                }
-            })?;
-            car.validate().map_err(|bad| Error::Usage {
-                flag: "set",
-                message: format!("{o}: key `{}`: {}", bad.key, bad.message),
-            })?;
-        }
-        Ok(car)
-    }
+    load_car(path)?
+        .with(overrides)
+        .map_err(|e| e.on_flag("set"))
 }

@@ -23,8 +23,7 @@ pub mod xy_csv;
 use crate::error::{Error, Result};
 use std::path::Path;
 
-pub use car_toml::{load_car, load_car_with, CarBase};
-pub use overrides::Override;
+pub use car_toml::{load_car, load_car_with};
 pub use tracks::{load_track, GpsOptions, MapOptions, Scale, TrackOptions};
 
 /// What a CSV track importer may be told beyond the file itself.

@@ -7,6 +7,7 @@ pub mod course_map;
 pub mod csv;
 pub mod plot;
 pub mod summary;
+pub mod sweep_csv;
 
 use crate::error::{Error, Result};
 use std::io::Write;

@@ -6,7 +6,7 @@ use crate::common::{lapsim, my20, rel, repo, shared_data, shipped, temp_dir};
 use lapsim::events::rules::{Rules, TimeScore};
 use lapsim::events::{Competition, Courses, Event};
 use lapsim::input::events_toml::{load_field, load_rules};
-use lapsim::input::{CarBase, TrackOptions};
+use lapsim::input::TrackOptions;
 use lapsim::solver::{Start, Workspace};
 use lapsim::RunOptions;
 
@@ -188,10 +188,9 @@ fn event_times_match_the_core_cases_and_endurance_adds_up() {
     let r = rules();
     let c = courses(&r);
     let field = load_field(&repo("fields/fsae-michigan-2019.toml")).unwrap();
-    let base = CarBase::load(&repo("cars/my20.toml")).unwrap();
-    let comp = Competition::new(&base, &c, &r, &field, 1e-6).unwrap();
-    let (o, laps) = comp.run(&mut Workspace::new(), &[]).unwrap();
     let car = my20();
+    let comp = Competition::new(&c, &r, &field, 1e-6).unwrap();
+    let (o, laps) = comp.run(&mut Workspace::new(), &car).unwrap();
 
     // Skidpad: each timed lap is the steady circle at the thesis' 11.185 m/s (MODEL.md §6).
     let circle_s = 2.0 * std::f64::consts::PI * 9.125 / 11.185;
@@ -281,12 +280,12 @@ fn a_tighter_energy_budget_never_gives_a_faster_endurance() {
     let r = rules();
     let c = courses(&r);
     let field = load_field(&repo("fields/fsae-michigan-2019.toml")).unwrap();
-    let base = CarBase::load(&repo("cars/my20.toml")).unwrap();
-    let comp = Competition::new(&base, &c, &r, &field, 1e-3).unwrap();
+    let car = my20();
+    let comp = Competition::new(&c, &r, &field, 1e-3).unwrap();
     let mut ws = Workspace::new();
     let mut last: Option<lapsim::events::Budget> = None;
     for kwh in [4.0, 5.0, 5.5, 6.0, 7.0, 7.5, 9.0] {
-        let b = comp.energy_budget(&mut ws, &[], 80.0, kwh).unwrap();
+        let b = comp.energy_budget(&mut ws, &car, kwh).unwrap();
         assert!(b.endurance.energy_kwh <= kwh, "{kwh} kWh: {b:?}");
         if let Some(prev) = &last {
             assert!(b.power_limit_kw >= prev.power_limit_kw, "{kwh} kWh");
@@ -301,7 +300,7 @@ fn a_tighter_energy_budget_never_gives_a_faster_endurance() {
     let b = last.unwrap();
     assert!(!b.binding && b.power_limit_kw == 80.0);
     // A budget the car cannot meet even at the lowest power limit is refused.
-    let err = comp.energy_budget(&mut ws, &[], 80.0, 0.05).unwrap_err();
+    let err = comp.energy_budget(&mut ws, &car, 0.05).unwrap_err();
     assert!(err.to_string().contains("not enough"), "{err}");
 }
 

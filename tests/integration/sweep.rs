@@ -1,9 +1,9 @@
 //! Overrides, sweeps and sensitivities: what a design change is worth.
 
 use crate::common::{lapsim, rel, repo, temp_dir, SHIPPED_TRACKS};
-use lapsim::input::{CarBase, Override};
+use lapsim::car::Override;
+use lapsim::prepared::Prepared;
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 
 fn stdout(args: &[&str]) -> String {
     let o = lapsim(args);
@@ -17,7 +17,7 @@ fn stdout(args: &[&str]) -> String {
 
 #[test]
 fn lap_time_rises_with_mass_on_every_shipped_track() {
-    let base = CarBase::load(&repo("cars/my20.toml")).unwrap();
+    let base = crate::common::my20();
     let mut ws = Workspace::new();
     let map = lapsim::input::load_track(
         &repo("tracks/fsae_autocross.png"),
@@ -40,15 +40,14 @@ fn lap_time_rises_with_mass_on_every_shipped_track() {
             },
             ..Default::default()
         };
-        let sweep = Sweep::new(&base, &track, opts);
+        let course = Prepared::new(&track, opts);
         let times: Vec<f64> = [240.0, 270.0, 300.0, 330.0]
             .iter()
             .map(|&m| {
-                let o = Override {
-                    key: "mass_kg".into(),
-                    value: toml::Value::Float(m),
-                };
-                sweep.run(&mut ws, &[o]).unwrap().lap_time_s
+                let car = base
+                    .with(&[Override::number("mass_kg", m).unwrap()])
+                    .unwrap();
+                course.case(&mut ws, &car).unwrap().lap_time_s
             })
             .collect();
         assert!(times.windows(2).all(|w| w[1] > w[0]), "{name}: {times:?}");
@@ -333,7 +332,7 @@ fn resume_knows_250_and_250_0_are_one_case_and_counts_repeated_values() {
         .skip(1)
         .map(|l| l.split(',').next().unwrap())
         .collect();
-    assert_eq!(masses, ["250", "260", "270", "280.0"], "{text}");
+    assert_eq!(masses, ["250", "260", "270", "280"], "{text}");
     let twice = dir.join("twice.csv");
     let t = twice.to_str().unwrap();
     stdout(&[
