@@ -297,16 +297,12 @@ fn parse_pixel(text: &str) -> std::result::Result<[f64; 2], String> {
     }
 }
 
-/// `--element-length`, checked: 0.01 to 50 m.
+/// `--element-length`, checked ([`lapsim::ELEMENT_LENGTH_RANGE_M`]).
 pub fn check_element_length(l: f64) -> Result<f64> {
-    if l.is_finite() && (0.01..=50.0).contains(&l) {
-        Ok(l)
-    } else {
-        Err(Error::Usage {
-            flag: "element-length",
-            message: format!("must be between 0.01 and 50 m (got {l})"),
-        })
-    }
+    lapsim::check_element_length(l).map_err(|message| Error::Usage {
+        flag: "element-length",
+        message,
+    })
 }
 
 impl TrackArgs {

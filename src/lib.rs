@@ -59,6 +59,23 @@ use vehicle::PointMass;
 /// Default element length, m (MODEL.md §2).
 pub const DEFAULT_ELEMENT_LENGTH_M: f64 = 0.5;
 
+/// The element lengths a track may be cut into, m (`--element-length`, a check case's
+/// `element_length_m`).
+pub const ELEMENT_LENGTH_RANGE_M: car::params::Range = car::params::Range::Between(0.01, 50.0);
+
+/// `element_length_m` if it is in [`ELEMENT_LENGTH_RANGE_M`]; otherwise what was expected.
+pub fn check_element_length(element_length_m: f64) -> std::result::Result<f64, String> {
+    let range = ELEMENT_LENGTH_RANGE_M;
+    if range.contains(element_length_m) {
+        Ok(element_length_m)
+    } else {
+        Err(format!(
+            "must be {} (got {element_length_m})",
+            range.expected("m")
+        ))
+    }
+}
+
 /// Options of a simulation, from segmenter to solver.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RunOptions {

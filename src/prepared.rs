@@ -15,6 +15,8 @@ use crate::RunOptions;
 pub struct Prepared<'a> {
     track: &'a Track,
     segments: Vec<Segment>,
+    /// Element lengths, m, side by side (for [`Prepared::case`]).
+    lengths_m: Vec<f64>,
     opts: RunOptions,
 }
 
@@ -59,6 +61,7 @@ impl<'a> Prepared<'a> {
         Prepared {
             track,
             segments,
+            lengths_m: track.elements.iter().map(|e| e.length_m).collect(),
             opts,
         }
     }
@@ -80,7 +83,7 @@ impl<'a> Prepared<'a> {
     pub fn case(&self, ws: &mut Workspace, car: &CarSpec) -> Result<CaseResult> {
         let vehicle = PointMass::new(car);
         let profile = self.solve(ws, &vehicle)?;
-        case_result(self.track, &profile.v_mps, &vehicle).computed()
+        case_result(&self.lengths_m, &profile.v_mps, &vehicle).computed()
     }
 
     fn solve<'w>(&self, ws: &'w mut Workspace, vehicle: &PointMass) -> Result<&'w Profile> {
@@ -90,21 +93,32 @@ impl<'a> Prepared<'a> {
 
 /// The numbers of [`CaseResult`] from node speeds, element by element as
 /// [`crate::lap::Lap`] computes them (average speed, constant acceleration, the vehicle's
-/// own force and power).
-fn case_result<V: VehicleModel>(track: &Track, v_mps: &[f64], vehicle: &V) -> CaseResult {
-    let (mut time_s, mut energy_kj, mut max_power_kw) = (0.0, 0.0, 0.0f64);
-    let mut max_speed_mps = v_mps.first().copied().unwrap_or(0.0).max(0.0);
-    for (el, v) in track.elements.iter().zip(v_mps.windows(2)) {
-        let (v_in, v_out) = (v[0], v[1]);
-        let v_ave = 0.5 * (v_in + v_out);
-        let dt = el.length_m / v_ave;
-        let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
-        let power_kw = vehicle.motor_power_w(v_ave, vehicle.tyre_force_n(v_ave, a_long)) / 1000.0;
+/// own force and power), to the same bits. Two passes: each element's time and power
+/// (independent of each other, so the compiler vectorises it), then the sums and maxima
+/// in element order.
+fn case_result<V: VehicleModel>(lengths_m: &[f64], v_mps: &[f64], vehicle: &V) -> CaseResult {
+    let v_out = v_mps.get(1..).unwrap_or_default();
+    let per_element: Vec<[f64; 2]> = lengths_m
+        .iter()
+        .zip(v_mps)
+        .zip(v_out)
+        .map(|((&l, &v_in), &v_out)| {
+            let v_ave = 0.5 * (v_in + v_out);
+            let a_long = (v_out * v_out - v_in * v_in) / (2.0 * l);
+            let power_w = vehicle.motor_power_w(v_ave, vehicle.tyre_force_n(v_ave, a_long));
+            [l / v_ave, power_w / 1000.0]
+        })
+        .collect();
+    let (mut time_s, mut energy_kj, mut max_power_kw) = (0.0, 0.0, 0.0);
+    for &[dt, p] in &per_element {
         time_s += dt;
-        energy_kj += power_kw * dt;
-        max_power_kw = max_power_kw.max(power_kw);
-        max_speed_mps = max_speed_mps.max(v_out);
+        energy_kj += p * dt;
+        // `>` keeps the larger and skips NaN, as `f64::max` does.
+        if p > max_power_kw {
+            max_power_kw = p;
+        }
     }
+    let max_speed_mps = v_mps.iter().fold(0.0, |m, &v| if v > m { v } else { m });
     CaseResult {
         lap_time_s: time_s,
         max_speed_mps,

@@ -21,6 +21,11 @@ pub struct Probe {
 }
 
 impl Probe {
+    /// A probe of `key` with `step`, reporting the change per `many` units.
+    pub const fn new(key: &'static str, step: f64, many: f64) -> Probe {
+        Probe { key, step, many }
+    }
+
     /// The parameter (a number of the table).
     pub fn param(&self) -> Result<&'static Param> {
         params::find(self.key)

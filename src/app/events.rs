@@ -441,16 +441,12 @@ fn vary_text(s: &Setup, grid: &Grid, results: &[(Vec<Override>, CaseResult)]) ->
 
 /// The parameters of `--sensitivity`, their steps, and how much of each a row reports.
 const PROBES: [Probe; 5] = [
-    probe("mass_kg", 1.0, 1.0),
-    probe("aero.cla_m2", 0.05, 0.1),
-    probe("aero.cda_m2", 0.05, 0.1),
-    probe("powertrain.max_power_kw", 1.0, 10.0),
-    probe("tire.mu", 0.01, 0.1),
+    Probe::new("mass_kg", 1.0, 1.0),
+    Probe::new("aero.cla_m2", 0.05, 0.1),
+    Probe::new("aero.cda_m2", 0.05, 0.1),
+    Probe::new("powertrain.max_power_kw", 1.0, 10.0),
+    Probe::new("tire.mu", 0.01, 0.1),
 ];
-
-const fn probe(key: &'static str, step: f64, many: f64) -> Probe {
-    Probe { key, step, many }
-}
 
 /// Finer than the default, so that differences of nearby cars are not step noise.
 const SENSITIVITY_TOLERANCE_MPS: f64 = 1e-6;

@@ -12,17 +12,13 @@ use serde::Serialize;
 
 /// The parameters, their steps, and how many units a row also reports.
 const PROBES: [Probe; 6] = [
-    probe("mass_kg", 1.0, 10.0),
-    probe("aero.cda_m2", 0.05, 0.1),
-    probe("aero.cla_m2", 0.05, 0.1),
-    probe("tire.mu", 0.01, 0.1),
-    probe("powertrain.max_power_kw", 1.0, 10.0),
-    probe("powertrain.gear_ratio", 0.05, 0.1),
+    Probe::new("mass_kg", 1.0, 10.0),
+    Probe::new("aero.cda_m2", 0.05, 0.1),
+    Probe::new("aero.cla_m2", 0.05, 0.1),
+    Probe::new("tire.mu", 0.01, 0.1),
+    Probe::new("powertrain.max_power_kw", 1.0, 10.0),
+    Probe::new("powertrain.gear_ratio", 0.05, 0.1),
 ];
-
-const fn probe(key: &'static str, step: f64, many: f64) -> Probe {
-    Probe { key, step, many }
-}
 
 /// Finer than the default, so that differences of nearby laps are not step noise.
 const TOLERANCE_MPS: f64 = 1e-6;

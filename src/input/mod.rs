@@ -146,14 +146,8 @@ pub fn load_check(path: &Path) -> Result<(crate::check::CheckFile, String)> {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(bad("tolerance_pct", format!("must be > 0 (got {tol})")));
         }
-        if let Some(l) = case
-            .element_length_m
-            .filter(|l| !(l.is_finite() && (0.01..=50.0).contains(l)))
-        {
-            return Err(bad(
-                "element_length_m",
-                format!("must be between 0.01 and 50 m (got {l})"),
-            ));
+        if let Some(Err(message)) = case.element_length_m.map(crate::check_element_length) {
+            return Err(bad("element_length_m", message));
         }
         if let Some(t) = case.lap_time_s.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(bad(

@@ -27,52 +27,115 @@ pub const VELOCITY_COLUMNS: [&str; 16] = [
     "energy_kj",
 ];
 
-/// Append a number with `decimals` places to `buf`; `inf` for infinity (a straight's
+/// Append a number with `decimals` places to `out`; `inf` for infinity (a straight's
 /// radius).
-fn num(buf: &mut String, v: f64, decimals: usize) -> &str {
-    use std::fmt::Write;
-    buf.clear();
+fn push_num(out: &mut Vec<u8>, v: f64, decimals: usize) {
+    use std::io::Write;
     if v.is_infinite() {
-        buf.push_str(if v > 0.0 { "inf" } else { "-inf" });
-    } else {
-        // Writing to a String cannot fail.
-        let _ = write!(buf, "{v:.decimals$}");
+        out.extend_from_slice(if v > 0.0 { b"inf" } else { b"-inf" });
+    } else if !fixed(out, v, decimals) {
+        // Writing to a Vec cannot fail.
+        let _ = write!(out, "{v:.decimals$}");
     }
+}
+
+/// [`push_num`] into the emptied `buf`.
+fn num(buf: &mut Vec<u8>, v: f64, decimals: usize) -> &[u8] {
+    buf.clear();
+    push_num(buf, v, decimals);
     buf
 }
 
-/// The velocity CSV of a lap.
+/// The number columns of a velocity CSV row (after element, segment and mode), each with
+/// its decimals.
+fn number_fields(r: &crate::lap::ElementResult) -> [(f64, usize); 13] {
+    [
+        (r.x_m, 4),
+        (r.y_m, 4),
+        (r.distance_m, 4),
+        (r.radius_m, 4),
+        (r.v_in_mps, 6),
+        (r.v_ave_mps, 6),
+        (r.v_out_mps, 6),
+        (r.time_s, 6),
+        (r.a_long_mps2, 6),
+        (r.a_lat_mps2, 6),
+        (r.force_n, 3),
+        (r.power_kw, 4),
+        (r.energy_kj, 4),
+    ]
+}
+
+/// The velocity CSV of a lap. Every field is a number or a mode name, so none needs
+/// quoting: the rows are written directly.
 pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
-    let mut w = ::csv::Writer::from_writer(Vec::with_capacity(lap.elements.len() * 160));
-    let mut buf = String::with_capacity(32);
-    // Writing to a Vec cannot fail.
-    w.write_record(VELOCITY_COLUMNS).expect("in-memory CSV");
+    let mut out = Vec::with_capacity((lap.elements.len() + 1) * 160);
+    out.extend_from_slice(VELOCITY_COLUMNS.join(",").as_bytes());
+    out.push(b'\n');
     for r in &lap.elements {
-        let fields: [(f64, usize); 13] = [
-            (r.x_m, 4),
-            (r.y_m, 4),
-            (r.distance_m, 4),
-            (r.radius_m, 4),
-            (r.v_in_mps, 6),
-            (r.v_ave_mps, 6),
-            (r.v_out_mps, 6),
-            (r.time_s, 6),
-            (r.a_long_mps2, 6),
-            (r.a_lat_mps2, 6),
-            (r.force_n, 3),
-            (r.power_kw, 4),
-            (r.energy_kj, 4),
-        ];
-        w.write_field(r.element.to_string()).expect("in-memory CSV");
-        w.write_field(r.segment.to_string()).expect("in-memory CSV");
-        w.write_field(r.mode.name()).expect("in-memory CSV");
-        for (v, decimals) in fields {
-            w.write_field(num(&mut buf, v, decimals))
-                .expect("in-memory CSV");
+        push_digits(&mut out, r.element as u64, 0);
+        out.push(b',');
+        push_digits(&mut out, r.segment as u64, 0);
+        out.push(b',');
+        out.extend_from_slice(r.mode.name().as_bytes());
+        for (v, decimals) in number_fields(r) {
+            out.push(b',');
+            push_num(&mut out, v, decimals);
         }
-        w.write_record(None::<&[u8]>).expect("in-memory CSV");
+        out.push(b'\n');
     }
-    w.into_inner().expect("in-memory CSV")
+    out
+}
+
+/// Write `v` with `decimals` places exactly as `format!("{v:.decimals$}")` does (the exact
+/// binary value rounded half to even, the sign of a negative kept), by integer arithmetic:
+/// the standard formatter's exact decimal expansion is 88 % of `lapsim run`'s instructions
+/// on a long track. Returns false (writing nothing) outside `|v| < 2⁵² / 10^decimals`.
+fn fixed(buf: &mut Vec<u8>, v: f64, decimals: usize) -> bool {
+    const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+    let Some(&scale) = POW10.get(decimals) else {
+        return false;
+    };
+    let a = v.abs();
+    let p = a * scale;
+    if p.is_nan() || p >= 4.503_599_627_370_496e15 {
+        return false;
+    }
+    // The product's rounding error, exactly (10^d is exact, so a·10^d = p + e).
+    let e = a.mul_add(scale, -p);
+    let floor = p.floor();
+    let d = p - floor;
+    let whole = floor as u64;
+    let odd = whole % 2 == 1;
+    let up = d > 0.5 || (d == 0.5 && (e > 0.0 || (e == 0.0 && odd)));
+    // Just below a whole number by less than its rounding error still rounds to it.
+    let m = whole + u64::from(up);
+    if v.is_sign_negative() {
+        buf.push(b'-');
+    }
+    push_digits(buf, m, decimals);
+    true
+}
+
+/// `m / 10^decimals` in decimal: the digits of `m` from the right, the point `decimals`
+/// from the end and at least one digit before it (the standard formatter's machinery was
+/// most of the cost of writing a number).
+fn push_digits(buf: &mut Vec<u8>, m: u64, decimals: usize) {
+    let mut digits = [0u8; 24];
+    let (mut at, mut rest) = (digits.len(), m);
+    for i in 0.. {
+        if i == decimals && decimals > 0 {
+            at -= 1;
+            digits[at] = b'.';
+        }
+        at -= 1;
+        digits[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 && i >= decimals {
+            break;
+        }
+    }
+    buf.extend_from_slice(&digits[at..]);
 }
 
 /// The processed centre line: one row per point, from the start (a circuit's first point
@@ -80,7 +143,7 @@ pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
 /// the element ending at the point; the start takes the first element's).
 pub fn track_csv(track: &Track) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::with_capacity(track.elements.len() * 48));
-    let mut buf = String::with_capacity(32);
+    let mut buf = Vec::with_capacity(32);
     w.write_record(TRACK_COLUMNS).expect("in-memory CSV");
     let n = track.elements.len();
     let rows = if track.closed { n } else { n + 1 };
@@ -98,4 +161,84 @@ pub fn track_csv(track: &Track) -> Vec<u8> {
         w.write_record(None::<&[u8]>).expect("in-memory CSV");
     }
     w.into_inner().expect("in-memory CSV")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The velocity CSV as the csv crate writes it with the standard formatter (the
+    /// implementation before the direct one): an independent writer to compare with.
+    fn reference_csv(lap: &Lap) -> Vec<u8> {
+        fn num(buf: &mut String, v: f64, decimals: usize) -> &str {
+            use std::fmt::Write;
+            buf.clear();
+            if v.is_infinite() {
+                buf.push_str(if v > 0.0 { "inf" } else { "-inf" });
+            } else {
+                let _ = write!(buf, "{v:.decimals$}");
+            }
+            buf
+        }
+        let mut w = ::csv::Writer::from_writer(Vec::with_capacity(lap.elements.len() * 160));
+        let mut buf = String::with_capacity(32);
+        // Writing to a Vec cannot fail.
+        w.write_record(VELOCITY_COLUMNS).expect("in-memory CSV");
+        for r in &lap.elements {
+            w.write_field(r.element.to_string()).expect("in-memory CSV");
+            w.write_field(r.segment.to_string()).expect("in-memory CSV");
+            w.write_field(r.mode.name()).expect("in-memory CSV");
+            for (v, decimals) in number_fields(r) {
+                w.write_field(num(&mut buf, v, decimals))
+                    .expect("in-memory CSV");
+            }
+            w.write_record(None::<&[u8]>).expect("in-memory CSV");
+        }
+        w.into_inner().expect("in-memory CSV")
+    }
+
+    #[test]
+    fn the_velocity_csv_is_what_the_csv_crate_writes_to_the_byte() {
+        let car = crate::car::my20();
+        for text in [
+            include_str!("../../tracks/autocross.toml"),
+            include_str!("../../tracks/skidpad.toml"),
+        ] {
+            let spec: crate::track::generate::TrackSpec = toml::from_str(text).unwrap();
+            let track =
+                Track::from_points(&spec.name, &spec.points(0.5).unwrap(), spec.closed).unwrap();
+            let lap = crate::simulate(&car, &track, &crate::RunOptions::default()).unwrap();
+            assert!(velocity_csv(&lap) == reference_csv(&lap), "{}", track.name);
+        }
+    }
+
+    /// The fast path writes what the standard formatter writes, on values of every
+    /// magnitude, on exact ties (half to even), on values just beside ties, and on signs.
+    #[test]
+    fn fixed_decimals_are_the_standard_formatters_to_the_byte() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![0.0, -0.0, 0.5, 1.5, 2.5, 0.125, 0.375, 1e-9, -1e-9, 123.45];
+        for _ in 0..10_000 {
+            let mantissa = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (next() % 30) as i32 - 12;
+            let sign = if next() % 2 == 0 { 1.0 } else { -1.0 };
+            values.push(sign * mantissa * 10f64.powi(exponent));
+            // Ties k/2^j and their neighbours.
+            let tie = (next() % 100_000) as f64 / 2f64.powi((next() % 12) as i32);
+            values.extend([tie, f64::from_bits(tie.to_bits() + 1), -tie]);
+        }
+        let mut buf = Vec::new();
+        for v in values {
+            for d in [0, 3, 4, 6] {
+                let want = format!("{v:.d$}");
+                assert_eq!(num(&mut buf, v, d), want.as_bytes(), "{v:e} to {d} places");
+            }
+        }
+    }
 }

@@ -419,3 +419,32 @@ fn a_typo_in_a_varied_key_stops_the_sweep_before_it_runs() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// Issue 15 defect 2: the last of 10⁶ shards of a 10⁷-case grid (1000 masses × 10 000
+/// downforce values) runs its own 10 cases and nothing else; the grid is never built
+/// (before, every shard built all 10⁷ cases: 1.5 GB).
+#[test]
+fn a_millionth_shard_of_a_ten_million_case_grid_runs_only_its_ten_cases() {
+    let csv = stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=200:299.9:0.1",
+        "--vary",
+        "aero.cla_m2=2:2.9999:0.0001",
+        "--shard",
+        "1000000/1000000",
+    ]);
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 10, "{csv}");
+    for (j, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], "299.9", "{row:?}");
+        assert_eq!(
+            row[1],
+            format!("2.999{j}").replace("2.9990", "2.999"),
+            "{row:?}"
+        );
+        assert_eq!(row[6], "ok", "{row:?}");
+    }
+}
