@@ -19,6 +19,10 @@ pub const DEFAULT_ENDURANCE: &str = "tracks/fsae_endurance.toml";
 pub const DEFAULT_RULES: &str = "rules/fsae-2021.toml";
 /// Default field (reference results) of `lapsim events`.
 pub const DEFAULT_FIELD: &str = "fields/fsae-michigan-2019.toml";
+/// Output folder of `run`, `track` and `compare` when `--out` is not given.
+pub const DEFAULT_OUT: &str = "out";
+/// Output folder of `events` when `--out` is not given.
+pub const DEFAULT_EVENTS_OUT: &str = "out/events";
 
 /// Lap-time simulator for Formula SAE cars.
 #[derive(Debug, Parser)]
@@ -104,16 +108,33 @@ pub struct EventsArgs {
     /// the endurance time and points at that limit.
     #[arg(long, value_name = "KWH", allow_negative_numbers = true)]
     pub energy_budget_kwh: Option<f64>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Where a command writes its files and how it prints its results (`run`, `track`,
+/// `compare`, `events`).
+#[derive(Debug, clap::Args)]
+pub struct OutputArgs {
+    /// Folder for the files: run: velocity.csv, summary.json and the plots; track:
+    /// track.csv and the plots; compare: the comparison plots; events: events.json and each
+    /// event's velocity CSV and plots, not written with --vary or --sensitivity (created
+    /// if needed) [default: out; for events out/events]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Results format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Folder for events.json and each event's velocity CSV and plots (not written with
-    /// --vary or --sensitivity).
-    #[arg(long, value_name = "DIR", default_value = "out/events")]
-    pub out: PathBuf,
     /// Do not write the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
+}
+
+impl OutputArgs {
+    /// `--out`, or the command's `default` folder.
+    pub fn out_dir(&self, default: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| default.into())
+    }
 }
 
 /// Flags of `lapsim compare`.
@@ -132,15 +153,8 @@ pub struct CompareArgs {
     /// Write the fitted car here (implies --fit).
     #[arg(long, value_name = "FILE.toml")]
     pub fit_save: Option<PathBuf>,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Folder for the comparison plots (compare_speed.png, compare_delta.png).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Do not write the plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Flags of `lapsim track`.
@@ -148,15 +162,8 @@ pub struct CompareArgs {
 pub struct TrackCmdArgs {
     #[command(flatten)]
     pub track: TrackArgs,
-    /// Folder for track.csv and the plots (created if needed).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Do not write the PNG plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Flags of `lapsim check`.
@@ -353,15 +360,8 @@ impl TrackArgs {
 pub struct RunArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// Folder for velocity.csv, summary.json and the plots (created if needed).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Do not write the PNG plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// A logged lap to overlay on the velocity plots: CSV with distance_m and a speed
     /// column (speed_mps, speed_kph or speed_mph), optionally time_s.
     #[arg(long, value_name = "FILE", conflicts_with = "no_plots")]

@@ -87,7 +87,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     );
     let title = format!("{} on {} vs {log_name}", car.name, l.track.name);
     let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
-    if !args.no_plots {
+    if !args.output.no_plots {
         let shifted = SpeedLog {
             distance_m: log.distance_m.iter().map(|d| d + cmp.shift_m).collect(),
             ..log.clone()
@@ -105,7 +105,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         )?;
     }
     if !files.is_empty() {
-        output::write_files(&args.out, &files)?;
+        output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
     }
     let json = Json {
         correlation: undefined.is_none().then_some(cmp.correlation),
@@ -131,7 +131,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             lap_time_error_s: f.after.lap_time_sim_s - f.after.lap_time_log_s,
         }),
     };
-    print_stdout(&match args.format {
+    print_stdout(&match args.output.format {
         Format::Json => serde_json::to_string_pretty(&json).expect("comparison JSON") + "\n",
         Format::Text => text(&cmp, undefined, fitted.as_ref(), fit_undefined, &title),
     })

@@ -164,12 +164,13 @@ fn competition(args: &EventsArgs, s: &Setup) -> Result<()> {
     let count = files.len();
     let (names, bytes): (Vec<String>, Vec<Vec<u8>>) = files.into_iter().unzip();
     let files: Vec<(&str, Vec<u8>)> = names.iter().map(String::as_str).zip(bytes).collect();
-    output::write_files(&args.out, &files)?;
-    print_stdout(&match args.format {
+    let out = args.output.out_dir(cli::DEFAULT_EVENTS_OUT);
+    output::write_files(&out, &files)?;
+    print_stdout(&match args.output.format {
         Format::Json => json,
         Format::Text => {
             text(s, &outcome, budget.as_ref())
-                + &format!("wrote         {} ({} files)\n", args.out.display(), count)
+                + &format!("wrote         {} ({} files)\n", out.display(), count)
         }
     })
 }
@@ -207,7 +208,7 @@ fn event_files(
             format!("{dir}/velocity.csv"),
             output::csv::velocity_csv(lap),
         ));
-        if args.no_plots {
+        if args.output.no_plots {
             continue;
         }
         let (plotted, plotted_track, title) = match event {
@@ -375,7 +376,7 @@ fn vary(args: &EventsArgs, s: &Setup) -> Result<()> {
             (case, result)
         })
         .collect();
-    print_stdout(&match args.format {
+    print_stdout(&match args.output.format {
         Format::Json => {
             let cases: Vec<&CaseResult> = results.iter().map(|r| &r.1).collect();
             labelled_json(s, serde_json::json!({ "cases": cases }))
@@ -501,7 +502,7 @@ fn sensitivity(args: &EventsArgs, s: &Setup) -> Result<()> {
             error: shown.err(),
         });
     }
-    print_stdout(&match args.format {
+    print_stdout(&match args.output.format {
         Format::Json => labelled_json(
             s,
             serde_json::json!({ "total_points": base_total, "parameters": rows }),

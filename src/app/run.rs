@@ -28,12 +28,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ("velocity.csv", output::csv::velocity_csv(&lap)),
         ("summary.json", json.clone().into_bytes()),
     ];
-    if !args.no_plots {
+    if !args.output.no_plots {
         let title = format!("{} on {}", info.car, info.track);
         files.extend(output::plot::all(&lap, &l.track, &title, log.as_ref())?);
     }
-    let written = output::write_files(&args.out, &files)?;
-    let text = match args.format {
+    let written = output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
+    let text = match args.output.format {
         Format::Json => json,
         Format::Text => {
             let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();

@@ -52,11 +52,11 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
         notes: &loaded.built.notes,
     };
     let mut files = vec![("track.csv", output::csv::track_csv(track))];
-    if !args.no_plots {
+    if !args.output.no_plots {
         files.extend(plots(&loaded)?);
     }
-    let written = output::write_files(&args.out, &files)?;
-    let text = match args.format {
+    let written = output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
+    let text = match args.output.format {
         Format::Json => {
             let mut s = serde_json::to_string_pretty(&summary).expect("plain data");
             s.push('\n');
