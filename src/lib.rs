@@ -13,9 +13,11 @@
 //! sits behind [`vehicle::VehicleModel`], so another model drops in without touching the
 //! solver.
 //!
-//! Around the pipeline, also pure: [`sweep`] (car variants for "what is a kilogram
-//! worth"), [`compare`] (a simulated lap against a logged one, and fitting grip and power
-//! to it) and [`check`] (lap-time regression verdicts for CI).
+//! Around the pipeline, also pure: [`car::params`] (every car parameter with its unit,
+//! range and accessors), [`prepared`] (a course segmented once, solved for many cars),
+//! [`sweep`] (the grid of car variants for "what is a kilogram worth"), [`sensitivity`]
+//! (central differences per parameter), [`compare`] (a simulated lap against a logged one,
+//! and fitting grip and power to it) and [`check`] (lap-time regression verdicts for CI).
 //!
 //! # Example
 //! ```

@@ -400,6 +400,8 @@ fn labelled_json(s: &Setup, body: serde_json::Value) -> String {
 fn json_value(v: &lapsim::car::Value) -> serde_json::Value {
     use lapsim::car::Value;
     match v {
+        // A whole number as an integer (`250`, as the CSV of a sweep writes it).
+        Value::Number(x) if x.fract() == 0.0 && x.abs() < 9.0e15 => serde_json::json!(*x as i64),
         Value::Number(x) => serde_json::json!(x),
         Value::Text(t) => serde_json::json!(t),
         Value::Points(p) => serde_json::json!(p),
