@@ -2,8 +2,9 @@
 //! library's options. The only module that knows about flags.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use lapsim::car::Override;
 use lapsim::error::{Error, Result};
-use lapsim::input::{GpsOptions, MapOptions, Override, Scale, TrackOptions};
+use lapsim::input::{GpsOptions, MapOptions, Scale, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
 use lapsim::RunOptions;
 use std::path::PathBuf;
@@ -18,6 +19,10 @@ pub const DEFAULT_ENDURANCE: &str = "tracks/fsae_endurance.toml";
 pub const DEFAULT_RULES: &str = "rules/fsae-2021.toml";
 /// Default field (reference results) of `lapsim events`.
 pub const DEFAULT_FIELD: &str = "fields/fsae-michigan-2019.toml";
+/// Output folder of `run`, `track` and `compare` when `--out` is not given.
+pub const DEFAULT_OUT: &str = "out";
+/// Output folder of `events` when `--out` is not given.
+pub const DEFAULT_EVENTS_OUT: &str = "out/events";
 
 /// Lap-time simulator for Formula SAE cars.
 #[derive(Debug, Parser)]
@@ -103,16 +108,33 @@ pub struct EventsArgs {
     /// the endurance time and points at that limit.
     #[arg(long, value_name = "KWH", allow_negative_numbers = true)]
     pub energy_budget_kwh: Option<f64>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Where a command writes its files and how it prints its results (`run`, `track`,
+/// `compare`, `events`).
+#[derive(Debug, clap::Args)]
+pub struct OutputArgs {
+    /// Folder for the files: run: velocity.csv, summary.json and the plots; track:
+    /// track.csv and the plots; compare: the comparison plots; events: events.json and each
+    /// event's velocity CSV and plots, not written with --vary or --sensitivity (created
+    /// if needed) [default: out; for events out/events]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Results format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Folder for events.json and each event's velocity CSV and plots (not written with
-    /// --vary or --sensitivity).
-    #[arg(long, value_name = "DIR", default_value = "out/events")]
-    pub out: PathBuf,
     /// Do not write the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
+}
+
+impl OutputArgs {
+    /// `--out`, or the command's `default` folder.
+    pub fn out_dir(&self, default: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| default.into())
+    }
 }
 
 /// Flags of `lapsim compare`.
@@ -131,15 +153,8 @@ pub struct CompareArgs {
     /// Write the fitted car here (implies --fit).
     #[arg(long, value_name = "FILE.toml")]
     pub fit_save: Option<PathBuf>,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Folder for the comparison plots (compare_speed.png, compare_delta.png).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Do not write the plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Flags of `lapsim track`.
@@ -147,15 +162,8 @@ pub struct CompareArgs {
 pub struct TrackCmdArgs {
     #[command(flatten)]
     pub track: TrackArgs,
-    /// Folder for track.csv and the plots (created if needed).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Do not write the PNG plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Flags of `lapsim check`.
@@ -296,16 +304,12 @@ fn parse_pixel(text: &str) -> std::result::Result<[f64; 2], String> {
     }
 }
 
-/// `--element-length`, checked: 0.01 to 50 m.
+/// `--element-length`, checked ([`lapsim::ELEMENT_LENGTH_RANGE_M`]).
 pub fn check_element_length(l: f64) -> Result<f64> {
-    if l.is_finite() && (0.01..=50.0).contains(&l) {
-        Ok(l)
-    } else {
-        Err(Error::Usage {
-            flag: "element-length",
-            message: format!("must be between 0.01 and 50 m (got {l})"),
-        })
-    }
+    lapsim::check_element_length(l).map_err(|message| Error::Usage {
+        flag: "element-length",
+        message,
+    })
 }
 
 impl TrackArgs {
@@ -356,15 +360,8 @@ impl TrackArgs {
 pub struct RunArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// Folder for velocity.csv, summary.json and the plots (created if needed).
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Summary format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-    /// Do not write the PNG plots.
-    #[arg(long)]
-    pub no_plots: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// A logged lap to overlay on the velocity plots: CSV with distance_m and a speed
     /// column (speed_mps, speed_kph or speed_mph), optionally time_s.
     #[arg(long, value_name = "FILE", conflicts_with = "no_plots")]
@@ -430,7 +427,7 @@ impl CaseArgs {
 
     /// The `--set` overrides, parsed.
     pub fn overrides(&self) -> Result<Vec<Override>> {
-        self.set.iter().map(|s| Override::parse(s)).collect()
+        lapsim::input::overrides::parse_set(&self.set)
     }
 }
 

@@ -13,9 +13,11 @@
 //! sits behind [`vehicle::VehicleModel`], so another model drops in without touching the
 //! solver.
 //!
-//! Around the pipeline, also pure: [`sweep`] (car variants for "what is a kilogram
-//! worth"), [`compare`] (a simulated lap against a logged one, and fitting grip and power
-//! to it) and [`check`] (lap-time regression verdicts for CI).
+//! Around the pipeline, also pure: [`car::params`] (every car parameter with its unit,
+//! range and accessors), [`prepared`] (a course segmented once, solved for many cars),
+//! [`sweep`] (the grid of car variants for "what is a kilogram worth"), [`sensitivity`]
+//! (central differences per parameter), [`compare`] (a simulated lap against a logged one,
+//! and fitting grip and power to it) and [`check`] (lap-time regression verdicts for CI).
 //!
 //! # Example
 //! ```
@@ -38,7 +40,9 @@ pub mod input;
 pub mod lap;
 pub mod logged;
 pub mod output;
+pub mod prepared;
 pub mod segment;
+pub mod sensitivity;
 pub mod solver;
 pub mod sweep;
 pub mod track;
@@ -56,6 +60,23 @@ use vehicle::PointMass;
 
 /// Default element length, m (MODEL.md §2).
 pub const DEFAULT_ELEMENT_LENGTH_M: f64 = 0.5;
+
+/// The element lengths a track may be cut into, m (`--element-length`, a check case's
+/// `element_length_m`).
+pub const ELEMENT_LENGTH_RANGE_M: car::params::Range = car::params::Range::Between(0.01, 50.0);
+
+/// `element_length_m` if it is in [`ELEMENT_LENGTH_RANGE_M`]; otherwise what was expected.
+pub fn check_element_length(element_length_m: f64) -> std::result::Result<f64, String> {
+    let range = ELEMENT_LENGTH_RANGE_M;
+    if range.contains(element_length_m) {
+        Ok(element_length_m)
+    } else {
+        Err(format!(
+            "must be {} (got {element_length_m})",
+            range.expected("m")
+        ))
+    }
+}
 
 /// Options of a simulation, from segmenter to solver.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -7,8 +7,8 @@ use lapsim::compare::{self, Comparison, Fit};
 use lapsim::error::{Error, Result};
 use lapsim::logged::SpeedLog;
 use lapsim::output::{self, plot};
+use lapsim::prepared::Prepared;
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -56,10 +56,10 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             })
         }
     };
-    let car = l.base.with(&l.overrides)?;
-    let sweep = Sweep::new(&l.base, &l.track, l.opts);
-    let lap = sweep
-        .lap(&mut Workspace::new(), &l.overrides)
+    let car = &l.car;
+    let course = Prepared::new(&l.track, l.opts);
+    let lap = course
+        .lap(&mut Workspace::new(), car)
         .map_err(on_lap(&args.case))?;
     let no_overlap = || Error::Parse {
         path: log_path.clone(),
@@ -73,7 +73,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let cmp = compare::compare(&lap, &log).ok_or_else(no_overlap)?;
     check_finite(&cmp, &log_path)?;
     let fitted = if args.fit || args.fit_save.is_some() {
-        Some(compare::fit(&sweep, &car, &l.overrides, &log)?.ok_or_else(no_overlap)?)
+        Some(compare::fit(&course, car, &log)?.ok_or_else(no_overlap)?)
     } else {
         None
     };
@@ -86,7 +86,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     );
     let title = format!("{} on {} vs {log_name}", car.name, l.track.name);
     let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
-    if !args.no_plots {
+    if !args.output.no_plots {
         let shifted = SpeedLog {
             distance_m: log.distance_m.iter().map(|d| d + cmp.shift_m).collect(),
             ..log.clone()
@@ -100,11 +100,11 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     if let (Some(path), Some(f)) = (&args.fit_save, &fitted) {
         output::write_file(
             path,
-            fitted_car_toml(&l.base, &l.overrides, f, &log_path.display().to_string())?.as_bytes(),
+            fitted_car_toml(car, f, &log_path.display().to_string())?.as_bytes(),
         )?;
     }
     if !files.is_empty() {
-        output::write_files(&args.out, &files)?;
+        output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
     }
     let json = Json {
         correlation: cmp.correlation.ok().map(|c| c.r),
@@ -128,7 +128,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             lap_time_error_s: f.after.lap_time_sim_s - f.after.lap_time_log_s,
         }),
     };
-    print_stdout(&match args.format {
+    print_stdout(&match args.output.format {
         Format::Json => serde_json::to_string_pretty(&json).expect("comparison JSON") + "\n",
         Format::Text => text(&cmp, fitted.as_ref(), &title),
     })
@@ -209,15 +209,8 @@ fn text(c: &Comparison, fit: Option<&Fit>, title: &str) -> String {
 }
 
 /// The car file with the fitted factors applied, commented.
-fn fitted_car_toml(
-    base: &lapsim::input::CarBase,
-    set: &[lapsim::input::Override],
-    f: &Fit,
-    log: &str,
-) -> Result<String> {
-    let mut overrides = set.to_vec();
-    overrides.extend(f.overrides.iter().cloned());
-    let mut car = base.with(&overrides)?;
+fn fitted_car_toml(car: &lapsim::car::CarSpec, f: &Fit, log: &str) -> Result<String> {
+    let mut car = car.with(&f.overrides)?;
     car.name = format!("{} (fitted)", car.name);
     let body = toml::to_string(&car).map_err(|e| Error::Internal {
         message: format!("car TOML: {e}"),

@@ -19,7 +19,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Some(path) => Some(lapsim::input::log_csv::load(path)?),
         None => l.log.clone(),
     };
-    let car = l.base.with(&l.overrides)?;
+    let car = l.car.clone();
     let refined = refine(args, &car, l.track, l.opts)?;
     let (lap, track, opts) = (refined.lap, refined.track, refined.opts);
     let l = super::Loaded { track, opts, ..l };
@@ -39,12 +39,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ("velocity.csv", output::csv::velocity_csv(&lap)),
         ("summary.json", json.clone().into_bytes()),
     ];
-    if !args.no_plots {
+    if !args.output.no_plots {
         let title = format!("{} on {}", info.car, info.track);
         files.extend(output::plot::all(&lap, &l.track, &title, log.as_ref())?);
     }
-    let written = output::write_files(&args.out, &files)?;
-    let text = match args.format {
+    let written = output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
+    let text = match args.output.format {
         Format::Json => json,
         Format::Text => {
             let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
@@ -70,7 +70,10 @@ struct Refined {
 }
 
 /// Shortest element `--lap-tolerance` refines to, m (the `--element-length` floor).
-const FINEST_ELEMENT_M: f64 = 0.01;
+const FINEST_ELEMENT_M: f64 = match lapsim::ELEMENT_LENGTH_RANGE_M {
+    lapsim::car::params::Range::Between(lo, _) => lo,
+    _ => 0.01,
+};
 
 fn refine(
     args: &RunArgs,

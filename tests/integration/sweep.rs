@@ -1,9 +1,9 @@
 //! Overrides, sweeps and sensitivities: what a design change is worth.
 
 use crate::common::{lapsim, rel, repo, temp_dir, SHIPPED_TRACKS};
-use lapsim::input::{CarBase, Override};
+use lapsim::car::Override;
+use lapsim::prepared::Prepared;
 use lapsim::solver::Workspace;
-use lapsim::sweep::Sweep;
 
 fn stdout(args: &[&str]) -> String {
     let o = lapsim(args);
@@ -17,7 +17,7 @@ fn stdout(args: &[&str]) -> String {
 
 #[test]
 fn lap_time_rises_with_mass_on_every_shipped_track() {
-    let base = CarBase::load(&repo("cars/my20.toml")).unwrap();
+    let base = crate::common::my20();
     let mut ws = Workspace::new();
     let map = lapsim::input::load_track(
         &repo("tracks/fsae_autocross.png"),
@@ -40,15 +40,14 @@ fn lap_time_rises_with_mass_on_every_shipped_track() {
             },
             ..Default::default()
         };
-        let sweep = Sweep::new(&base, &track, opts);
+        let course = Prepared::new(&track, opts);
         let times: Vec<f64> = [240.0, 270.0, 300.0, 330.0]
             .iter()
             .map(|&m| {
-                let o = Override {
-                    key: "mass_kg".into(),
-                    value: toml::Value::Float(m),
-                };
-                sweep.run(&mut ws, &[o]).unwrap().lap_time_s
+                let car = base
+                    .with(&[Override::number("mass_kg", m).unwrap()])
+                    .unwrap();
+                course.case(&mut ws, &car).unwrap().lap_time_s
             })
             .collect();
         assert!(times.windows(2).all(|w| w[1] > w[0]), "{name}: {times:?}");
@@ -333,7 +332,7 @@ fn resume_knows_250_and_250_0_are_one_case_and_counts_repeated_values() {
         .skip(1)
         .map(|l| l.split(',').next().unwrap())
         .collect();
-    assert_eq!(masses, ["250", "260", "270", "280.0"], "{text}");
+    assert_eq!(masses, ["250", "260", "270", "280"], "{text}");
     let twice = dir.join("twice.csv");
     let t = twice.to_str().unwrap();
     stdout(&[
@@ -419,4 +418,33 @@ fn a_typo_in_a_varied_key_stops_the_sweep_before_it_runs() {
         "aero.cla_m2=3.0",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Issue 15 defect 2: the last of 10⁶ shards of a 10⁷-case grid (1000 masses × 10 000
+/// downforce values) runs its own 10 cases and nothing else; the grid is never built
+/// (before, every shard built all 10⁷ cases: 1.5 GB).
+#[test]
+fn a_millionth_shard_of_a_ten_million_case_grid_runs_only_its_ten_cases() {
+    let csv = stdout(&[
+        "sweep",
+        "--track",
+        "tracks/u_turn.toml",
+        "--vary",
+        "mass_kg=200:299.9:0.1",
+        "--vary",
+        "aero.cla_m2=2:2.9999:0.0001",
+        "--shard",
+        "1000000/1000000",
+    ]);
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 10, "{csv}");
+    for (j, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], "299.9", "{row:?}");
+        assert_eq!(
+            row[1],
+            format!("2.999{j}").replace("2.9990", "2.999"),
+            "{row:?}"
+        );
+        assert_eq!(row[6], "ok", "{row:?}");
+    }
 }
