@@ -169,7 +169,7 @@ impl Track {
             name: name.to_string(),
             closed,
             start: pts[0],
-            elements,
+            elements: sharpen_joins(elements),
         };
         track.check_no_fold().map_err(fail)?;
         Ok(track)
@@ -327,6 +327,83 @@ fn arc_through(chord_m: f64, turn: f64) -> (f64, f64) {
             k
         },
     )
+}
+
+/// A join of two constant curvatures that falls between a line's points (a straight into
+/// an arc) is spread by the tangent rule over the one to three elements around it, with
+/// the right total turning; but a spread corner is faster than a sharp one (the friction
+/// circle is concave in curvature), by 0.3–0.8 % on piece tracks given as points at 0.5 m.
+/// Where elements of one curvature on each side (two at least) frame such a spread
+/// (at most three elements whose curvatures lie between the two), the spread is put back
+/// into one join: two elements, one of each curvature, with the spread's length and
+/// turning, the join where that turning places it. Lines without such plateaus (noisy,
+/// or of smoothly changing curvature) are left as they are.
+fn sharpen_joins(elements: Vec<Element>) -> Vec<Element> {
+    let n = elements.len();
+    let k = |i: usize| elements[i].curvature_1pm;
+    let same = |a: f64, b: f64| (a - b).abs() <= 0.01 * a.abs().max(b.abs()) + 1e-4;
+    // Elements i and i + 1 have one curvature.
+    let flat = |i: usize| i + 1 < n && same(k(i), k(i + 1));
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    'walk: while i < n {
+        if i >= 2 && flat(i - 2) && !flat(i - 1) {
+            let (from, k1) = (i, k(i - 1));
+            for j in from..(from + 3).min(n) {
+                if j + 2 >= n || !flat(j + 1) || flat(j) {
+                    continue;
+                }
+                let k2 = k(j + 1);
+                let (lo, hi) = (k1.min(k2), k1.max(k2));
+                let slack = 0.02 * (hi - lo);
+                if !curvature_jumps(k1, k2)
+                    || !(from..=j).all(|m| (lo - slack..=hi + slack).contains(&k(m)))
+                {
+                    continue;
+                }
+                let run = &elements[from..=j];
+                let length_m: f64 = run.iter().map(|e| e.length_m).sum();
+                let turn: f64 = run.iter().map(|e| e.curvature_1pm * e.length_m).sum();
+                let first_m = ((turn - k2 * length_m) / (k1 - k2)).clamp(0.0, length_m);
+                let start_m = elements[from - 1].end_distance_m;
+                // The join's position: along the run's chords, at its share of the length.
+                let mut before = elements[from - 1].end;
+                let mut walked_m = 0.0;
+                let mut join = run[run.len() - 1].end;
+                for e in run {
+                    if walked_m + e.length_m >= first_m {
+                        let t = (first_m - walked_m) / e.length_m;
+                        join = before + (e.end - before) * t;
+                        break;
+                    }
+                    walked_m += e.length_m;
+                    before = e.end;
+                }
+                let last = run[run.len() - 1];
+                let (first, second) = (first_m > 1e-3 * length_m, first_m < 0.999 * length_m);
+                if first {
+                    out.push(Element {
+                        length_m: if second { first_m } else { length_m },
+                        curvature_1pm: k1,
+                        end_distance_m: start_m + if second { first_m } else { length_m },
+                        end: if second { join } else { last.end },
+                    });
+                }
+                if second {
+                    out.push(Element {
+                        length_m: if first { length_m - first_m } else { length_m },
+                        curvature_1pm: k2,
+                        ..last
+                    });
+                }
+                i = j + 1;
+                continue 'walk;
+            }
+        }
+        out.push(elements[i]);
+        i += 1;
+    }
+    out
 }
 
 /// Two neighbouring curvatures, 1/m, differ by more than a quarter of the larger (and by

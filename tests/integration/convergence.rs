@@ -114,6 +114,12 @@ fn default_lap(track: &Track, start: Start) -> (f64, f64) {
 /// Within 0.05 % of the exact lap (MODEL.md §3), and the estimated error brackets the
 /// true one.
 fn assert_converged(label: &str, spec: &TrackSpec, track: &Track) {
+    assert_near_exact(label, spec, track, true);
+}
+
+/// Within 0.05 % of the exact lap; and when `bracketed` (the elements hold the exact
+/// geometry, so all the error is discretisation) the estimated error covers the true one.
+fn assert_near_exact(label: &str, spec: &TrackSpec, track: &Track, bracketed: bool) {
     let start = if spec.closed {
         Start::Flying
     } else {
@@ -127,7 +133,7 @@ fn assert_converged(label: &str, spec: &TrackSpec, track: &Track) {
         100.0 * (t / exact - 1.0)
     );
     assert!(
-        (t - exact).abs() <= error_s,
+        !bracketed || (t - exact).abs() <= error_s,
         "{label}: estimated error {error_s} s, true {} s",
         t - exact
     );
@@ -192,6 +198,40 @@ fn random_piece_tracks_with_joins_anywhere_are_within_0_05_percent_of_their_exac
     for i in 0..16 {
         let spec = random_spec(&mut rng, format!("random {i}"), true);
         assert_converged(&spec.name, &spec, &spec.track(0.5).unwrap());
+    }
+}
+
+#[test]
+fn piece_tracks_given_as_points_put_their_joins_back_and_are_within_0_05_percent() {
+    // The pieces' line as points every 0.5 m, as a surveyed line or `points_m` gives it:
+    // no joins known, each spread by the tangent rule over the elements around it and put
+    // back where the turning says; the same line as an x/y table through the importer.
+    let dir = crate::common::temp_dir("convergence_points");
+    let mut rng = Rng::new(16);
+    for i in 0..8 {
+        let spec = random_spec(&mut rng, format!("points {i}"), false);
+        let points = spec.points(0.5).unwrap();
+        // Where a join lies between points is geometry the element length does not
+        // change: not bracketed by the discretisation error.
+        let track = Track::from_points(&spec.name, &points, false).unwrap();
+        assert_near_exact(&spec.name, &spec, &track, false);
+        let csv: String = std::iter::once("x_m,y_m\n".to_string())
+            .chain(points.iter().map(|p| format!("{},{}\n", p.x, p.y)))
+            .collect();
+        let path = dir.join(format!("points_{i}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        let o = lapsim::input::TrackOptions {
+            smoothing_m: Some(0.0),
+            closed: Some(false),
+            ..Default::default()
+        };
+        let imported = lapsim::input::load_track(&path, &o).unwrap();
+        assert_near_exact(
+            &format!("{} (x/y table)", spec.name),
+            &spec,
+            &imported,
+            false,
+        );
     }
 }
 
