@@ -64,6 +64,21 @@ fn usage_error(e: clap::Error) -> ExitCode {
         }
         line.push_str(part);
     }
+    if e.kind() == clap::error::ErrorKind::UnknownArgument {
+        if let Some(hint) = set_hint(&std::env::args().collect::<Vec<_>>()) {
+            line.push_str("; ");
+            line.push_str(&hint);
+        }
+    }
     eprintln!("lapsim: error: {line} (see lapsim --help)");
     ExitCode::from(2)
+}
+
+/// `--set mass_kg 250`: the value given as a word of its own, which clap refuses as an
+/// unexpected argument. The hint names the one-word form.
+fn set_hint(args: &[String]) -> Option<String> {
+    args.windows(3).find_map(|w| {
+        (w[0] == "--set" && !w[1].contains('=') && !w[2].starts_with('-'))
+            .then(|| format!("--set takes KEY=VALUE as one word: --set {}={}", w[1], w[2]))
+    })
 }

@@ -606,6 +606,40 @@ fn cases() -> Vec<Case> {
                 "`zigzag`",
             ],
         ),
+        // Advice that applies (issue 15 defect 11).
+        case(
+            "set_value_as_its_own_word",
+            vec![],
+            &["run", "--track", U_TURN, "--set", "mass_kg", "250"],
+            &[
+                "unexpected argument '250'",
+                "--set takes KEY=VALUE as one word: --set mass_kg=250",
+            ],
+        ),
+        case(
+            "car_key_in_the_wrong_table",
+            vec![(
+                "car.toml",
+                car("cla_m2 = 3.005", "cla_m2 = 3.005\nmu = 1.3"),
+            )],
+            &["run", "--car", "{d}/car.toml", "--track", U_TURN],
+            &[
+                "{d}/car.toml",
+                "line 11",
+                "unknown field `mu`",
+                "`mu` belongs in [tire], not in [aero]",
+            ],
+        ),
+        case(
+            "car_top_key_in_a_table",
+            vec![("car.toml", car("[tire]", "[tire]\nmass_kg = 250.0"))],
+            &["run", "--car", "{d}/car.toml", "--track", U_TURN],
+            &[
+                "{d}/car.toml",
+                "unknown field `mass_kg`",
+                "belongs at the top of the file (before any table), not in [tire]",
+            ],
+        ),
         // Hangs (issue 15 defect 1): lengths from the file bound every loop before it
         // starts, so these are refused at once instead of walking 1e15 m a metre at a time.
         case(
