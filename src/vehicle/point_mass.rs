@@ -115,9 +115,10 @@ mod tests {
 
     #[test]
     fn skidpad_apex_speed_is_the_thesis_number() {
-        // MODEL.md §6: R = 9.125 m gives 11.185 m/s.
+        // MODEL.md §6: R = 9.125 m gives 11.185 m/s (to the rounding it is quoted with;
+        // the closed form gives 11.18510).
         let v = my20().apex_speed_mps(1.0 / 9.125);
-        assert!((v - 11.185).abs() < 0.005, "{v}");
+        assert!((v - 11.185).abs() <= 0.0005, "{v}");
     }
 
     #[test]

@@ -1049,7 +1049,8 @@ fn judge(c: &Case) -> Option<String> {
 #[test]
 fn every_bad_input_is_refused_with_one_line_naming_the_file_and_nothing_written() {
     let cases = cases();
-    assert!(cases.len() >= 40, "{} cases", cases.len());
+    // Every row the table holds (85): a row dropped by mistake fails here.
+    assert!(cases.len() >= 85, "{} cases", cases.len());
     let mut names: Vec<&str> = cases.iter().map(|c| c.name).collect();
     names.sort();
     names.dedup();
@@ -1082,21 +1083,15 @@ fn every_bad_input_is_refused_with_one_line_naming_the_file_and_nothing_written(
     );
 }
 
-/// An output folder without write permission; only meaningful when not running as root
-/// (root writes anyway), so it checks the permission took effect first.
+/// An output folder that cannot be made, because a file stands in its path: refused with
+/// one line naming it, nothing written. (A read-only folder would not do: root, as CI
+/// runs, writes into it anyway.)
 #[test]
-fn an_output_folder_without_write_permission_is_refused() {
-    use std::os::unix::fs::PermissionsExt;
-    let dir = temp_dir("bad_out_read_only");
-    let out = dir.join("locked");
-    std::fs::create_dir(&out).unwrap();
-    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o555)).unwrap();
-    if std::fs::write(out.join("probe"), b"x").is_ok() {
-        let _ = std::fs::remove_file(out.join("probe"));
-        std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).unwrap();
-        eprintln!("skipping: running as root, a read-only folder is still writable");
-        return;
-    }
+fn an_output_folder_that_cannot_be_made_is_refused() {
+    let dir = temp_dir("bad_out_blocked");
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, b"not a folder").unwrap();
+    let out = blocker.join("out");
     let o = lapsim(&[
         "run",
         "--track",
@@ -1105,16 +1100,13 @@ fn an_output_folder_without_write_permission_is_refused() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(
-        err.contains(out.to_str().unwrap()) && err.contains("cannot write"),
-        "{err}"
-    );
+    assert!(err.contains(out.to_str().unwrap()), "{err}");
     assert!(o.stdout.is_empty());
-    assert!(files_under(&out).is_empty(), "{:?}", files_under(&out));
+    assert_eq!(std::fs::read(&blocker).unwrap(), b"not a folder");
+    assert_eq!(files_under(&dir), vec![blocker.display().to_string()]);
 }
 
 /// An input over 2 GiB is refused with one line before it is read (issue 15 defect 10):

@@ -11,15 +11,19 @@ use lapsim::solver::{SolverOptions, Start};
 use lapsim::track::Track;
 use lapsim::RunOptions;
 
-struct Physics {
-    m: f64,
+/// The car's physics written out again from the car file (also used by invariants.rs to
+/// bound the solver's forces independently of the library's vehicle model).
+pub struct Physics {
+    pub m: f64,
     g: f64,
     mu: f64,
-    kd: f64,
+    pub kd: f64,
     kl: f64,
-    torque_force_n: f64,
+    /// The torque curve as (road speed m/s, drive force at the tyre N), linear between
+    /// points and held beyond them.
+    torque_force: Vec<(f64, f64)>,
     wheel_power_w: f64,
-    v_max: f64,
+    pub v_max: f64,
 }
 
 fn bisect(mut lo: f64, mut hi: f64, holds: impl Fn(f64) -> bool) -> f64 {
@@ -35,43 +39,69 @@ fn bisect(mut lo: f64, mut hi: f64, holds: impl Fn(f64) -> bool) -> f64 {
 }
 
 impl Physics {
-    fn new(car: &CarSpec) -> Self {
+    pub fn new(car: &CarSpec) -> Self {
         let p = &car.powertrain;
-        // The test cars' torque curves are flat.
-        assert!(p
-            .torque_curve_nm
-            .iter()
-            .all(|t| t[1] == p.torque_curve_nm[0][1]));
+        let rpm_to_mps = 2.0 * std::f64::consts::PI * car.tire.radius_m / (60.0 * p.gear_ratio);
         Physics {
             m: car.mass_kg,
             g: car.gravity_mps2,
             mu: car.tire.mu,
             kd: 0.5 * car.aero.air_density_kgpm3 * car.aero.cda_m2,
             kl: 0.5 * car.aero.air_density_kgpm3 * car.aero.cla_m2,
-            torque_force_n: p.torque_curve_nm[0][1] * p.gear_ratio * p.efficiency
-                / car.tire.radius_m,
+            torque_force: p
+                .torque_curve_nm
+                .iter()
+                .map(|t| {
+                    (
+                        t[0] * rpm_to_mps,
+                        t[1] * p.gear_ratio * p.efficiency / car.tire.radius_m,
+                    )
+                })
+                .collect(),
             wheel_power_w: p.max_power_kw * 1000.0 * p.efficiency,
             v_max: p.max_rpm / 60.0 * 2.0 * std::f64::consts::PI * car.tire.radius_m / p.gear_ratio,
         }
     }
-    fn spare_grip(&self, v: f64, k: f64) -> f64 {
-        let t = self.mu * (self.m * self.g + self.kl * v * v);
+    /// The friction circle's radius at v, N.
+    pub fn grip(&self, v: f64) -> f64 {
+        self.mu * (self.m * self.g + self.kl * v * v)
+    }
+    /// The torque curve's drive force at v, N.
+    fn torque_force_n(&self, v: f64) -> f64 {
+        let c = &self.torque_force;
+        let i = c.iter().position(|p| p.0 >= v).unwrap_or(c.len());
+        if i == 0 {
+            c[0].1
+        } else if i == c.len() {
+            c[c.len() - 1].1
+        } else {
+            let (a, b) = (c[i - 1], c[i]);
+            a.1 + (v - a.0) / (b.0 - a.0) * (b.1 - a.1)
+        }
+    }
+    /// Grip left for driving or braking after turning on curvature k at v, N.
+    pub fn spare_grip(&self, v: f64, k: f64) -> f64 {
+        let t = self.grip(v);
         let c = self.m * v * v * k.abs();
         (t * t - c * c).max(0.0).sqrt()
     }
-    fn accel(&self, v: f64, k: f64) -> f64 {
+    /// The tyre force at full throttle (before drag), N: grip left or motor, the lower.
+    pub fn drive(&self, v: f64, k: f64) -> f64 {
         let motor = if v > 0.0 {
-            self.torque_force_n.min(self.wheel_power_w / v)
+            self.torque_force_n(v).min(self.wheel_power_w / v)
         } else {
-            self.torque_force_n
+            self.torque_force_n(v)
         };
-        (self.spare_grip(v, k).min(motor) - self.kd * v * v) / self.m
+        self.spare_grip(v, k).min(motor)
+    }
+    fn accel(&self, v: f64, k: f64) -> f64 {
+        (self.drive(v, k) - self.kd * v * v) / self.m
     }
     fn decel(&self, v: f64, k: f64) -> f64 {
         (self.spare_grip(v, k) + self.kd * v * v) / self.m
     }
     /// Highest steady speed on curvature k, by bisection on the force balance.
-    fn limit(&self, k: f64) -> f64 {
+    pub fn limit(&self, k: f64) -> f64 {
         let holds = |v: f64| {
             let t = self.mu * (self.m * self.g + self.kl * v * v);
             (self.m * v * v * k.abs()).hypot(self.kd * v * v) <= t

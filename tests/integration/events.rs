@@ -122,6 +122,7 @@ fn the_rules_formulas_reproduce_the_2019_michigan_scores_shipped_with_the_tests(
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn the_rules_formulas_reproduce_published_michigan_scores_2019_to_2023() {
     let Some(dir) = shared_data("fsae-database/FSAE-Michigan/Internal Combustion") else {
         return;
@@ -488,6 +489,7 @@ fn bad_rules_field_and_courses_are_refused_with_the_file_and_key() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn a_logged_lap_is_an_endurance_course() {
     let Some(log) = shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv") else {
         return;

@@ -471,6 +471,7 @@ fn a_gps_log_with_speed_overlays_it_and_compares_with_it() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn the_terps_endurance_lap_correlates_with_the_terps_car() {
     // The Terps Racing EV's first FSAE Michigan endurance lap (GPS with speed) against
     // cars/terps_ev.toml (the team's published values). The thesis reports r = 0.8067 for
@@ -658,6 +659,7 @@ fn flags_that_do_not_apply_to_the_source_are_refused() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn an_acceleration_cone_map_with_start_and_finish_gates_keeps_its_whole_straight() {
     let Some(path) =
         crate::common::shared_data("epfl-track-database/data/acceleration/acceleration_cones.csv")
@@ -723,6 +725,7 @@ fn noise_in_the_track_colour_is_not_a_course_and_a_transparent_map_lists_its_lin
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn real_course_maps_run_through_the_command_line() {
     // The TUM Spielberg race-line plot (scale read from its grid, 200 m per 349 px) as a
     // user would run it, against its own CSV; and the Wazzu handbook map (1400 ft across

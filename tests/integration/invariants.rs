@@ -2,6 +2,7 @@
 //! circle, the rpm cap, and the shapes the thesis checks by eye (§3.3.2).
 
 use crate::common::{my20, random_track, shipped, Rng, SHIPPED_TRACKS};
+use crate::envelope::Physics;
 use lapsim::car::CarSpec;
 use lapsim::lap::Lap;
 use lapsim::solver::{Mode, SolverOptions, Start};
@@ -20,10 +21,12 @@ fn solve(track: &Track, start: Start) -> Lap {
     lapsim::simulate(&my20(), track, &opts).unwrap()
 }
 
-/// Every check that must hold on any lap of `spec`.
+/// Every check that must hold on any lap of `spec`. The bounds come from the test's own
+/// physics ([`Physics`], written out from the car file in envelope.rs), not from the
+/// `PointMass` the solver used.
 pub fn assert_physical_for(spec: &CarSpec, name: &str, track: &Track, lap: &Lap) {
-    let car = PointMass::new(spec);
-    let cap = car.speed_cap_mps();
+    let car = Physics::new(spec);
+    let cap = car.v_max;
     let tol = 1e-3;
     for w in lap.elements.windows(2) {
         assert_eq!(
@@ -48,16 +51,17 @@ pub fn assert_physical_for(spec: &CarSpec, name: &str, track: &Track, lap: &Lap)
             r.element
         );
         // Tyre forces inside the friction circle: longitudinal m·a + drag, lateral m·v²/R.
-        let lateral = car.mass_kg() * r.a_lat_mps2;
+        let lateral = car.m * r.a_lat_mps2;
         let used = r.force_n.hypot(lateral);
-        let grip = car.grip_n(r.v_ave_mps);
+        let grip = car.grip(r.v_ave_mps);
         assert!(
             used <= grip * (1.0 + 1e-3) + 1.0,
             "{name}: element {} uses {used} N of {grip} N",
             r.element
         );
         // Never faster than the steady apex speed of the element's radius.
-        let v_apex = car.apex_speed_mps(1.0 / r.radius_m);
+        let k = 1.0 / r.radius_m;
+        let v_apex = car.limit(k);
         assert!(
             r.v_ave_mps <= v_apex + tol,
             "{name}: element {} at {} > apex {v_apex}",
@@ -74,9 +78,8 @@ pub fn assert_physical_for(spec: &CarSpec, name: &str, track: &Track, lap: &Lap)
         );
         // The tyre force never exceeds what motor and grip give, nor what the brakes can.
         let slack = 1e-3 * grip + 1.0;
-        let k = 1.0 / r.radius_m;
-        let drive = car.accel_force_n(r.v_ave_mps, k) + car.drag_n(r.v_ave_mps);
-        let brake = car.brake_force_n(r.v_ave_mps, k) - car.drag_n(r.v_ave_mps);
+        let drive = car.drive(r.v_ave_mps, k);
+        let brake = car.spare_grip(r.v_ave_mps, k);
         assert!(
             r.force_n <= drive + slack,
             "{name}: element {} drives {} N of {drive} N",

@@ -192,8 +192,11 @@ proptest! {
         }
     }
 
-    /// A standing start is at rest at the line, and the lap time is the sum of the
-    /// elements' times (length over average speed), accumulated in order.
+    /// A standing start is at rest at the line, and every element's time is the time of
+    /// constant acceleration `a_long` from its entry speed over its length: the reported
+    /// time step dt, acceleration and speeds satisfy L = v_in·dt + ½·a·dt² and
+    /// v_out = v_in + a·dt (kinematics, not the sum `length / v_ave` the code forms). The
+    /// lap time is the last element's clock.
     #[test]
     fn a_standing_start_is_at_rest_and_the_lap_time_is_the_sum_of_element_times(
         car in car(),
@@ -204,17 +207,26 @@ proptest! {
             if start == Start::Standing {
                 prop_assert_eq!(lap.elements[0].v_in_mps, 0.0);
             }
-            let mut sum_s = 0.0;
+            let mut clock_s = 0.0;
             for (r, e) in lap.elements.iter().zip(&track.elements) {
-                sum_s += e.length_m / r.v_ave_mps;
+                let dt = r.time_s - clock_s;
+                clock_s = r.time_s;
+                prop_assert!(dt > 0.0, "element {}: dt {dt} s", r.element);
+                let (v0, a) = (r.v_in_mps, r.a_long_mps2);
+                let covered = v0 * dt + 0.5 * a * dt * dt;
                 prop_assert!(
-                    (r.time_s - sum_s).abs() <= 1e-9 * sum_s,
-                    "element {}: time {} s, sum {sum_s} s", r.element, r.time_s
+                    (covered - e.length_m).abs() <= 1e-9 * e.length_m,
+                    "element {}: {covered} m covered in {dt} s, length {} m", r.element, e.length_m
+                );
+                let v1 = v0 + a * dt;
+                prop_assert!(
+                    (v1 - r.v_out_mps).abs() <= 1e-9 * r.v_out_mps.max(1.0),
+                    "element {}: v_in + a·dt = {v1}, v_out {}", r.element, r.v_out_mps
                 );
             }
             let t = lap.summary.lap_time_s;
             prop_assert!(t.is_finite() && t > 0.0);
-            prop_assert!((t - sum_s).abs() <= 1e-9 * sum_s, "lap {t} s, sum {sum_s} s");
+            prop_assert_eq!(t, clock_s);
         }
     }
 

@@ -670,6 +670,7 @@ fn to_polyline(q: Point2<f64>, p: &[Point2<f64>]) -> f64 {
 /// from the grid: each grey grid line is 3 px wide (its middle pixel's centre is the
 /// tick), checked against the tick labels in the picture.
 #[test]
+#[ignore = "needs ../shared/data"]
 fn raster_tum_race_lines_match_their_csv() {
     // (name, x of one vertical grid line px, its east m, y of one horizontal grid line
     //  px, its north m, metres per pixel).
@@ -752,6 +753,7 @@ fn raster_tum_race_lines_match_their_csv() {
 /// read as a scale bar would make the course over 11 km; it gives the map's full width
 /// (1909 px = 1400 ft = 426.7 m, 0.2235 m/px), which makes it an ordinary autocross.
 #[test]
+#[ignore = "needs ../shared/data"]
 fn raster_fsae_autocross_map_is_one_course() {
     let Some(png) = data("wazzu-racing-lapsim/Data/Track_Images/autocross.png") else {
         return;

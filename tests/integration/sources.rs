@@ -1,6 +1,6 @@
 //! CSV track sources (MODEL.md §2): GPS logs, x/y centre lines, curvature profiles, segment
 //! tables and cone maps, from generated files and from the real public files in
-//! `../shared/data` (skipped when that folder is absent).
+//! `../shared/data` (`#[ignore = "needs ../shared/data"]`: `.ci/run` runs them where it exists).
 
 use crate::common::{my20, rel, repo, shipped_at, temp_dir};
 use lapsim::input::{
@@ -221,6 +221,7 @@ fn a_gps_lap_can_be_chosen_and_a_missing_lap_is_an_error() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn terps_first_lap_imports_at_its_trip_distance_with_its_speed_log() {
     let Some(path) = shared("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv") else {
         return;
@@ -259,6 +260,7 @@ fn terps_first_lap_imports_at_its_trip_distance_with_its_speed_log() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn lhr_drive_day_splits_into_laps_of_one_loop() {
     let Some(path) = shared("lhr-jomama-lapsim/racing_lines/drive_day_2023.csv") else {
         return;
@@ -302,6 +304,7 @@ fn lhr_drive_day_splits_into_laps_of_one_loop() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
     let Some(path) = shared("wazzu-racing-lapsim/validator/data/18.csv") else {
         return;
@@ -324,6 +327,7 @@ fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn race_keeper_export_and_a_headerless_lon_lat_trace_import() {
     if let Some(path) = shared("rkd-telemetry-extractor/sample_output.csv") {
         assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Gps);
@@ -407,6 +411,7 @@ fn xy_headers_with_and_without_hash_and_scientific_numbers_read_the_same() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn tum_tracks_and_racelines_import_as_closed_circuits_at_their_length() {
     let Some(dir) = shared("tumftm-racetrack-database") else {
         return;
@@ -446,6 +451,7 @@ fn tum_tracks_and_racelines_import_as_closed_circuits_at_their_length() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn epfl_centre_lines_import_with_either_header_style() {
     let Some(dir) = shared("epfl-track-database/data") else {
         return;
@@ -515,6 +521,7 @@ fn a_curvature_profile_of_a_circle_is_a_closed_circuit_of_its_length() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn peer_profiles_run_as_closed_circuits_at_their_recorded_length() {
     let recorded = [
         ("Shanghai_5m.csv", 5341.4),
@@ -553,6 +560,7 @@ fn peer_profiles_run_as_closed_circuits_at_their_recorded_length() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn openlapsim_michigan_profile_reads_as_an_unsigned_1070_m_course() {
     let Some(path) = shared("openlapsim/src/trackFiles/MichiganEndurance2014.txt") else {
         return;
@@ -816,6 +824,7 @@ fn a_generated_ring_of_shuffled_cones_gives_its_centre_circle() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data"]
 fn eufs_and_epfl_cone_maps_give_their_centre_lines() {
     for (file, in_order) in [
         ("small_track.csv", true),

@@ -1,6 +1,7 @@
 //! The thesis' validation cases with the shipped car (MODEL.md §6, thesis §3.3).
 
 use crate::common::{my20, rel, shipped};
+use crate::envelope::Physics;
 use lapsim::lap::Lap;
 use lapsim::RunOptions;
 
@@ -42,12 +43,35 @@ fn top_speed_on_1000_m_is_33_48_mps() {
 
 #[test]
 fn acceleration_75_m_takes_3_76_s() {
-    let lap = run("acceleration");
-    assert!(
-        rel(lap.summary.lap_time_s, 3.76) < 0.01,
-        "{}",
-        lap.summary.lap_time_s
-    );
+    let t = run("acceleration").summary.lap_time_s;
+    // The thesis' 3.76 s, to the rounding it is quoted with.
+    assert!((t - 3.76).abs() <= 0.005, "{t}");
+    // And the standing 75 m of the test's own physics (envelope.rs), integrated in time
+    // by RK4 at 10 µs: apart by the solver's half-metre steps and 1e-3 m/s tolerance only.
+    let car = Physics::new(&my20());
+    let accel = |v: f64| {
+        if v >= car.v_max {
+            0.0
+        } else {
+            (car.drive(v, 0.0) - car.kd * v * v) / car.m
+        }
+    };
+    let (dt, mut time, mut x, mut v) = (1e-5, 0.0f64, 0.0f64, 0.0f64);
+    while x < 75.0 {
+        let (k1v, k1x) = (accel(v), v);
+        let (k2v, k2x) = (accel(v + 0.5 * dt * k1v), v + 0.5 * dt * k1v);
+        let (k3v, k3x) = (accel(v + 0.5 * dt * k2v), v + 0.5 * dt * k2v);
+        let (k4v, k4x) = (accel(v + dt * k3v), v + dt * k3v);
+        let x_next = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        if x_next >= 75.0 {
+            time += dt * (75.0 - x) / (x_next - x);
+            break;
+        }
+        v = (v + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)).min(car.v_max);
+        (x, time) = (x_next, time + dt);
+    }
+    // Achieved: 1.6e-5.
+    assert!(rel(t, time) < 1e-4, "{t} s, RK4 {time} s");
 }
 
 #[test]
