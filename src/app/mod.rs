@@ -1,6 +1,7 @@
 //! The binary's commands (binary only): each loads its inputs through the library's input
 //! edge, runs the pure pipeline, and writes or prints the results.
 
+pub mod builtin;
 pub mod check;
 pub mod compare;
 pub mod events;
@@ -83,20 +84,42 @@ pub fn start_name(start: Start) -> &'static str {
 }
 
 /// A bare file name that is not here but is one of the shipped files (`--track
-/// fsae_autocross.png`, `--car my20.toml`, run from the lapsim folder) means that file.
+/// fsae_autocross.png`, `--car my20.toml`) means that file: the one in the lapsim folder
+/// when run from there, else the built-in copy ([`builtin`]). A file on disk of that name
+/// wins, with a note when it is not the shipped one.
 pub fn shipped(path: &Path, folder: &str) -> std::path::PathBuf {
-    let shipped = Path::new(folder).join(path);
-    if !path.exists() && path.components().count() == 1 && shipped.is_file() {
-        eprintln!("note: using the shipped {}", shipped.display());
-        shipped
-    } else {
-        path.to_path_buf()
+    let built_in = builtin::find(path, folder);
+    if path.exists() {
+        if let Some((name, bytes)) = built_in {
+            if path.is_file() && std::fs::read(path).is_ok_and(|b| b != bytes) {
+                eprintln!(
+                    "note: using {} from this folder, not the built-in {name}",
+                    path.display()
+                );
+            }
+        }
+        return path.to_path_buf();
+    }
+    let in_folder = Path::new(folder).join(path);
+    if path.components().count() == 1 && in_folder.is_file() {
+        eprintln!("note: using the shipped {}", in_folder.display());
+        return in_folder;
+    }
+    match built_in.and_then(|(name, _)| Some((name, builtin::materialize(name)?))) {
+        Some((name, at)) => {
+            if path.components().count() == 1 {
+                eprintln!("note: using the built-in {name}");
+            }
+            at
+        }
+        None => path.to_path_buf(),
     }
 }
 
-/// A default file that is not where it should be: say how to name one instead.
+/// A default file that is neither where it should be nor built in (nor writable to the
+/// cache): say how to name one instead.
 pub fn check_default(path: &Path, default: &str, flag: &'static str) -> Result<()> {
-    if path == Path::new(default) && !path.exists() {
+    if path == Path::new(default) && !path.exists() && builtin::find(path, "").is_none() {
         return Err(Error::Usage {
             flag,
             message: format!(

@@ -23,6 +23,8 @@ mod events;
 mod fuzz_regressions;
 /// The track seam: formats by extension and header, sidecars, flags that do not apply.
 mod import;
+/// The binary from an empty folder: the built-in cars, tracks, rules and field.
+mod install;
 /// Physical invariants of every profile: continuity, grip, caps, shapes.
 mod invariants;
 /// Killed runs and sweeps: every file old or new, finished rows kept, --resume completes.
