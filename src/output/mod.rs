@@ -2,6 +2,12 @@
 //! [`plot`]) and writes them. Every file is written to a temporary name in the target
 //! folder, synced, and renamed into place only once all of a run's files are written, so
 //! a failed or killed run leaves the old files or the new ones, never half of one.
+//!
+//! A folder's files are renamed one by one, so a kill between two renames can leave a mix
+//! of two runs (each file whole). [`MANIFEST`] tells: it is removed before the first
+//! rename and written last, listing every file of the write with its length and hash, and
+//! the run's id (the hash of them all). A folder without it, or with a file that does not
+//! match it, holds a write that did not finish.
 
 pub mod course_map;
 pub mod csv;
@@ -12,8 +18,50 @@ use crate::error::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Write `files` (name, bytes) into `dir`, creating the folder if needed; returns the
-/// paths written. A name may have sub-folders (`endurance/laps.csv`): every folder is
+/// The manifest of a folder's last complete write (see the module documentation).
+pub const MANIFEST: &str = "manifest.json";
+
+/// FNV-1a, 64 bit: a file's fingerprint in the manifest (not cryptographic: it tells a
+/// file of one run from another's, not a forgery).
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The manifest of `files`: the run id (the hash of every name, length and hash, so the
+/// same outputs give the same bytes) and each file's name, length and hash.
+fn manifest(files: &[(&str, Vec<u8>)]) -> Vec<u8> {
+    let entries: Vec<serde_json::Value> = files
+        .iter()
+        .map(|(name, bytes)| {
+            serde_json::json!({
+                "name": name,
+                "bytes": bytes.len(),
+                "fnv1a64": format!("{:016x}", fnv1a64(bytes)),
+            })
+        })
+        .collect();
+    let listing = serde_json::to_vec(&entries).expect("manifest JSON");
+    let doc = serde_json::json!({
+        "run_id": format!("{:016x}", fnv1a64(&listing)),
+        "files": entries,
+    });
+    let mut out = serde_json::to_vec_pretty(&doc).expect("manifest JSON");
+    out.push(b'\n');
+    out
+}
+
+/// Sync a folder's entries (the renames into it) to disk; best effort (some file systems
+/// cannot sync a folder, and the files themselves are already synced).
+fn sync_folder(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// Write `files` (name, bytes) into `dir`, creating the folder if needed, then
+/// [`MANIFEST`] last; returns the paths written (not the manifest's). A name may have sub-folders (`endurance/laps.csv`): every folder is
 /// checked before any is made, so a refused run leaves nothing behind. All bytes are
 /// produced before this is called, so a run that fails earlier writes nothing.
 pub fn write_files(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>> {
@@ -41,7 +89,23 @@ pub fn write_files(dir: &Path, files: &[(&str, Vec<u8>)]) -> Result<Vec<PathBuf>
         .map(|(_, b)| b.as_slice())
         .zip(targets.iter().map(PathBuf::as_path))
         .collect();
-    replace_all(&pairs)?;
+    let manifest_path = dir.join(MANIFEST);
+    remove_stale_temps(dir, std::iter::once(MANIFEST));
+    replace_all_then(&pairs, || {
+        // The old manifest goes before the first rename: a folder caught mid-way has none.
+        match std::fs::remove_file(&manifest_path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err((manifest_path.clone(), "cannot replace", e));
+            }
+            _ => {}
+        }
+        sync_folder(dir);
+        Ok(())
+    })?;
+    for folder in &folders {
+        sync_folder(folder);
+    }
+    replace_all(&[(&manifest(files), &manifest_path)])?;
     Ok(targets)
 }
 
@@ -58,6 +122,19 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
 /// were written — rename each into place. A target that is a folder is refused before
 /// anything is renamed.
 fn replace_all(files: &[(&[u8], &Path)]) -> Result<()> {
+    replace_all_then(files, || Ok(()))?;
+    if let Some(parent) = files.first().and_then(|(_, t)| t.parent()) {
+        sync_folder(parent);
+    }
+    Ok(())
+}
+
+/// [`replace_all`], running `before_renames` once every temporary file is written and
+/// before the first rename (an error there removes the temporaries).
+fn replace_all_then(
+    files: &[(&[u8], &Path)],
+    before_renames: impl FnOnce() -> std::result::Result<(), (PathBuf, &'static str, std::io::Error)>,
+) -> Result<()> {
     if let Some((_, t)) = files.iter().find(|(_, t)| t.is_dir()) {
         return Err(Error::Io {
             path: t.to_path_buf(),
@@ -80,6 +157,14 @@ fn replace_all(files: &[(&[u8], &Path)]) -> Result<()> {
                 source,
             });
         }
+    }
+    if let Err((path, action, source)) = before_renames() {
+        cleanup();
+        return Err(Error::Io {
+            path,
+            action,
+            source,
+        });
     }
     for ((_, target), tmp) in files.iter().zip(&temps) {
         if let Err(source) = std::fs::rename(tmp, target) {

@@ -65,6 +65,7 @@ fn run_writes_the_csv_and_summary_and_prints_json() {
     assert_eq!(
         names,
         [
+            "manifest.json",
             "segments.png",
             "summary.json",
             "track_speed.png",

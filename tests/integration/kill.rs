@@ -2,7 +2,8 @@
 //! its life, and what it leaves is checked. A run's every output file is, after any kill,
 //! byte for byte either the old version or the new one; a killed run's hidden temporary
 //! files (`.NAME.PID.tmp`) are the only other thing it may leave, and the next run
-//! removes them. A sweep's file after any kill is its header and complete rows equal to an
+//! removes them; where `manifest.json` is the old or the new run's, every file is that
+//! run's. A sweep's file after any kill is its header and complete rows equal to an
 //! uninterrupted sweep's (at most one last line cut short), and `--resume` finishes it to
 //! the uninterrupted output byte for byte.
 
@@ -86,7 +87,7 @@ fn a_killed_run_leaves_each_file_old_or_new_and_the_next_run_cleans_up() {
     finish(&args(&old, "mass_kg=250"));
     let total = finish(&args(&new, "mass_kg=287"));
     let (old_files, new_files) = (snapshot(&old), snapshot(&new));
-    assert_eq!(new_files.len(), 7, "{:?}", new_files.keys());
+    assert_eq!(new_files.len(), 8, "{:?}", new_files.keys());
     assert_eq!(
         old_files.keys().collect::<Vec<_>>(),
         new_files.keys().collect::<Vec<_>>()
@@ -105,7 +106,22 @@ fn a_killed_run_leaves_each_file_old_or_new_and_the_next_run_cleans_up() {
             std::fs::write(out.join(name), bytes).unwrap();
         }
         killed += usize::from(kill_after(&args(&out, "mass_kg=287"), delay));
-        for (name, bytes) in snapshot(&out) {
+        let after = snapshot(&out);
+        // The manifest tells a finished write (issue 15 defect 9): where it is the new
+        // one, every file is new; where the old one, every file is old; where it is
+        // absent, the folder may mix the two.
+        for (manifest, files) in [(&new_files, &new_files), (&old_files, &old_files)] {
+            if after.get("manifest.json") == manifest.get("manifest.json") {
+                for (name, bytes) in after.iter().filter(|(n, _)| !is_temp(n)) {
+                    assert_eq!(
+                        Some(bytes),
+                        files.get(name),
+                        "after a kill at {delay:?}: {name} does not match the manifest"
+                    );
+                }
+            }
+        }
+        for (name, bytes) in after {
             if is_temp(&name) {
                 continue;
             }

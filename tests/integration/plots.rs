@@ -131,7 +131,7 @@ fn run_writes_the_plots_unless_told_not_to() {
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     names.sort();
-    assert_eq!(names, ["summary.json", "velocity.csv"]);
+    assert_eq!(names, ["manifest.json", "summary.json", "velocity.csv"]);
 }
 
 #[test]
