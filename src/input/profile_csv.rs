@@ -40,7 +40,7 @@ pub(crate) const MAX_LENGTH_M: f64 = MAX_ELEMENTS as f64 * 50.0;
 
 /// Most integration steps [`closes_on_itself`] takes over the whole profile (beyond one
 /// per row): its steps are 1 m, or longer on a profile over this many metres.
-const CLOSING_STEPS: f64 = 1.0e6;
+const CLOSING_STEPS: f64 = 1.0e5;
 
 /// Read a curvature profile. It is a circuit when `opts.closed` says so or when its
 /// curvature closes the line (a full turn that ends where it began); a circuit's length is
