@@ -295,6 +295,8 @@ impl Frame {
 /// The course sampled in metres and pixels, with tangents for placing marks.
 struct Course {
     px: Vec<Vector2<f64>>,
+    /// Half the line width, px.
+    half_px: f64,
     step_m: f64,
     /// A circuit: the last point joins the first.
     closed: bool,
@@ -368,9 +370,9 @@ fn dist2(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
 
 /// Paint the course line into the RGB buffer and mark it, with its clearance, as taken:
 /// every pixel whose centre is within half the line width of the sampled line.
-fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
+fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course, anti_aliased: bool) {
     let (w, h) = (taken.w as i64, taken.h as i64);
-    let half = LINE_WIDTH_PX / 2.0;
+    let half = course.half_px;
     let reach = half + CLEARANCE_PX;
     let n = course.px.len();
     let segments: Vec<(Vector2<f64>, Vector2<f64>)> = if n == 1 {
@@ -384,6 +386,10 @@ fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
             .chain(closing)
             .collect()
     };
+    // Coverage of each pixel by the line (anti-aliased: the share of a pixel-wide box
+    // across the edge inside the line; hard: whether the centre is inside), the most of
+    // any segment, so overlapping segments do not darken the line.
+    let mut cover: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
     for (a, b) in segments {
         let lo = a.inf(&b).map(|v| (v - reach).floor() as i64);
         let hi = a.sup(&b).map(|v| (v + reach).ceil() as i64);
@@ -391,13 +397,26 @@ fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
             for x in lo.x.max(0)..=hi.x.min(w - 1) {
                 let d2 = dist2(Vector2::new(x as f64, y as f64), a, b);
                 let i = (y * w + x) as usize;
-                if d2 <= half * half {
-                    buf[3 * i..3 * i + 3].copy_from_slice(&TRACK_COLOR);
+                let c = if anti_aliased {
+                    (half + 0.5 - d2.sqrt()).clamp(0.0, 1.0)
+                } else if d2 <= half * half {
+                    1.0
+                } else {
+                    0.0
+                };
+                if c > 0.0 {
+                    let e = cover.entry(i).or_insert(0.0);
+                    *e = e.max(c);
                 }
                 if d2 <= reach * reach {
                     taken.cells[i] = true;
                 }
             }
+        }
+    }
+    for (i, c) in cover {
+        for (v, want) in buf[3 * i..3 * i + 3].iter_mut().zip(TRACK_COLOR) {
+            *v = (*v as f64 * (1.0 - c) + want as f64 * c).round() as u8;
         }
     }
 }
@@ -425,8 +444,41 @@ fn bounds(points: &[Point2<f64>]) -> (f64, f64, f64, f64) {
     )
 }
 
-/// Draw the course map of `spec` (validated here; refused by its key when invalid).
+/// How the course line is drawn: the shipped map's style is the default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapStyle {
+    /// Metres per pixel; `None` takes the finest round scale at which the map fits
+    /// [`MAX_SIDE_PX`] and [`MAX_AREA_PX`]. A given scale may make a map of up to
+    /// [`MAX_FORCED_SIDE_PX`] a side.
+    pub scale_m_per_px: Option<f64>,
+    /// Width of the course line, px.
+    pub line_width_px: f64,
+    /// Edges blended into the background by coverage (as most drawing programs do);
+    /// else every pixel whose centre is inside the line is the course colour.
+    pub anti_aliased: bool,
+}
+
+impl Default for MapStyle {
+    fn default() -> Self {
+        MapStyle {
+            scale_m_per_px: None,
+            line_width_px: LINE_WIDTH_PX,
+            anti_aliased: false,
+        }
+    }
+}
+
+/// Largest side, px, of a map drawn at a given scale ([`MapStyle::scale_m_per_px`]).
+pub const MAX_FORCED_SIDE_PX: u32 = 6000;
+
+/// Draw the course map of `spec` (validated here; refused by its key when invalid) in
+/// the shipped map's style.
 pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
+    course_map_styled(spec, text, &MapStyle::default())
+}
+
+/// [`course_map`] with the line drawn in `style`.
+pub fn course_map_styled(spec: &TrackSpec, text: &MapText, style: &MapStyle) -> Result<CourseMap> {
     let track_error = |e: crate::car::InvalidKey| Error::Track {
         source_name: text.source.to_string(),
         message: format!("{}: {}", e.key, e.message),
@@ -454,7 +506,20 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
         let (w, _, h) = size(s);
         w <= MAX_SIDE_PX && h <= MAX_SIDE_PX && w as u64 * h as u64 <= MAX_AREA_PX
     };
-    let Some(scale) = SCALES.iter().copied().find(|&s| fits(s)) else {
+    let forced = style.scale_m_per_px.filter(|s| s.is_finite() && *s > 0.0);
+    if let Some(s) = forced {
+        let (w, _, h) = size(s);
+        if w > MAX_FORCED_SIDE_PX || h > MAX_FORCED_SIDE_PX {
+            return Err(Error::Track {
+                source_name: text.source.to_string(),
+                message: format!(
+                    "the course ({dx:.0} m × {dy:.0} m) at {s} m/px makes a {w} × {h} px map, \
+                     over {MAX_FORCED_SIDE_PX} px a side"
+                ),
+            });
+        }
+    }
+    let Some(scale) = forced.or_else(|| SCALES.iter().copied().find(|&s| fits(s))) else {
         return Err(Error::Track {
             source_name: text.source.to_string(),
             message: format!(
@@ -475,6 +540,7 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
     let length_m = crate::track::resample::length_m(&points, spec.closed);
     let course = Course {
         px: points.iter().map(|&p| frame.px(p)).collect(),
+        half_px: style.line_width_px.clamp(0.5, 100.0) / 2.0,
         step_m: length_m / (points.len() - usize::from(!spec.closed)).max(1) as f64,
         closed: spec.closed,
         length_m,
@@ -496,7 +562,7 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
         draw_grid(&root, &frame, &mut taken, (w, h))?;
         root.present().map_err(draw_err)?;
     }
-    paint_course(&mut buf, &mut taken, &course);
+    paint_course(&mut buf, &mut taken, &course, style.anti_aliased);
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         draw_header_footer(&root, &course, text, scale, (w, h))?;
@@ -718,7 +784,7 @@ fn take_points(taken: &mut Taken, pts: &[(i32, i32)], pad: f64) {
 /// The start gate (green bars either side of the line) with an arrow along the first
 /// metres, and the finish gate (chequered bars) at the end of an open course.
 fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec) -> Result<()> {
-    let half = LINE_WIDTH_PX / 2.0;
+    let half = course.half_px;
     let gate = (half + 3.0, half + 25.0);
     let (o, t, n) = (course.px[0], course.tangent(0.0), course.left(0.0));
     for side in [1.0, -1.0] {
@@ -803,7 +869,7 @@ fn draw_cone(
 ) -> Result<()> {
     let side = if turn == Turn::Left { 1.0 } else { -1.0 };
     let r = 6.0;
-    let c = course.at(s) + side * (LINE_WIDTH_PX / 2.0 + 3.0 + r) * course.left(s);
+    let c = course.at(s) + side * (course.half_px + 3.0 + r) * course.left(s);
     taken.take(c.x - r - 2.0, c.y - r - 2.0, c.x + r + 2.0, c.y + r + 2.0);
     root.draw(&Circle::new(ipt(c), r as i32, CONE.filled()))
         .map_err(draw_err)?;
