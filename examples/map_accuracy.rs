@@ -140,6 +140,8 @@ fn crossing(angle_deg: f64) -> TrackSpec {
 }
 
 struct Row {
+    /// Tightest radius within 3 m of an open course's ends, m (∞ on a circuit).
+    end_r: f64,
     lap: f64,
     len: f64,
     radius: f64,
@@ -208,6 +210,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
                 spec.name
             );
             return Some(Row {
+                end_r: f64::NAN,
                 lap: f64::NAN,
                 len: f64::NAN,
                 radius: f64::NAN,
@@ -236,7 +239,19 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
     let t_map = lapsim::simulate(&car, track, &run)
         .map(|l| l.summary.lap_time_s)
         .unwrap_or(f64::NAN);
+    let n = track.elements.len();
+    let k = (3.0 / lapsim::DEFAULT_ELEMENT_LENGTH_M) as usize;
+    let end_r = if track.closed || n < 2 * k {
+        f64::INFINITY
+    } else {
+        track.elements[..k]
+            .iter()
+            .chain(&track.elements[n - k..])
+            .map(|e| e.radius_m().abs())
+            .fold(f64::INFINITY, f64::min)
+    };
     let row = Row {
+        end_r,
         lap: t_map / t_truth - 1.0,
         len: track.length_m() / truth.length_m() - 1.0,
         radius: tightest(track) / tightest(&truth) - 1.0,
@@ -257,14 +272,15 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
     }
     if verbose {
         println!(
-            "{:<28} {scale:>5} {width:>4} {edge} {:>8.3} {:>8.3} {:+7.2} % {:+7.2} % {:+7.2} %  noise {:?} {}",
+            "{:<28} {scale:>5} {width:>4} {edge} {:>8.3} {:>8.3} {:+7.2} % {:+7.2} % {:+7.2} % {:>8.1} {:>7.4} {}",
             spec.name,
             t_truth,
             t_map,
             100.0 * row.lap,
             100.0 * row.len,
             100.0 * row.radius,
-            loaded.source.position_noise_m.map(|n| (n * 1000.0).round() / 1000.0),
+            row.end_r,
+            loaded.source.position_noise_m.unwrap_or(f64::NAN),
             loaded.built.notes.iter().chain(&loaded.source.notes).filter(|n| !n.starts_with("a loop starts")).cloned().collect::<Vec<_>>().join("; ")
         );
     }
@@ -281,8 +297,18 @@ fn main() {
     )
     .unwrap();
     println!(
-        "{:<28} {:>5} {:>4} {:4} {:>8} {:>8} {:>9} {:>9} {:>9}",
-        "course", "m/px", "px", "edge", "true s", "map s", "lap", "length", "tightest R"
+        "{:<28} {:>5} {:>4} {:4} {:>8} {:>8} {:>9} {:>9} {:>9} {:>8} {:>7} notes",
+        "course",
+        "m/px",
+        "px",
+        "edge",
+        "true s",
+        "map s",
+        "lap",
+        "length",
+        "tightest R",
+        "end R m",
+        "noise m"
     );
     let scales = [0.05, 0.1, 0.2, 0.5];
     let mut summary = Vec::new();
@@ -306,6 +332,7 @@ fn main() {
             courses.push(autocross.clone());
         }
         let (mut n, mut lap_ok, mut r_ok, mut len_ok, mut worst) = (0, 0, 0, 0, 0.0f64);
+        let mut hooks = 0;
         let lap_target = if scale <= 0.2 { 0.005 } else { 0.01 };
         for (k, c) in courses.iter().enumerate() {
             for (j, &w) in widths.iter().enumerate() {
@@ -318,6 +345,7 @@ fn main() {
                         lap_ok += usize::from(r.lap.abs() <= lap_target);
                         r_ok += usize::from(r.radius.abs() <= 0.05);
                         len_ok += usize::from(r.len.abs() <= 0.003);
+                        hooks += usize::from(r.end_r < 4.0);
                         worst = worst.max(if r.lap.is_nan() {
                             f64::INFINITY
                         } else {
@@ -327,12 +355,12 @@ fn main() {
                 }
             }
         }
-        summary.push((scale, n, lap_ok, r_ok, len_ok, worst, lap_target));
+        summary.push((scale, n, lap_ok, r_ok, len_ok, worst, lap_target, hooks));
     }
     println!();
-    for (scale, n, lap_ok, r_ok, len_ok, worst, target) in summary {
+    for (scale, n, lap_ok, r_ok, len_ok, worst, target, hooks) in summary {
         println!(
-            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %",
+            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %; hooks (R < 4 m within 3 m of an end): {hooks}",
             100.0 * target,
             100.0 * worst
         );

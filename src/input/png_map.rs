@@ -116,6 +116,10 @@ pub fn from_bytes(
         start_px,
         reverse,
         closed: processing.closed,
+        m_per_px: match scale {
+            Scale::MetresPerPixel(m) => Some(m),
+            Scale::TrackLength(_) => None,
+        },
     };
     let found = raster::extract(&img, &ropts).map_err(fail)?;
     // Noise in the track colour can leave a scrap of "line": a course is long.
@@ -148,7 +152,7 @@ pub fn from_bytes(
         closed: Some(found.closed),
         log: None,
         notes: notes.clone(),
-        position_noise_m: None,
+        position_noise_m: Some(found.position_noise_px * m_per_px),
     };
     let mut m_per_px = match scale {
         Scale::MetresPerPixel(m) => m,

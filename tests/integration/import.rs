@@ -331,8 +331,10 @@ fn the_shipped_course_map_drives_like_the_pieces_it_was_drawn_from() {
         .unwrap()
         .summary
         .lap_time_s;
+    // Issue 13's target for course maps: within 1 % of the pieces' lap (a hard-edged
+    // 10 px line at 0.2 m/px; examples/map_accuracy.rs measures the sweep).
     assert!(
-        crate::common::rel(t_map, t_truth) < 0.002,
+        crate::common::rel(t_map, t_truth) < 0.01,
         "map {t_map} s, pieces {t_truth} s"
     );
     // Start where the sidecar says and finish where the pieces end (metres from the

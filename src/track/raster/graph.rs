@@ -16,6 +16,9 @@ pub(super) struct Node {
     pub junction: bool,
     /// Union-find parent (merged crossings).
     parent: usize,
+    /// At a crossing, how far from the node each branch is cut off (where the two
+    /// lines have drawn apart), px; 0 for the default [`Sizes::trim_px`].
+    pub trim_px: f64,
     /// The mask piece it lies on.
     pub piece: usize,
 }
@@ -72,6 +75,8 @@ pub(super) struct Sizes {
     pub hole_px: f64,
     /// Two junctions closer than this are one crossing, px.
     pub merge_px: f64,
+    /// Two junctions closer than this whose branches leave in an X are one crossing, px.
+    pub cross_px: f64,
     /// Pixels cut off an edge at a junction (the skeleton bends into it), px.
     pub trim_px: f64,
     /// Length over which a branch's direction is taken, px.
@@ -88,6 +93,7 @@ impl Sizes {
             spur_px: 2.5 * w + 5.0,
             hole_px: 4.0 * w + 12.0,
             merge_px: 1.5 * w + 4.0,
+            cross_px: 10.0 * w + 20.0,
             trim_px: w + 2.0,
             tangent_px: 2.0 * w + 8.0,
             gap_px: 3.0 * w + 24.0,
@@ -140,6 +146,7 @@ impl Graph {
                 pos: [sx / n, sy / n],
                 junction: cluster.iter().any(|&i| degree(grid, i as usize) >= 3),
                 parent: id,
+                trim_px: 0.0,
                 piece: pieces.of(seed as usize),
             });
             members.push(cluster);
@@ -160,6 +167,7 @@ impl Graph {
                             pos: pts[last],
                             junction: false,
                             parent: g.nodes.len(),
+                            trim_px: 0.0,
                             piece: g.nodes[id].piece,
                         });
                         g.nodes.len() - 1
@@ -180,6 +188,7 @@ impl Graph {
                 pos: grid.centre(s),
                 junction: false,
                 parent: id,
+                trim_px: 0.0,
                 piece: pieces.of(s),
             });
             let mut one = std::collections::HashMap::new();
@@ -276,13 +285,21 @@ impl Graph {
                     changed = true;
                 }
             }
-            // Split crossings: two junctions joined by a short branch are one.
+            // Split crossings: two junctions joined by a short branch are one; so are two
+            // junctions of three branches joined by a longer one where the other branches
+            // leave in an X (two lines crossing at a shallow angle share a stretch of
+            // skeleton: both lines run through it).
             for e in 0..self.edges.len() {
-                if !self.edges[e].alive || self.edges[e].len_px >= s.merge_px {
+                if !self.edges[e].alive || self.edges[e].len_px >= s.cross_px {
                     continue;
                 }
                 let (a, b) = (self.find(self.edges[e].a), self.find(self.edges[e].b));
-                if a != b && deg[a] >= 3 && deg[b] >= 3 {
+                let x_shaped = || deg[a] == 3 && deg[b] == 3 && self.is_x(e, a, b, s);
+                if a != b
+                    && deg[a] >= 3
+                    && deg[b] >= 3
+                    && (self.edges[e].len_px < s.merge_px || x_shaped())
+                {
                     self.edges[e].alive = false;
                     let (wa, wb) = (deg[a] as f64, deg[b] as f64);
                     let (pa, pb) = (self.nodes[a].pos, self.nodes[b].pos);
@@ -303,12 +320,117 @@ impl Graph {
         }
     }
 
+    /// Unit direction in which alive edge `e` leaves node `n` (representative), taken
+    /// between `from_px` and `from_px + len_px` along it (capped to the edge).
+    pub fn leaving(&self, e: usize, n: usize, from_px: f64, len_px: f64) -> Px {
+        let edge = &self.edges[e];
+        let mut p: Vec<Px> = edge.pts.clone();
+        if self.find(edge.a) != n {
+            p.reverse();
+        }
+        let at = |px: f64| {
+            let mut d = 0.0;
+            for k in 1..p.len() {
+                d += dist(p[k - 1], p[k]);
+                if d >= px {
+                    return p[k];
+                }
+            }
+            p[p.len() - 1]
+        };
+        let from = from_px.min(edge.len_px / 3.0);
+        let (u, v) = (at(from), at(from + len_px));
+        let d = dist(u, v);
+        if d == 0.0 {
+            return [0.0, 0.0];
+        }
+        [(v[0] - u[0]) / d, (v[1] - u[1]) / d]
+    }
+
+    /// Edge `m` joins junctions `a` and `b` (three branches each) in an X: the other two
+    /// branches at `a` leave away from `b` and those at `b` away from `a`, each pair on
+    /// either side of the line through `m`.
+    fn is_x(&self, m: usize, a: usize, b: usize, s: &Sizes) -> bool {
+        let u = {
+            let (pa, pb) = (self.nodes[a].pos, self.nodes[b].pos);
+            let d = dist(pa, pb);
+            if d == 0.0 {
+                return false;
+            }
+            [(pb[0] - pa[0]) / d, (pb[1] - pa[1]) / d]
+        };
+        let others = |n: usize| -> Vec<Px> {
+            self.edges
+                .iter()
+                .enumerate()
+                .filter(|(k, e)| *k != m && e.alive && (self.find(e.a) == n || self.find(e.b) == n))
+                .map(|(k, _)| self.leaving(k, n, s.trim_px, s.tangent_px))
+                .collect()
+        };
+        let side = |t: Px| u[0] * t[1] - u[1] * t[0];
+        let check = |n: usize, sign: f64| {
+            let t = others(n);
+            t.len() == 2
+                && t.iter().all(|d| sign * (d[0] * u[0] + d[1] * u[1]) > 0.5)
+                && side(t[0]) * side(t[1]) < 0.0
+        };
+        check(a, -1.0) && check(b, 1.0)
+    }
+
     /// Junctions are the nodes where three or more branches remain after clean-up (a
-    /// pruned whisker's base is not one: its kink is left to the centring).
-    pub fn mark_junctions(&mut self) {
+    /// pruned whisker's base is not one: its kink is left to the centring). At a
+    /// crossing (four branches in two straight pairs) the branches are cut off where the
+    /// two lines have drawn a line width apart, so that neither the walk's directions nor
+    /// the centring see the other line.
+    pub fn mark_junctions(&mut self, s: &Sizes, width_px: f64) {
         let deg = self.degrees();
         for (n, d) in deg.iter().enumerate() {
             self.nodes[n].junction = *d >= 3;
+        }
+        let fours: Vec<usize> = (0..self.nodes.len())
+            .filter(|&n| deg[n] == 4 && self.find(n) == n)
+            .collect();
+        for n in fours {
+            let inc: Vec<usize> = (0..self.edges.len())
+                .filter(|&k| {
+                    let e = &self.edges[k];
+                    e.alive && e.a != e.b && (self.find(e.a) == n || self.find(e.b) == n)
+                })
+                .collect();
+            if inc.len() != 4 {
+                continue;
+            }
+            let mut trim = s.trim_px.max(self.nodes[n].trim_px);
+            for _ in 0..2 {
+                let d: Vec<Px> = inc
+                    .iter()
+                    .map(|&k| self.leaving(k, n, trim, s.tangent_px))
+                    .collect();
+                // The most opposite pair is one line, the other two the other line.
+                let dot = |i: usize, j: usize| d[i][0] * d[j][0] + d[i][1] * d[j][1];
+                let (i, j) = [(0, 1), (0, 2), (0, 3)]
+                    .into_iter()
+                    .min_by(|x, y| dot(x.0, x.1).total_cmp(&dot(y.0, y.1)))
+                    .unwrap_or((0, 1));
+                let (k, l) = match (i, j) {
+                    (0, 1) => (2, 3),
+                    (0, 2) => (1, 3),
+                    _ => (1, 2),
+                };
+                if dot(i, j) > -0.7 || dot(k, l) > -0.7 {
+                    break;
+                }
+                let line = |a: usize, b: usize| [d[a][0] - d[b][0], d[a][1] - d[b][1]];
+                let (p, q) = (line(i, j), line(k, l));
+                let cos = ((p[0] * q[0] + p[1] * q[1]) / (p[0].hypot(p[1]) * q[0].hypot(q[1])))
+                    .abs()
+                    .clamp(0.0, 1.0);
+                // Half the crossing angle; the lines are 2 d sin(θ/2) apart at d.
+                let half_sin = ((1.0 - cos) / 2.0).sqrt().max(0.05);
+                trim = ((width_px + 5.0) / (2.0 * half_sin) + 2.0)
+                    .clamp(s.trim_px, 12.0 * width_px + 20.0);
+            }
+            self.nodes[n].trim_px = trim;
         }
     }
 

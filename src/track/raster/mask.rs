@@ -199,3 +199,44 @@ pub(super) fn common_colours(img: &Image, count: usize) -> Vec<([u8; 3], f64)> {
         .map(|(c, k)| (c, k as f64 / opaque.max(1) as f64))
         .collect()
 }
+
+/// Share of the background pixels along the mask's edge (4-neighbours of a track pixel)
+/// whose colour is part-way to the track colour (within twice the tolerance): about half
+/// of them on an anti-aliased line, none on a hard-edged one.
+pub(super) fn soft_edges(
+    img: &Image,
+    grid: &Grid,
+    list: &[u32],
+    colour: [u8; 3],
+    tolerance: f64,
+) -> f64 {
+    let ring = grid.ring();
+    let soft = if tolerance.is_nan() {
+        0
+    } else {
+        ((2.0 * tolerance).clamp(0.0, 442.0).powi(2)).floor() as u32
+    };
+    let (mut edge, mut partial) = (0usize, 0usize);
+    for &i in list.iter().step_by(3) {
+        for k in (0..8).step_by(2) {
+            let j = (i as usize).wrapping_add_signed(ring[k]);
+            if grid.px[j] & FG != 0 {
+                continue;
+            }
+            let (x, y) = (j % grid.stride, j / grid.stride);
+            if x == 0 || y == 0 || x > img.width || y > img.height {
+                continue;
+            }
+            let p = &img.rgba[((y - 1) * img.width + x - 1) * 4..][..4];
+            edge += 1;
+            if p[3] >= 128 && distance2([p[0], p[1], p[2]], colour) <= soft {
+                partial += 1;
+            }
+        }
+    }
+    if edge == 0 {
+        0.0
+    } else {
+        partial as f64 / edge as f64
+    }
+}

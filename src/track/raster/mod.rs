@@ -64,6 +64,9 @@ pub struct RasterOptions {
     pub reverse: bool,
     /// Force closed or open; `None` detects it (a loop in the skeleton is a circuit).
     pub closed: Option<bool>,
+    /// Metres per pixel, when known: the smoothing along the line is then set in metres
+    /// (the length of the shortest feature a course has), else in pixels.
+    pub m_per_px: Option<f64>,
 }
 
 impl RasterOptions {
@@ -75,6 +78,7 @@ impl RasterOptions {
             start_px: None,
             reverse: false,
             closed: None,
+            m_per_px: None,
         }
     }
 }
@@ -94,6 +98,13 @@ pub struct Extraction {
     pub track_px: usize,
     /// Typical line width, px (track area over skeleton length).
     pub line_width_px: f64,
+    /// The line's edges are anti-aliased (blended into the background), not hard.
+    pub anti_aliased: bool,
+    /// Width of the (twiced) Gaussian along the line that took out the pixel
+    /// staircase, px.
+    pub smoothing_px: f64,
+    /// Estimated RMS error of the centre line's points across the line, px.
+    pub position_noise_px: f64,
 }
 
 /// The colour as `#RRGGBB`.
@@ -183,6 +194,7 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> 
             hex(opts.colour)
         ));
     }
+    let anti_aliased = mask::soft_edges(img, &grid, &list, opts.colour, opts.tolerance) >= 0.25;
     let pieces = mask::pieces(&mut grid, &list);
     let skeleton = thin::thin(&mut grid, &list);
     let mut g = Graph::build(&mut grid, &skeleton, &pieces);
@@ -253,7 +265,7 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> 
         width_px,
     ));
 
-    g.mark_junctions();
+    g.mark_junctions(&sizes, width_px);
     // Walk it from the start end (open) or from a deterministic node (a loop).
     let deg = g.degrees();
     let in_main = |k: usize| g.find(k) == k && group[k] == main;
@@ -287,6 +299,20 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> 
     }
     .ok_or_else(not_a_line)?;
     let steps = walk::walk(&g, start, &sizes, None);
+    // Crossings (four branches) the walk passed: each is driven straight through, twice.
+    let crossings: Vec<Px> = (0..g.nodes.len())
+        .filter(|&k| in_main(k) && deg[k] == 4)
+        .map(|k| g.nodes[k].pos)
+        .collect();
+    if let Some(at) = crossings.first() {
+        notes.push(format!(
+            "drove straight through {} (the continuation that turns least), e.g. at ({:.0}, {:.0}): \
+             the line crosses itself there",
+            plural(crossings.len(), "crossing", "crossings"),
+            at[0],
+            at[1]
+        ));
+    }
     let walked: f64 = steps.iter().map(|s| g.edges[s.edge].len_px).sum();
     let left = group_len[main] - walked;
     let unused = (0..g.edges.len())
@@ -311,7 +337,9 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> 
         width_px,
     );
     let line = walk::uniform(&line, looped, 1.0);
-    let mut pts = walk::smooth_twice(&line, looped, smoothing_px(width_px));
+    let edge_px = edge_noise_px(width_px, anti_aliased);
+    let sigma_px = smoothing_px(width_px, edge_px, opts.m_per_px);
+    let mut pts = walk::smooth_twice(&line, looped, sigma_px);
     if pts.len() < 3 {
         return Err(not_a_line());
     }
@@ -366,22 +394,54 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> 
         notes,
         track_px,
         line_width_px: width_px,
+        anti_aliased,
+        smoothing_px: sigma_px,
+        // What is left of the edge noise after the smoothing along the line: a
+        // Gaussian of σ px averages about 2√π σ pixels; the staircase is correlated
+        // along the line, so half of that counts.
+        position_noise_px: edge_px / (std::f64::consts::PI.sqrt() * sigma_px).max(1.0).sqrt(),
     })
+}
+
+/// RMS error of a cross-section's mid-point, px, before any smoothing along the line.
+/// A hard edge is only known to the pixel (uniform over one: 1/√12 px) and the centre
+/// averages two edges (÷√2); an anti-aliased edge carries its position in the coverage,
+/// finer than that; but what the centring leaves of it (sampling, tangent errors) laps
+/// best treated as 0.1 px (measured: examples/map_accuracy.rs). A hairline
+/// (under 2 px) has no edge of its own: its pixels are the whole line.
+fn edge_noise_px(width_px: f64, anti_aliased: bool) -> f64 {
+    let hard = (1.0 / 12f64).sqrt();
+    if width_px < 2.0 {
+        hard
+    } else if anti_aliased {
+        0.1
+    } else {
+        hard / 2f64.sqrt()
+    }
 }
 
 /// Gaussian width along the line (twiced, so constant turns keep their radius), px.
 ///
-/// What the centring leaves is noise of about 0.03 px at wavelengths of 10–50 px, which
-/// three-point radii 0.5 m apart still turn into ±20 % on a 30 m turn; 8 px takes it
-/// below 2 % (measured on rendered courses, 3–15 px lines). A hairline (under 2 px) has
-/// no anti-aliased edges to centre on, only its pixel staircase, and needs 14 px (that
-/// brings a 15 m turn to 1.8 %). The cost is on short wiggles: at 8 px a slalom of 70 px
-/// wavelength keeps 94 % of its amplitude, at 14 px 70 %.
-fn smoothing_px(width_px: f64) -> f64 {
-    if width_px < 2.0 {
-        14.0
-    } else {
-        8.0
+/// The centring leaves the staircase of the edges: a cross-section's mid-point is off by
+/// up to `edge_px` at wavelengths of 1/slope pixels. A Gaussian of σ takes a ripple of
+/// amplitude A and any wavelength to a curvature of at most about 0.5 A / (e σ²) per
+/// pixel, i.e. 0.18 (A / 0.25 px) · scale / σ_m² per metre: σ_m is chosen to bring that
+/// to 0.01 /m (a false R 100 m on a straight, 5 % of a R 4.6 m hairpin), and at most
+/// 2 m (which still keeps a R 4.6 m hairpin's radius, twiced). With no scale (a map
+/// scaled to a track length), 8 px (14 px for a hairline).
+fn smoothing_px(width_px: f64, edge_px: f64, m_per_px: Option<f64>) -> f64 {
+    match m_per_px.filter(|m| m.is_finite() && *m > 0.0) {
+        Some(m) => {
+            let sigma_m = (0.184 * (edge_px / 0.25) * m / 0.01).sqrt().min(2.0);
+            (sigma_m / m).clamp(2.0, 60.0)
+        }
+        None => {
+            if width_px < 2.0 {
+                14.0
+            } else {
+                8.0
+            }
+        }
     }
 }
 

@@ -44,8 +44,9 @@ fn trims(g: &Graph, s: Step, z: &Sizes) -> (f64, f64) {
     let e = &g.edges[s.edge];
     let (from, to) = if s.forward { (e.a, e.b) } else { (e.b, e.a) };
     let cut = |n: usize| {
-        if g.nodes[g.find(n)].junction {
-            z.trim_px.min(e.len_px / 3.0)
+        let node = &g.nodes[g.find(n)];
+        if node.junction {
+            z.trim_px.max(node.trim_px).min(e.len_px / 3.0)
         } else {
             0.0
         }
@@ -134,7 +135,9 @@ pub(super) fn walk(g: &Graph, start: usize, z: &Sizes, first: Option<Step>) -> V
 pub(super) fn assemble(g: &Graph, steps: &[Step], z: &Sizes, closed: bool) -> (Vec<Px>, Vec<bool>) {
     let mut out: Vec<Px> = Vec::new();
     let mut joined: Vec<bool> = Vec::new();
+    let mut arriving: Option<Px> = None;
     for &s in steps {
+        let leaving = direction(g, s, z, true);
         let p = oriented(g, s);
         let (t0, t1) = trims(g, s, z);
         let i = index_at(&p, t0);
@@ -152,12 +155,16 @@ pub(super) fn assemble(g: &Graph, steps: &[Step], z: &Sizes, closed: bool) -> (V
                 joined.pop();
             }
             let before = out.len();
-            out.extend(between(last, head));
+            match arriving {
+                Some(t) => out.extend(hermite(last, t, head, leaving)),
+                None => out.extend(between(last, head)),
+            }
             joined.resize(before, false);
             joined.resize(out.len(), true);
         }
         out.extend_from_slice(piece);
         joined.resize(out.len(), false);
+        arriving = Some(direction(g, s, z, false));
     }
     if closed && out.len() > 2 {
         let (last, first) = (out[out.len() - 1], out[0]);
@@ -170,6 +177,34 @@ pub(super) fn assemble(g: &Graph, steps: &[Step], z: &Sizes, closed: bool) -> (V
         }
     }
     (out, joined)
+}
+
+/// Points at most about 1 px apart on the cubic from `a` leaving along unit `ta` to
+/// `b` arriving along unit `tb` (a straight line when both point along `b − a`), both
+/// ends left out: a join through a crossing that keeps the lines' directions.
+fn hermite(a: Px, ta: Px, b: Px, tb: Px) -> Vec<Px> {
+    let d = dist(a, b);
+    let ok = |t: Px| t[0].is_finite() && t[1].is_finite() && t[0].hypot(t[1]) > 0.5;
+    if d == 0.0 || !ok(ta) || !ok(tb) {
+        return between(a, b).collect();
+    }
+    let n = d.ceil().max(1.0) as usize;
+    (1..n)
+        .map(|k| {
+            let t = k as f64 / n as f64;
+            let (t2, t3) = (t * t, t * t * t);
+            let (h00, h10, h01, h11) = (
+                2.0 * t3 - 3.0 * t2 + 1.0,
+                t3 - 2.0 * t2 + t,
+                -2.0 * t3 + 3.0 * t2,
+                t3 - t2,
+            );
+            [
+                h00 * a[0] + h10 * d * ta[0] + h01 * b[0] + h11 * d * tb[0],
+                h00 * a[1] + h10 * d * ta[1] + h01 * b[1] + h11 * d * tb[1],
+            ]
+        })
+        .collect()
 }
 
 /// Gaussian smoothing along the polyline's points, `sigma` in points (≈ px); wraps on a
