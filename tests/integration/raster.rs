@@ -806,3 +806,205 @@ fn raster_fsae_autocross_map_is_one_course() {
     assert!(s.x < 260.0 && s.y < 120.0, "start {s}");
     assert!(f.x < 450.0 && f.y > 150.0, "finish {f}");
 }
+
+// ---------------------------------------------------------------- drawn maps, full import
+
+use lapsim::input::png_map;
+use lapsim::input::sidecar::Found;
+use lapsim::input::{MapOptions, Scale, TrackOptions};
+use lapsim::output::course_map::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
+use lapsim::track::generate::{Piece as SpecPiece, TrackSpec, Turn as SpecTurn};
+
+const SWEEP_TEXT: MapText<'static> = MapText {
+    title: "test map",
+    name: "test map",
+    png_file: "test.png",
+    source: "tests/integration/raster.rs",
+    drawn_by: "tests/integration/raster.rs",
+};
+
+fn spec_arc(radius_m: f64, angle_deg: f64) -> SpecPiece {
+    SpecPiece::Arc {
+        radius_m,
+        angle_deg: angle_deg.abs(),
+        turn: if angle_deg > 0.0 {
+            SpecTurn::Left
+        } else {
+            SpecTurn::Right
+        },
+    }
+}
+
+fn spec_straight(length_m: f64) -> SpecPiece {
+    SpecPiece::Straight { length_m }
+}
+
+/// A random FSAE-like open course in a 70 m box: straights of 5–25 m, arcs of R 4.6–20 m
+/// turning 30–150°, never within 6 m of itself away from its own neighbourhood.
+fn fsae_like(seed: u64) -> TrackSpec {
+    let mut rng = Rng::new(seed);
+    loop {
+        let mut piece = vec![spec_straight(rng.range(8.0, 20.0))];
+        for _ in 0..6 {
+            let r = rng.range(4.6, 20.0);
+            let a = rng.range(30.0, 150.0) * if rng.below(2) == 0 { 1.0 } else { -1.0 };
+            piece.push(spec_arc(r, a));
+            piece.push(spec_straight(rng.range(5.0, 25.0)));
+        }
+        let spec = TrackSpec {
+            name: format!("fsae-like {seed}"),
+            closed: false,
+            piece,
+            points_m: None,
+        };
+        let p = spec.points(1.0).unwrap();
+        let span = |f: fn(&Point2<f64>) -> f64| {
+            let v: Vec<f64> = p.iter().map(f).collect();
+            v.iter().copied().fold(f64::MIN, f64::max) - v.iter().copied().fold(f64::MAX, f64::min)
+        };
+        let touching = (0..p.len()).any(|i| (i + 25..p.len()).any(|j| (p[i] - p[j]).norm() < 6.0));
+        if span(|q| q.x) < 70.0 && span(|q| q.y) < 70.0 && !touching {
+            return spec;
+        }
+    }
+}
+
+/// The course drawn as a map and imported as `lapsim run --track map.png --scale S
+/// --track-color '#D62728' --start-px X,Y` would: all else default.
+fn drawn_and_imported(
+    spec: &TrackSpec,
+    scale: f64,
+    width_px: f64,
+    anti_aliased: bool,
+) -> lapsim::input::tracks::Loaded {
+    let style = MapStyle {
+        scale_m_per_px: Some(scale),
+        line_width_px: width_px,
+        anti_aliased,
+    };
+    let map = course_map_styled(spec, &SWEEP_TEXT, &style).unwrap();
+    let opts = TrackOptions {
+        map: MapOptions {
+            track_color: Some(TRACK_COLOR),
+            scale: Some(Scale::MetresPerPixel(scale)),
+            start_px: Some([map.start_px.0 as f64, map.start_px.1 as f64]),
+            ..MapOptions::default()
+        },
+        ..TrackOptions::default()
+    };
+    png_map::from_bytes(Path::new("map.png"), &map.png, &opts, &Found::default()).unwrap()
+}
+
+fn lap_s(track: &lapsim::track::Track) -> f64 {
+    lapsim::simulate(
+        &crate::common::my20(),
+        track,
+        &lapsim::RunOptions::default(),
+    )
+    .unwrap()
+    .summary
+    .lap_time_s
+}
+
+fn exact(spec: &TrackSpec) -> lapsim::track::Track {
+    lapsim::track::Track::from_points(
+        &spec.name,
+        &spec.points(lapsim::DEFAULT_ELEMENT_LENGTH_M).unwrap(),
+        spec.closed,
+    )
+    .unwrap()
+}
+
+/// Issue 13's targets at 0.1 m/px: lap within 0.5 % of the exact pieces' (the same
+/// solver on both), length within 0.3 %, no hook at the ends; hard and anti-aliased
+/// edges, with the map's grid, labels, start gate and finish in other colours.
+#[test]
+fn drawn_maps_lap_like_the_pieces_they_are_drawn_from() {
+    let spec = fsae_like(3);
+    let truth = exact(&spec);
+    let t_truth = lap_s(&truth);
+    let mut noise = Vec::new();
+    for anti_aliased in [false, true] {
+        let loaded = drawn_and_imported(&spec, 0.1, 8.0, anti_aliased);
+        let track = &loaded.built.track;
+        let label = format!("{}, anti-aliased {anti_aliased}", spec.name);
+        let t = lap_s(track);
+        assert!(
+            crate::common::rel(t, t_truth) < 0.005,
+            "{label}: lap {t:.3} s, pieces {t_truth:.3} s"
+        );
+        assert!(
+            crate::common::rel(track.length_m(), truth.length_m()) < 0.003,
+            "{label}: {:.2} m, pieces {:.2} m",
+            track.length_m(),
+            truth.length_m()
+        );
+        // No hook: the pieces start and end on straights; nothing tighter than the
+        // tightest arc within 3 m of either end.
+        let k = 6;
+        let n = track.elements.len();
+        let end_r = track.elements[..k]
+            .iter()
+            .chain(&track.elements[n - k..])
+            .map(|e| e.radius_m().abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(end_r > 20.0, "{label}: R {end_r:.1} m at an end");
+        noise.push(
+            loaded
+                .source
+                .position_noise_m
+                .expect("a map sets its noise"),
+        );
+    }
+    // A hard edge's mid-points are quantised to the pixel; an anti-aliased one's are finer.
+    assert!(noise[0] > noise[1], "{noise:?}");
+    assert!(noise.iter().all(|&s| s > 0.0 && s < 0.3 * 0.1), "{noise:?}");
+}
+
+/// A course that crosses itself at 25° keeps the whole loop beyond the crossing (the
+/// walk goes straight through, twice) and says so in a note.
+#[test]
+fn a_shallow_crossing_is_driven_straight_through() {
+    let spec = TrackSpec {
+        name: "crossing at 25°".into(),
+        closed: false,
+        piece: vec![
+            spec_straight(60.0),
+            spec_arc(12.0, 335.0),
+            spec_straight(50.0),
+        ],
+        points_m: None,
+    };
+    let truth = exact(&spec);
+    let loaded = drawn_and_imported(&spec, 0.1, 6.0, true);
+    let track = &loaded.built.track;
+    assert!(
+        crate::common::rel(track.length_m(), truth.length_m()) < 0.003,
+        "{:.2} m, pieces {:.2} m; notes {:?}",
+        track.length_m(),
+        truth.length_m(),
+        loaded.source.notes
+    );
+    // The lap within issue 13's 1 % for maps (the join through the crossing is a cubic
+    // between where the lines part, not the drawn line: the 0.5 % of a plain course is
+    // not reached here).
+    let (t, t_truth) = (lap_s(track), lap_s(&truth));
+    assert!(
+        crate::common::rel(t, t_truth) < 0.01,
+        "lap {t:.3} s, pieces {t_truth:.3} s"
+    );
+    assert!(
+        loaded
+            .source
+            .notes
+            .iter()
+            .any(|n| n.contains("straight through 1 crossing")),
+        "{:?}",
+        loaded.source.notes
+    );
+    assert!(
+        !loaded.source.notes.iter().any(|n| n.contains("left out")),
+        "{:?}",
+        loaded.source.notes
+    );
+}
