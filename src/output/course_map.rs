@@ -788,7 +788,10 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
     let gate = (half + 3.0, half + 25.0);
     let (o, t, n) = (course.px[0], course.tangent(0.0), course.left(0.0));
     for side in [1.0, -1.0] {
-        let bar = quad(o, t, side * n, (-3.0, 3.0), gate);
+        let Some(outer) = bar_reach(course, o, side * n, gate) else {
+            continue;
+        };
+        let bar = quad(o, t, side * n, (-3.0, 3.0), (gate.0, outer));
         take_points(taken, &bar, 2.0);
         root.draw(&Polygon::new(bar, START.filled()))
             .map_err(draw_err)?;
@@ -838,6 +841,9 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
     );
     let sq = 5.5;
     for side in [1.0, -1.0] {
+        if bar_reach(course, o, side * n, (gate.0, gate.0 + 4.0 * sq)) != Some(gate.0 + 4.0 * sq) {
+            continue;
+        }
         let mut all = Vec::new();
         for row in 0..2 {
             for col in 0..4 {
@@ -858,6 +864,32 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
         take_points(taken, &all, 2.0);
     }
     place_text(root, taken, "FINISH", font(26, true, INK), o, t)
+}
+
+/// How far a gate bar from `o` along unit `dir` may reach, up to `gate.1`, before it
+/// comes within the clearance of another part of the course (a gate is never drawn over
+/// the line); `None` when not even `gate.0 + 4` px is free.
+fn bar_reach(course: &Course, o: Vector2<f64>, dir: Vector2<f64>, gate: (f64, f64)) -> Option<f64> {
+    let mut reach = None;
+    let mut b = gate.0;
+    while b <= gate.1 + 1e-9 {
+        let q = o + b * dir;
+        // The course's own end is `b` away (and `b` is past its clearance); anything
+        // nearer is another part of it.
+        let near = course
+            .px
+            .iter()
+            .map(|p| (p - q).norm())
+            .fold(f64::INFINITY, f64::min);
+        if near < b - 1.0 {
+            break;
+        }
+        reach = Some(b);
+        b += 1.0;
+    }
+    reach
+        .filter(|&r| r >= gate.0 + 4.0)
+        .map(|r| if r + 1.0 > gate.1 { gate.1 } else { r })
 }
 
 /// A slalom cone at station `s`, beside the line on the inside of the turn round it.
