@@ -124,3 +124,78 @@ impl Error {
         }
     }
 }
+
+/// Why a course map's image holds no usable line ([`crate::track::raster::extract`]); the
+/// importer reports it as [`Error::Track`] naming the file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RasterError {
+    /// No pixels at all.
+    #[error("the image is empty")]
+    Empty,
+    /// More pixels than the extraction takes.
+    #[error(
+        "the image has {} pixels, more than the limit of {}",
+        crate::track::raster::grouped(*pixels),
+        crate::track::raster::grouped(*limit)
+    )]
+    TooLarge {
+        /// Width × height.
+        pixels: usize,
+        /// The limit, [`crate::track::raster::MAX_PIXELS`].
+        limit: usize,
+    },
+    /// The pixel buffer is shorter than width × height × 4.
+    #[error("the image buffer has {bytes} bytes, a {width}×{height} RGBA image needs {needed}")]
+    ShortBuffer {
+        /// Bytes given.
+        bytes: usize,
+        /// Width, px.
+        width: usize,
+        /// Height, px.
+        height: usize,
+        /// Bytes needed.
+        needed: usize,
+    },
+    /// No pixel is near the track colour.
+    #[error(
+        "no pixel is within {tolerance} of {}; {common}",
+        crate::track::raster::hex(*colour)
+    )]
+    NoTrackColour {
+        /// The colour asked for.
+        colour: [u8; 3],
+        /// RGB distance allowed.
+        tolerance: f64,
+        /// The colours there are, as a clause ("the most common colours are …").
+        common: String,
+    },
+    /// Most of the image is the track colour: that is the background.
+    #[error(
+        "{percent:.0} % of the image is within {tolerance} of {}: that is the background, not a line; \
+         give the line's colour or a smaller tolerance",
+        crate::track::raster::hex(*colour)
+    )]
+    Background {
+        /// Share of the image, %.
+        percent: f64,
+        /// The colour asked for.
+        colour: [u8; 3],
+        /// RGB distance allowed.
+        tolerance: f64,
+    },
+    /// The track colour's pixels do not form a line (specks, a blob, a stub).
+    #[error(
+        "the track colour's pixels ({} px within {tolerance} of {}) do not form a line",
+        crate::track::raster::grouped(*track_px),
+        crate::track::raster::hex(*colour)
+    )]
+    NotALine {
+        /// Pixels of the track colour.
+        track_px: usize,
+        /// The colour asked for.
+        colour: [u8; 3],
+        /// RGB distance allowed.
+        tolerance: f64,
+    },
+}

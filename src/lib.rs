@@ -45,7 +45,7 @@ pub mod track;
 pub mod vehicle;
 pub mod vision;
 
-pub use error::{Error, Result};
+pub use error::{Error, RasterError, Result};
 
 use car::CarSpec;
 use lap::Lap;

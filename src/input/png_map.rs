@@ -121,7 +121,7 @@ pub fn from_bytes(
             Scale::TrackLength(_) => None,
         },
     };
-    let found = raster::extract(&img, &ropts).map_err(fail)?;
+    let found = raster::extract(&img, &ropts).map_err(|e| fail(e.to_string()))?;
     // Noise in the track colour can leave a scrap of "line": a course is long.
     let line_px = crate::track::resample::length_m(&found.points_px, found.closed);
     let side_px = width.max(height) as f64;

@@ -29,6 +29,7 @@ mod mask;
 mod thin;
 mod walk;
 
+use crate::error::RasterError;
 use graph::{dist, polyline_px, Graph, Px, Sizes};
 use nalgebra::Point2;
 
@@ -129,7 +130,7 @@ pub fn common_colours(img: &Image, count: usize) -> Vec<([u8; 3], f64)> {
 }
 
 /// A whole number with thin groups of three ("1 240").
-fn grouped(n: usize) -> String {
+pub(crate) fn grouped(n: usize) -> String {
     let s = n.to_string();
     let mut out = String::new();
     for (k, ch) in s.chars().enumerate() {
@@ -147,65 +148,57 @@ fn plural(n: usize, one: &str, many: &str) -> String {
 
 /// The ordered centre line of the track colour's pixels.
 ///
-/// Errors (one sentence each): an empty, oversized or short buffer; no pixel of the
-/// colour; the colour covering most of the image; no line-like piece.
-pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, String> {
+/// Errors ([`RasterError`], one sentence each): an empty, oversized or short buffer; no
+/// pixel of the colour; the colour covering most of the image; no line-like piece.
+pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, RasterError> {
     let n = img.width.saturating_mul(img.height);
     if img.width == 0 || img.height == 0 {
-        return Err("the image is empty".into());
+        return Err(RasterError::Empty);
     }
     if n > MAX_PIXELS {
-        return Err(format!(
-            "the image has {} pixels, more than the limit of {}",
-            grouped(n),
-            grouped(MAX_PIXELS)
-        ));
+        return Err(RasterError::TooLarge {
+            pixels: n,
+            limit: MAX_PIXELS,
+        });
     }
     if img.rgba.len() < n * 4 {
-        return Err(format!(
-            "the image buffer has {} bytes, a {}×{} RGBA image needs {}",
-            img.rgba.len(),
-            img.width,
-            img.height,
-            n * 4
-        ));
+        return Err(RasterError::ShortBuffer {
+            bytes: img.rgba.len(),
+            width: img.width,
+            height: img.height,
+            needed: n * 4,
+        });
     }
     let (mut grid, list) = mask::mask(img, opts.colour, opts.tolerance);
     let track_px = list.len();
     if track_px == 0 {
         let common = common_colours(img, 6);
-        return Err(format!(
-            "no pixel is within {} of {}; {}",
-            opts.tolerance,
-            hex(opts.colour),
-            if common.is_empty() {
+        return Err(RasterError::NoTrackColour {
+            colour: opts.colour,
+            tolerance: opts.tolerance,
+            common: if common.is_empty() {
                 "the image has a single colour".to_string()
             } else {
                 format!("the most common colours are {}", colour_list(&common))
-            }
-        ));
+            },
+        });
     }
     if track_px * 2 > n {
-        return Err(format!(
-            "{:.0} % of the image is within {} of {}: that is the background, not a line; \
-             give the line's colour or a smaller tolerance",
-            100.0 * track_px as f64 / n as f64,
-            opts.tolerance,
-            hex(opts.colour)
-        ));
+        return Err(RasterError::Background {
+            percent: 100.0 * track_px as f64 / n as f64,
+            colour: opts.colour,
+            tolerance: opts.tolerance,
+        });
     }
     let anti_aliased = mask::soft_edges(img, &grid, &list, opts.colour, opts.tolerance) >= 0.25;
     let pieces = mask::pieces(&mut grid, &list);
     let skeleton = thin::thin(&mut grid, &list);
     let mut g = Graph::build(&mut grid, &skeleton, &pieces);
     drop(grid);
-    let not_a_line = || {
-        format!(
-            "the track colour's pixels ({} px within {} of {}) do not form a line",
-            grouped(track_px),
-            opts.tolerance,
-            hex(opts.colour)
-        )
+    let not_a_line = || RasterError::NotALine {
+        track_px,
+        colour: opts.colour,
+        tolerance: opts.tolerance,
     };
 
     // Line width from the piece with the longest skeleton: area over length.
@@ -527,6 +520,7 @@ mod tests {
             },
             opts,
         )
+        .map_err(|e| e.to_string())
     }
 
     /// A ring of radius `r` px, `t` px thick, hard-edged.
@@ -554,7 +548,11 @@ mod tests {
             height: 1 << 20,
             rgba: &[],
         };
-        assert!(extract(&big, &o).unwrap_err().contains("limit"));
+        assert!(matches!(
+            extract(&big, &o),
+            Err(RasterError::TooLarge { .. })
+        ));
+        assert!(extract(&big, &o).unwrap_err().to_string().contains("limit"));
         let huge = Image {
             width: usize::MAX,
             height: 3,
