@@ -11,7 +11,7 @@
 //! track imported from the image with the generated truth;
 //! `tests/integration/course_map.rs` checks that the shipped files are current.
 //!
-//! Drawn (by `lapsim::output::course_map`): a 10 px red (#D62728) course line at 0.2 m/px
+//! Drawn (by the fixture `tests/common/course_map.rs`): a 10 px red (#D62728) course line at 0.2 m/px
 //! (1470 × 1734 px), north up, over a light-grey 10 m grid; a green start gate and arrow,
 //! a chequered finish, numbered turns, orange slalom cones beside the line, a title and a
 //! 20 m scale bar, none of them in the course colour or over the line.
@@ -19,7 +19,10 @@
 //! Run with `cargo run --release --example draw_fsae_autocross`; it also prints the
 //! course's features against the rules.
 
-use lapsim::output::course_map::{self, FeatureKind, FSAE_AUTOCROSS as TEXT};
+#[path = "../tests/common/course_map.rs"]
+mod course_map;
+
+use course_map::{FeatureKind, FSAE_AUTOCROSS as TEXT};
 use lapsim::track::generate::TrackSpec;
 use std::path::Path;
 

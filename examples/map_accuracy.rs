@@ -1,6 +1,6 @@
 //! How close a course map's lap comes to the track it was drawn from: courses of known
 //! geometry (random FSAE-like open courses, ovals down to R 4.6 m, a figure-eight, a
-//! shallow crossing, the shipped autocross) drawn by `lapsim::output::course_map` at
+//! shallow crossing, the shipped autocross) drawn by the fixture `tests/common/course_map.rs` at
 //! several scales, line widths and edge types (with its grid, text and cones), imported
 //! at the default settings (only the scale and the line colour given, as
 //! `lapsim run --track map.png --scale S --track-color '#D62728' --start-px X,Y` does), and compared with
@@ -17,7 +17,10 @@
 use lapsim::input::png_map;
 use lapsim::input::sidecar::Found;
 use lapsim::input::{MapOptions, Scale, TrackOptions};
-use lapsim::output::course_map::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
+#[path = "../tests/common/course_map.rs"]
+mod course_map;
+
+use course_map::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use lapsim::track::Track;
 use std::path::Path;

@@ -3,7 +3,6 @@
 //! folder, synced, and renamed into place only once all of a run's files are written, so
 //! a failed or killed run leaves the old files or the new ones, never half of one.
 
-pub mod course_map;
 pub mod csv;
 pub mod plot;
 pub mod summary;

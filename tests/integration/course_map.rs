@@ -3,7 +3,7 @@
 //! colour, one line from the start pixel, at the sidecar's scale, north up.
 
 use crate::common::repo;
-use lapsim::output::course_map::{
+use crate::map_fixture::{
     course_map, CourseMap, COLOR_TOLERANCE, FSAE_AUTOCROSS, MAX_AREA_PX, MAX_SIDE_PX, TRACK_COLOR,
 };
 use lapsim::track::generate::TrackSpec;
@@ -91,7 +91,7 @@ fn the_sidecar_has_exactly_the_keys_the_importer_reads() {
     assert!(table["scale_m_per_px"].as_float().is_some_and(|s| s > 0.0));
     assert_eq!(
         table["smoothing_m"].as_float(),
-        Some(lapsim::output::course_map::SMOOTHING_M)
+        Some(crate::map_fixture::SMOOTHING_M)
     );
 }
 

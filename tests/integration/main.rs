@@ -2,6 +2,9 @@
 
 /// Shared helpers: shipped files, random tracks, the binary, temp folders.
 mod common;
+/// The course-map fixture generator (shared with the examples): maps of known geometry.
+#[path = "../common/course_map.rs"]
+mod map_fixture;
 
 /// The table of bad inputs: exit 2, one line naming the file, nothing written.
 mod bad_inputs;

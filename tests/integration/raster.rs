@@ -809,10 +809,10 @@ fn raster_fsae_autocross_map_is_one_course() {
 
 // ---------------------------------------------------------------- drawn maps, full import
 
+use crate::map_fixture::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
 use lapsim::input::png_map;
 use lapsim::input::sidecar::Found;
 use lapsim::input::{MapOptions, Scale, TrackOptions};
-use lapsim::output::course_map::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
 use lapsim::track::generate::{Piece as SpecPiece, TrackSpec, Turn as SpecTurn};
 
 const SWEEP_TEXT: MapText<'static> = MapText {

@@ -1,5 +1,7 @@
-//! Output edge: a handbook-style course map of a generated track, as PNG bytes, and the
-//! sidecar TOML that tells the image importer how to read it back.
+//! Test fixture (not library API): a handbook-style course map of a generated track, as
+//! PNG bytes, and the sidecar TOML that tells the image importer how to read it back.
+//! Shared by the integration tests and the examples through `#[path]`; it draws the
+//! shipped `tracks/fsae_autocross.png` and the maps of known geometry the tests import.
 //!
 //! The map is drawn the way event handbooks draw autocross courses: a thick course line
 //! in one saturated colour over a light grid, with turn numbers, a start arrow, a
@@ -8,8 +10,10 @@
 //! clear of it), so an importer that keeps only that colour sees the whole course and
 //! nothing but the course. Pure: the caller writes the bytes.
 
-use crate::error::{Error, Result};
-use crate::track::generate::{Piece, TrackSpec, Turn};
+#![allow(dead_code)]
+
+use lapsim::error::{Error, Result};
+use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -479,7 +483,7 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
 
 /// [`course_map`] with the line drawn in `style`.
 pub fn course_map_styled(spec: &TrackSpec, text: &MapText, style: &MapStyle) -> Result<CourseMap> {
-    let track_error = |e: crate::car::InvalidKey| Error::Track {
+    let track_error = |e: lapsim::car::InvalidKey| Error::Track {
         source_name: text.source.to_string(),
         message: format!("{}: {}", e.key, e.message),
     };
@@ -537,7 +541,7 @@ pub fn course_map_styled(spec: &TrackSpec, text: &MapText, style: &MapStyle) -> 
         left_px: ((w as f64 - dx / scale) / 2.0).round(),
         top_px: TITLE_BAND_PX as f64 + ((map_h as f64 - dy / scale) / 2.0).round(),
     };
-    let length_m = crate::track::resample::length_m(&points, spec.closed);
+    let length_m = lapsim::track::resample::length_m(&points, spec.closed);
     let course = Course {
         px: points.iter().map(|&p| frame.px(p)).collect(),
         half_px: style.line_width_px.clamp(0.5, 100.0) / 2.0,
