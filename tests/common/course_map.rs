@@ -824,14 +824,41 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
         });
         taken.is_free(x0, y0, x1, y1)
     };
-    let side = if free(-1.0) || !free(1.0) { -1.0 } else { 1.0 };
-    let (shaft, head) = arrow(side);
-    take_points(taken, &shaft, 2.0);
-    take_points(taken, &head, 2.0);
-    root.draw(&Polygon::new(shaft, START.filled()))
-        .map_err(draw_err)?;
-    root.draw(&Polygon::new(head, START.filled()))
-        .map_err(draw_err)?;
+    // Never over the course: where neither side is free of labels and clearance, a side
+    // whose arrow keeps off the line itself, else no arrow (the start of a tight turn).
+    let off_line = |side: f64| {
+        let (s, hd) = arrow(side);
+        let mut pts: Vec<Vector2<f64>> = Vec::new();
+        for w in s.windows(2).chain(std::iter::once(&[s[3], s[0]][..])) {
+            for k in 0..=8 {
+                let t = k as f64 / 8.0;
+                let (a, b) = (w[0], w[1]);
+                pts.push(Vector2::new(
+                    a.0 as f64 + t * (b.0 - a.0) as f64,
+                    a.1 as f64 + t * (b.1 - a.1) as f64,
+                ));
+            }
+        }
+        pts.extend(hd.iter().map(|p| Vector2::new(p.0 as f64, p.1 as f64)));
+        pts.iter()
+            .all(|q| course.px.iter().all(|p| (p - q).norm() > half + 2.0))
+    };
+    let side = if free(-1.0) || (!free(1.0) && off_line(-1.0)) {
+        Some(-1.0)
+    } else if free(1.0) || off_line(1.0) {
+        Some(1.0)
+    } else {
+        None
+    };
+    if let Some(side) = side {
+        let (shaft, head) = arrow(side);
+        take_points(taken, &shaft, 2.0);
+        take_points(taken, &head, 2.0);
+        root.draw(&Polygon::new(shaft, START.filled()))
+            .map_err(draw_err)?;
+        root.draw(&Polygon::new(head, START.filled()))
+            .map_err(draw_err)?;
+    }
     place_text(root, taken, "START", font(26, true, START), o, -t)?;
 
     if spec.closed {
