@@ -116,8 +116,12 @@ pub fn from_bytes(
         start_px,
         reverse,
         closed: processing.closed,
+        m_per_px: match scale {
+            Scale::MetresPerPixel(m) => Some(m),
+            Scale::TrackLength(_) => None,
+        },
     };
-    let found = raster::extract(&img, &ropts).map_err(fail)?;
+    let found = raster::extract(&img, &ropts).map_err(|e| fail(e.to_string()))?;
     // Noise in the track colour can leave a scrap of "line": a course is long.
     let line_px = crate::track::resample::length_m(&found.points_px, found.closed);
     let side_px = width.max(height) as f64;
@@ -148,7 +152,7 @@ pub fn from_bytes(
         closed: Some(found.closed),
         log: None,
         notes: notes.clone(),
-        position_noise_m: None,
+        position_noise_m: Some(found.position_noise_px * m_per_px),
     };
     let mut m_per_px = match scale {
         Scale::MetresPerPixel(m) => m,

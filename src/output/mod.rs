@@ -9,7 +9,6 @@
 //! the run's id (the hash of them all). A folder without it, or with a file that does not
 //! match it, holds a write that did not finish.
 
-pub mod course_map;
 pub mod csv;
 pub mod plot;
 pub mod summary;

@@ -391,7 +391,16 @@ fn vary_and_sensitivity_price_a_change_in_points() {
     );
     assert!((a - b).abs() < 1e-9, "{a} vs {b}");
 
-    let o = lapsim(&["events", "--sensitivity", "--format", "json"]);
+    // On the generated autocross the car is slower than the field's best, so drag costs
+    // it autocross points (a car faster than the field has them all whatever it changes).
+    let o = lapsim(&[
+        "events",
+        "--sensitivity",
+        "--format",
+        "json",
+        "--autocross",
+        "tracks/autocross.toml",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let row = |key: &str| {

@@ -1,5 +1,7 @@
-//! Output edge: a handbook-style course map of a generated track, as PNG bytes, and the
-//! sidecar TOML that tells the image importer how to read it back.
+//! Test fixture (not library API): a handbook-style course map of a generated track, as
+//! PNG bytes, and the sidecar TOML that tells the image importer how to read it back.
+//! Shared by the integration tests and the examples through `#[path]`; it draws the
+//! shipped `tracks/fsae_autocross.png` and the maps of known geometry the tests import.
 //!
 //! The map is drawn the way event handbooks draw autocross courses: a thick course line
 //! in one saturated colour over a light grid, with turn numbers, a start arrow, a
@@ -8,8 +10,10 @@
 //! clear of it), so an importer that keeps only that colour sees the whole course and
 //! nothing but the course. Pure: the caller writes the bytes.
 
-use crate::error::{Error, Result};
-use crate::track::generate::{Piece, TrackSpec, Turn};
+#![allow(dead_code)]
+
+use lapsim::error::{Error, Result};
+use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -295,6 +299,8 @@ impl Frame {
 /// The course sampled in metres and pixels, with tangents for placing marks.
 struct Course {
     px: Vec<Vector2<f64>>,
+    /// Half the line width, px.
+    half_px: f64,
     step_m: f64,
     /// A circuit: the last point joins the first.
     closed: bool,
@@ -368,9 +374,9 @@ fn dist2(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
 
 /// Paint the course line into the RGB buffer and mark it, with its clearance, as taken:
 /// every pixel whose centre is within half the line width of the sampled line.
-fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
+fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course, anti_aliased: bool) {
     let (w, h) = (taken.w as i64, taken.h as i64);
-    let half = LINE_WIDTH_PX / 2.0;
+    let half = course.half_px;
     let reach = half + CLEARANCE_PX;
     let n = course.px.len();
     let segments: Vec<(Vector2<f64>, Vector2<f64>)> = if n == 1 {
@@ -384,6 +390,10 @@ fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
             .chain(closing)
             .collect()
     };
+    // Coverage of each pixel by the line (anti-aliased: the share of a pixel-wide box
+    // across the edge inside the line; hard: whether the centre is inside), the most of
+    // any segment, so overlapping segments do not darken the line.
+    let mut cover: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
     for (a, b) in segments {
         let lo = a.inf(&b).map(|v| (v - reach).floor() as i64);
         let hi = a.sup(&b).map(|v| (v + reach).ceil() as i64);
@@ -391,13 +401,26 @@ fn paint_course(buf: &mut [u8], taken: &mut Taken, course: &Course) {
             for x in lo.x.max(0)..=hi.x.min(w - 1) {
                 let d2 = dist2(Vector2::new(x as f64, y as f64), a, b);
                 let i = (y * w + x) as usize;
-                if d2 <= half * half {
-                    buf[3 * i..3 * i + 3].copy_from_slice(&TRACK_COLOR);
+                let c = if anti_aliased {
+                    (half + 0.5 - d2.sqrt()).clamp(0.0, 1.0)
+                } else if d2 <= half * half {
+                    1.0
+                } else {
+                    0.0
+                };
+                if c > 0.0 {
+                    let e = cover.entry(i).or_insert(0.0);
+                    *e = e.max(c);
                 }
                 if d2 <= reach * reach {
                     taken.cells[i] = true;
                 }
             }
+        }
+    }
+    for (i, c) in cover {
+        for (v, want) in buf[3 * i..3 * i + 3].iter_mut().zip(TRACK_COLOR) {
+            *v = (*v as f64 * (1.0 - c) + want as f64 * c).round() as u8;
         }
     }
 }
@@ -425,9 +448,42 @@ fn bounds(points: &[Point2<f64>]) -> (f64, f64, f64, f64) {
     )
 }
 
-/// Draw the course map of `spec` (validated here; refused by its key when invalid).
+/// How the course line is drawn: the shipped map's style is the default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapStyle {
+    /// Metres per pixel; `None` takes the finest round scale at which the map fits
+    /// [`MAX_SIDE_PX`] and [`MAX_AREA_PX`]. A given scale may make a map of up to
+    /// [`MAX_FORCED_SIDE_PX`] a side.
+    pub scale_m_per_px: Option<f64>,
+    /// Width of the course line, px.
+    pub line_width_px: f64,
+    /// Edges blended into the background by coverage (as most drawing programs do);
+    /// else every pixel whose centre is inside the line is the course colour.
+    pub anti_aliased: bool,
+}
+
+impl Default for MapStyle {
+    fn default() -> Self {
+        MapStyle {
+            scale_m_per_px: None,
+            line_width_px: LINE_WIDTH_PX,
+            anti_aliased: false,
+        }
+    }
+}
+
+/// Largest side, px, of a map drawn at a given scale ([`MapStyle::scale_m_per_px`]).
+pub const MAX_FORCED_SIDE_PX: u32 = 6000;
+
+/// Draw the course map of `spec` (validated here; refused by its key when invalid) in
+/// the shipped map's style.
 pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
-    let track_error = |e: crate::car::InvalidKey| Error::Track {
+    course_map_styled(spec, text, &MapStyle::default())
+}
+
+/// [`course_map`] with the line drawn in `style`.
+pub fn course_map_styled(spec: &TrackSpec, text: &MapText, style: &MapStyle) -> Result<CourseMap> {
+    let track_error = |e: lapsim::car::InvalidKey| Error::Track {
         source_name: text.source.to_string(),
         message: format!("{}: {}", e.key, e.message),
     };
@@ -454,7 +510,20 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
         let (w, _, h) = size(s);
         w <= MAX_SIDE_PX && h <= MAX_SIDE_PX && w as u64 * h as u64 <= MAX_AREA_PX
     };
-    let Some(scale) = SCALES.iter().copied().find(|&s| fits(s)) else {
+    let forced = style.scale_m_per_px.filter(|s| s.is_finite() && *s > 0.0);
+    if let Some(s) = forced {
+        let (w, _, h) = size(s);
+        if w > MAX_FORCED_SIDE_PX || h > MAX_FORCED_SIDE_PX {
+            return Err(Error::Track {
+                source_name: text.source.to_string(),
+                message: format!(
+                    "the course ({dx:.0} m × {dy:.0} m) at {s} m/px makes a {w} × {h} px map, \
+                     over {MAX_FORCED_SIDE_PX} px a side"
+                ),
+            });
+        }
+    }
+    let Some(scale) = forced.or_else(|| SCALES.iter().copied().find(|&s| fits(s))) else {
         return Err(Error::Track {
             source_name: text.source.to_string(),
             message: format!(
@@ -472,9 +541,10 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
         left_px: ((w as f64 - dx / scale) / 2.0).round(),
         top_px: TITLE_BAND_PX as f64 + ((map_h as f64 - dy / scale) / 2.0).round(),
     };
-    let length_m = crate::track::resample::length_m(&points, spec.closed);
+    let length_m = lapsim::track::resample::length_m(&points, spec.closed);
     let course = Course {
         px: points.iter().map(|&p| frame.px(p)).collect(),
+        half_px: style.line_width_px.clamp(0.5, 100.0) / 2.0,
         step_m: length_m / (points.len() - usize::from(!spec.closed)).max(1) as f64,
         closed: spec.closed,
         length_m,
@@ -496,7 +566,7 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
         draw_grid(&root, &frame, &mut taken, (w, h))?;
         root.present().map_err(draw_err)?;
     }
-    paint_course(&mut buf, &mut taken, &course);
+    paint_course(&mut buf, &mut taken, &course, style.anti_aliased);
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         draw_header_footer(&root, &course, text, scale, (w, h))?;
@@ -718,11 +788,14 @@ fn take_points(taken: &mut Taken, pts: &[(i32, i32)], pad: f64) {
 /// The start gate (green bars either side of the line) with an arrow along the first
 /// metres, and the finish gate (chequered bars) at the end of an open course.
 fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec) -> Result<()> {
-    let half = LINE_WIDTH_PX / 2.0;
+    let half = course.half_px;
     let gate = (half + 3.0, half + 25.0);
     let (o, t, n) = (course.px[0], course.tangent(0.0), course.left(0.0));
     for side in [1.0, -1.0] {
-        let bar = quad(o, t, side * n, (-3.0, 3.0), gate);
+        let Some(outer) = bar_reach(course, o, side * n, gate) else {
+            continue;
+        };
+        let bar = quad(o, t, side * n, (-3.0, 3.0), (gate.0, outer));
         take_points(taken, &bar, 2.0);
         root.draw(&Polygon::new(bar, START.filled()))
             .map_err(draw_err)?;
@@ -751,14 +824,41 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
         });
         taken.is_free(x0, y0, x1, y1)
     };
-    let side = if free(-1.0) || !free(1.0) { -1.0 } else { 1.0 };
-    let (shaft, head) = arrow(side);
-    take_points(taken, &shaft, 2.0);
-    take_points(taken, &head, 2.0);
-    root.draw(&Polygon::new(shaft, START.filled()))
-        .map_err(draw_err)?;
-    root.draw(&Polygon::new(head, START.filled()))
-        .map_err(draw_err)?;
+    // Never over the course: where neither side is free of labels and clearance, a side
+    // whose arrow keeps off the line itself, else no arrow (the start of a tight turn).
+    let off_line = |side: f64| {
+        let (s, hd) = arrow(side);
+        let mut pts: Vec<Vector2<f64>> = Vec::new();
+        for w in s.windows(2).chain(std::iter::once(&[s[3], s[0]][..])) {
+            for k in 0..=8 {
+                let t = k as f64 / 8.0;
+                let (a, b) = (w[0], w[1]);
+                pts.push(Vector2::new(
+                    a.0 as f64 + t * (b.0 - a.0) as f64,
+                    a.1 as f64 + t * (b.1 - a.1) as f64,
+                ));
+            }
+        }
+        pts.extend(hd.iter().map(|p| Vector2::new(p.0 as f64, p.1 as f64)));
+        pts.iter()
+            .all(|q| course.px.iter().all(|p| (p - q).norm() > half + 2.0))
+    };
+    let side = if free(-1.0) || (!free(1.0) && off_line(-1.0)) {
+        Some(-1.0)
+    } else if free(1.0) || off_line(1.0) {
+        Some(1.0)
+    } else {
+        None
+    };
+    if let Some(side) = side {
+        let (shaft, head) = arrow(side);
+        take_points(taken, &shaft, 2.0);
+        take_points(taken, &head, 2.0);
+        root.draw(&Polygon::new(shaft, START.filled()))
+            .map_err(draw_err)?;
+        root.draw(&Polygon::new(head, START.filled()))
+            .map_err(draw_err)?;
+    }
     place_text(root, taken, "START", font(26, true, START), o, -t)?;
 
     if spec.closed {
@@ -772,6 +872,9 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
     );
     let sq = 5.5;
     for side in [1.0, -1.0] {
+        if bar_reach(course, o, side * n, (gate.0, gate.0 + 4.0 * sq)) != Some(gate.0 + 4.0 * sq) {
+            continue;
+        }
         let mut all = Vec::new();
         for row in 0..2 {
             for col in 0..4 {
@@ -794,6 +897,32 @@ fn draw_gates(root: &Area, taken: &mut Taken, course: &Course, spec: &TrackSpec)
     place_text(root, taken, "FINISH", font(26, true, INK), o, t)
 }
 
+/// How far a gate bar from `o` along unit `dir` may reach, up to `gate.1`, before it
+/// comes within the clearance of another part of the course (a gate is never drawn over
+/// the line); `None` when not even `gate.0 + 4` px is free.
+fn bar_reach(course: &Course, o: Vector2<f64>, dir: Vector2<f64>, gate: (f64, f64)) -> Option<f64> {
+    let mut reach = None;
+    let mut b = gate.0;
+    while b <= gate.1 + 1e-9 {
+        let q = o + b * dir;
+        // The course's own end is `b` away (and `b` is past its clearance); anything
+        // nearer is another part of it.
+        let near = course
+            .px
+            .iter()
+            .map(|p| (p - q).norm())
+            .fold(f64::INFINITY, f64::min);
+        if near < b - 1.0 {
+            break;
+        }
+        reach = Some(b);
+        b += 1.0;
+    }
+    reach
+        .filter(|&r| r >= gate.0 + 4.0)
+        .map(|r| if r + 1.0 > gate.1 { gate.1 } else { r })
+}
+
 /// A slalom cone at station `s`, beside the line on the inside of the turn round it.
 fn draw_cone(
     root: &Area,
@@ -803,7 +932,7 @@ fn draw_cone(
 ) -> Result<()> {
     let side = if turn == Turn::Left { 1.0 } else { -1.0 };
     let r = 6.0;
-    let c = course.at(s) + side * (LINE_WIDTH_PX / 2.0 + 3.0 + r) * course.left(s);
+    let c = course.at(s) + side * (course.half_px + 3.0 + r) * course.left(s);
     taken.take(c.x - r - 2.0, c.y - r - 2.0, c.x + r + 2.0, c.y + r + 2.0);
     root.draw(&Circle::new(ipt(c), r as i32, CONE.filled()))
         .map_err(draw_err)?;
