@@ -22,6 +22,14 @@ struct Summary<'a> {
     tightest_radius_m: f64,
     tightest_at_m: f64,
     smoothing_m: f64,
+    /// `auto`, `Gaussian M m` or `none`.
+    smoothing: String,
+    /// The position noise the estimator used, m (auto only).
+    position_noise_m: Option<f64>,
+    /// The estimator's bandwidth, m (auto only).
+    smoothing_bandwidth_m: Option<f64>,
+    /// How much the default car's lap time could move from the geometry, s (auto only).
+    lap_time_geometry_s: Option<f64>,
     notes: &'a [String],
 }
 
@@ -48,7 +56,11 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
         segments,
         tightest_radius_m: tightest,
         tightest_at_m: at,
-        smoothing_m: loaded.processing.smoothing_m,
+        smoothing_m: loaded.processing.smoothing.gaussian_m(),
+        smoothing: loaded.processing.smoothing.to_string(),
+        position_noise_m: loaded.built.fit.as_ref().map(|f| f.noise_m),
+        smoothing_bandwidth_m: loaded.built.fit.as_ref().map(|f| f.bandwidth_m),
+        lap_time_geometry_s: geometry_error(&loaded),
         notes: &loaded.built.notes,
     };
     let mut files = vec![("track.csv", output::csv::track_csv(track))];
@@ -65,7 +77,7 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
         Format::Text => {
             let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             format!(
-                "track         {} ({})\nlength        {:.1} m\nlayout        {}\nelements      {} of {:.3} m\nsegments      {}\ntightest      R {} at {:.1} m\nsmoothing     {}\nwrote         {}\n",
+                "track         {} ({})\nlength        {:.1} m\nlayout        {}\nelements      {} of {:.3} m\nsegments      {}\ntightest      R {} at {:.1} m\nsmoothing     {}\n{}wrote         {}\n",
                 summary.track,
                 summary.file,
                 summary.length_m,
@@ -75,12 +87,47 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
                 summary.segments,
                 if tightest.is_finite() { format!("{tightest:.2} m") } else { "∞ (all straight)".into() },
                 at,
-                if summary.smoothing_m > 0.0 { format!("{} m", summary.smoothing_m) } else { "none".into() },
+                match &loaded.built.fit {
+                    Some(f) => format!(
+                        "auto: position noise {:.2} m ({}), bandwidth {:.1} m, {} pass{}",
+                        f.noise_m,
+                        if f.noise_from_source { "from the source" } else { "estimated" },
+                        f.bandwidth_m,
+                        f.passes,
+                        if f.passes == 1 { "" } else { "es" }
+                    ),
+                    None => summary.smoothing.clone(),
+                },
+                summary.lap_time_geometry_s.map_or(String::new(), |g| format!(
+                    "geometry      ±{g:.3} s lap time ({}, from the geometry's uncertainty)\n",
+                    crate::cli::DEFAULT_CAR
+                )),
                 files.join(", ")
             )
         }
     };
     print_stdout(&text)
+}
+
+/// The geometry error bar with the default car, where the estimator ran and the car
+/// file is here.
+fn geometry_error(loaded: &Loaded) -> Option<f64> {
+    let fit = loaded.built.fit.as_ref()?;
+    let car = lapsim::input::load_car(std::path::Path::new(crate::cli::DEFAULT_CAR)).ok()?;
+    let track = &loaded.built.track;
+    let opts = lapsim::RunOptions {
+        solver: lapsim::solver::SolverOptions {
+            start: if track.closed {
+                lapsim::solver::Start::Flying
+            } else {
+                lapsim::solver::Start::Standing
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let lap = lapsim::simulate(&car, track, &opts).ok()?;
+    lapsim::geometry_error_s(&car, fit, lap.summary.lap_time_s, &opts)
 }
 
 /// The import plots: for a course map, the extracted line over the image and the
@@ -93,7 +140,11 @@ fn plots(loaded: &Loaded) -> Result<Vec<(&'static str, Vec<u8>)>> {
             output::plot::points_overlay_png(map, &loaded.built)?,
         ));
     }
-    if loaded.map.is_some() || loaded.source.log.is_some() || loaded.processing.smoothing_m > 0.0 {
+    if loaded.map.is_some()
+        || loaded.source.log.is_some()
+        || loaded.built.fit.is_some()
+        || loaded.processing.smoothing.gaussian_m() > 0.0
+    {
         out.push(("smoothing.png", output::plot::smoothing_png(loaded)?));
     }
     Ok(out)

@@ -392,6 +392,7 @@ impl GpsLog {
             source_name: path.display().to_string(),
             message,
         };
+        let mut others: Vec<Vec<Point2<f64>>> = Vec::new();
         let (range, closed) = if split.laps.is_empty() {
             if opts.lap.is_some() || opts.closed == Some(true) {
                 return Err(fail(format!(
@@ -456,9 +457,22 @@ impl GpsLog {
                     "; it is INCOMPLETE (its length is far from the other laps'): the circuit it makes is not the one driven"
                 }
             ));
+            // Every other complete lap is another measurement of the same line.
+            if complete.contains(&chosen) {
+                others = complete
+                    .iter()
+                    .filter(|&&i| i != chosen)
+                    .map(|&i| points_m[split.laps[i].start..split.laps[i].end].to_vec())
+                    .collect();
+            }
             (lap.start..lap.end, Some(opts.closed.unwrap_or(true)))
         };
         let lap_pts = points_m[range.clone()].to_vec();
+        let lap_number = split
+            .laps
+            .iter()
+            .position(|l| l.start == range.start)
+            .map_or(1, |i| i + 1);
         let log = speed_mps.map(|v| {
             let mut distance_m = Vec::with_capacity(range.len());
             let mut d = 0.0;
@@ -479,9 +493,21 @@ impl GpsLog {
                 time,
             )
         });
+        let geometry = if others.is_empty() || closed == Some(false) {
+            Geometry::Points(lap_pts)
+        } else {
+            notes.push(format!(
+                "{} laps fitted together as measurements of one line (lap {} gives the start and direction)",
+                others.len() + 1,
+                lap_number
+            ));
+            let mut laps = vec![lap_pts];
+            laps.extend(others);
+            Geometry::Laps(laps)
+        };
         Ok(TrackSource {
             name,
-            geometry: Geometry::Points(lap_pts),
+            geometry,
             closed,
             log,
             notes,

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::error::{Error, Result};
 use crate::track::smooth::MAX_SMOOTHING_M;
-use crate::track::source::{self, Built, Processing, TrackSource};
+use crate::track::source::{self, Built, Processing, Smoothing, TrackSource};
 use crate::track::Track;
 use nalgebra::Point2;
 use std::path::Path;
@@ -86,7 +86,8 @@ pub struct GpsOptions {
 pub struct TrackOptions {
     /// Element length to sample or resample to, m.
     pub element_length_m: f64,
-    /// Gaussian smoothing width, m.
+    /// Gaussian smoothing width, m (0 for none); `None` leaves the sidecar's, else the
+    /// geometry estimator's choice (`--smoothing auto`).
     pub smoothing_m: Option<f64>,
     /// A circuit or an open course, where the source cannot tell.
     pub closed: Option<bool>,
@@ -199,9 +200,13 @@ fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
         notes: Vec::new(),
         position_noise_m: None,
     };
-    let processing = processing(opts, &sidecar::Found::default())?;
+    let mut processing = processing(opts, &sidecar::Found::default())?;
+    // Exact geometry: auto has nothing to take out.
+    if processing.smoothing == Smoothing::Auto {
+        processing.smoothing = Smoothing::Gaussian { sigma_m: 0.0 };
+    }
     let reverse = opts.reverse.unwrap_or(false);
-    if processing.smoothing_m == 0.0
+    if processing.smoothing.gaussian_m() == 0.0
         && !reverse
         && processing.closed.is_none_or(|c| c == track.closed)
     {
@@ -214,6 +219,7 @@ fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
                 points_m: points,
                 notes: Vec::new(),
                 log: None,
+                fit: None,
             },
             map: None,
         });
@@ -257,7 +263,9 @@ fn load_table(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
     if kind == CsvKind::Cones && opts.smoothing_m.is_none() && s.smoothing_m.is_none() {
         // Midpoints between discrete cones are a polygon: unsmoothed, every cone pair is
         // a corner.
-        processing.smoothing_m = CONE_SMOOTHING_M;
+        processing.smoothing = Smoothing::Gaussian {
+            sigma_m: CONE_SMOOTHING_M,
+        };
         default_note = Some(format!(
             "cone map: smoothed by {CONE_SMOOTHING_M} m by default (--smoothing to change, 0 for none)"
         ));
@@ -340,17 +348,18 @@ fn refuse_flags(flags: &[&'static str], applies_to: &str) -> Result<()> {
 
 /// The processing settings from flags, then the sidecar, then the defaults; checked.
 pub fn processing(opts: &TrackOptions, side: &sidecar::Found) -> Result<Processing> {
-    let smoothing_m = match (opts.smoothing_m, side.sidecar.smoothing_m) {
-        (Some(s), _) => check_smoothing(s).map_err(|message| Error::Usage {
+    let gaussian = |sigma_m| Smoothing::Gaussian { sigma_m };
+    let smoothing = match (opts.smoothing_m, side.sidecar.smoothing_m) {
+        (Some(s), _) => gaussian(check_smoothing(s).map_err(|message| Error::Usage {
             flag: "smoothing",
             message,
-        })?,
-        (None, Some(s)) => check_smoothing(s).map_err(|m| side.bad("smoothing_m", m))?,
-        (None, None) => 0.0,
+        })?),
+        (None, Some(s)) => gaussian(check_smoothing(s).map_err(|m| side.bad("smoothing_m", m))?),
+        (None, None) => Smoothing::Auto,
     };
     Ok(Processing {
         element_length_m: opts.element_length_m,
-        smoothing_m,
+        smoothing,
         closed: opts.closed.or(side.sidecar.closed),
     })
 }
@@ -371,6 +380,12 @@ pub fn reversed(mut source: TrackSource) -> TrackSource {
         source::Geometry::Points(p) => {
             p.reverse();
             if source.closed == Some(true) || source::detect_closed(p) {
+                p.rotate_right(1);
+            }
+        }
+        source::Geometry::Laps(laps) => {
+            for p in laps.iter_mut() {
+                p.reverse();
                 p.rotate_right(1);
             }
         }

@@ -6,6 +6,7 @@
 //! that checks them and measures each element's length and radius.
 
 mod curvature;
+pub mod estimate;
 pub mod generate;
 pub mod gps;
 pub mod raster;

@@ -19,6 +19,10 @@ pub enum Geometry {
     /// An ordered centre line in metres (x east, y north). A closed line does not
     /// repeat its first point (a repeated one is dropped).
     Points(Vec<Point2<f64>>),
+    /// A circuit logged several times: the laps in driving order, each an ordered line
+    /// (not repeating its first point). The first is the one built (its start and
+    /// direction are kept); the others are further measurements of the same line.
+    Laps(Vec<Vec<Point2<f64>>>),
     /// A distance–curvature profile, as other simulators export it: the curvature at
     /// each distance (signed, left positive, 1/m), distances increasing from 0.
     Curvature {
@@ -56,10 +60,65 @@ pub struct TrackSource {
 pub struct Processing {
     /// Element length to resample to, m.
     pub element_length_m: f64,
-    /// Gaussian smoothing width (standard deviation along the line), m; 0 for none.
-    pub smoothing_m: f64,
+    /// How to take the noise out of the points.
+    pub smoothing: Smoothing,
     /// Force closed (`Some(true)`) or open; `None` keeps the source's or detects it.
     pub closed: Option<bool>,
+}
+
+/// How a line's noise is taken out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Smoothing {
+    /// The geometry estimator ([`super::estimate`]): noise from the source or the
+    /// points, a fit that keeps corners, every lap of a log. Exact sources (generated
+    /// tracks, curvature and segment tables) are used as they are.
+    Auto,
+    /// A Gaussian window along the line of this standard deviation, m (0: none).
+    Gaussian {
+        /// Standard deviation along the line, m.
+        sigma_m: f64,
+    },
+}
+
+impl Smoothing {
+    /// The Gaussian width, m: 0 for none and for auto.
+    pub fn gaussian_m(self) -> f64 {
+        match self {
+            Smoothing::Auto => 0.0,
+            Smoothing::Gaussian { sigma_m } => sigma_m,
+        }
+    }
+}
+
+impl std::fmt::Display for Smoothing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Smoothing::Auto => write!(f, "auto"),
+            Smoothing::Gaussian { sigma_m } if sigma_m > 0.0 => write!(f, "Gaussian {sigma_m} m"),
+            Smoothing::Gaussian { .. } => write!(f, "none"),
+        }
+    }
+}
+
+/// The geometry error bar is this many times the larger lap-time change between the
+/// fit and the fits at the ends of its plausible range (calibrated on the generated logs
+/// of `tests/integration/geometry.rs` so that it covers the true error in 90 % of them).
+pub const GEOMETRY_ERROR_FACTOR: f64 = 1.0;
+
+/// What the geometry estimator chose, and the tracks at the ends of its plausible range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryFit {
+    /// Position noise used (per axis), m.
+    pub noise_m: f64,
+    /// Whether the source gave it (else it was estimated from the points).
+    pub noise_from_source: bool,
+    /// Bandwidth of the fit, m.
+    pub bandwidth_m: f64,
+    /// Passes of the line (laps) fitted together.
+    pub passes: usize,
+    /// The track fitted at half and at twice the bandwidth (for the geometry error bar);
+    /// empty where one of them could not be built.
+    pub range: Vec<Track>,
 }
 
 /// A built track and what was noticed on the way.
@@ -73,6 +132,8 @@ pub struct Built {
     pub notes: Vec<String>,
     /// Logged speed, carried through from the source.
     pub log: Option<SpeedLog>,
+    /// What the geometry estimator chose (`None` when it did not run).
+    pub fit: Option<GeometryFit>,
 }
 
 /// A line is a circuit when it ends where it began: the gap between its last and first
@@ -194,6 +255,29 @@ fn gap_note(points: &[Point2<f64>], notes: &mut Vec<String>) {
     }
 }
 
+/// Checked, de-duplicated points: a non-finite or far-off point is refused.
+fn clean(points: Vec<Point2<f64>>, fail: &dyn Fn(String) -> Error) -> Result<Vec<Point2<f64>>> {
+    if let Some((i, q)) = points.iter().enumerate().find(|(_, q)| {
+        !(q.x.is_finite() && q.y.is_finite()) || q.x.abs().max(q.y.abs()) > super::MAX_COORDINATE_M
+    }) {
+        return Err(fail(format!(
+            "point {} of the source ({}, {}) is not a number or is more than {} m from the origin",
+            i + 1,
+            q.x,
+            q.y,
+            super::MAX_COORDINATE_M
+        )));
+    }
+    // Repeated points (common in exports and logs) have no direction: merged.
+    let mut unique: Vec<Point2<f64>> = Vec::with_capacity(points.len());
+    for q in points {
+        if unique.last().is_none_or(|u| (q - u).norm() > 1e-9) {
+            unique.push(q);
+        }
+    }
+    Ok(unique)
+}
+
 /// Smooth, resample and build the track (MODEL.md §2).
 pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     let TrackSource {
@@ -202,42 +286,37 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         closed,
         log,
         mut notes,
-        position_noise_m: _,
+        position_noise_m,
     } = source;
     let fail = |message: String| Error::Track {
         source_name: name.clone(),
         message,
     };
+    let mut fit = None;
     let (track, points) = match geometry {
-        Geometry::Points(points) => {
-            if let Some((i, q)) = points.iter().enumerate().find(|(_, q)| {
-                !(q.x.is_finite() && q.y.is_finite())
-                    || q.x.abs().max(q.y.abs()) > super::MAX_COORDINATE_M
-            }) {
-                return Err(fail(format!(
-                    "point {} of the source ({}, {}) is not a number or is more than {} m from the origin",
-                    i + 1,
-                    q.x,
-                    q.y,
-                    super::MAX_COORDINATE_M
-                )));
-            }
-            // Repeated points (common in exports and logs) have no direction: merged.
-            let mut unique: Vec<Point2<f64>> = Vec::with_capacity(points.len());
-            for q in points {
-                if unique.last().is_none_or(|u| (q - u).norm() > 1e-9) {
-                    unique.push(q);
+        Geometry::Points(_) | Geometry::Laps(_) => {
+            let (points, others) = match geometry {
+                Geometry::Laps(mut laps) if !laps.is_empty() => {
+                    let first = laps.remove(0);
+                    (first, laps)
                 }
-            }
-            let mut points = unique;
+                Geometry::Points(points) => (points, Vec::new()),
+                _ => (Vec::new(), Vec::new()),
+            };
+            let mut points = clean(points, &fail)?;
+            let others = others
+                .into_iter()
+                .map(|l| clean(l, &fail))
+                .collect::<Result<Vec<_>>>()?;
             let closed = p
                 .closed
                 .or(closed)
+                .or(if others.is_empty() { None } else { Some(true) })
                 .unwrap_or_else(|| detect_closed(&points));
             if closed && points.len() > 1 && (points[0] - points[points.len() - 1]).norm() < 1e-9 {
                 points.pop();
             }
-            if closed {
+            if closed && others.is_empty() {
                 trim_overlap(&mut points, &mut notes);
                 gap_note(&points, &mut notes);
             }
@@ -261,22 +340,86 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     super::MAX_ELEMENTS
                 )));
             }
-            let smoothed = if p.smoothing_m > 0.0 {
-                gaussian(&points, closed, p.smoothing_m, p.element_length_m)
-            } else {
-                points
+            let mut noise_note = None;
+            let smoothed = match p.smoothing {
+                Smoothing::Auto => {
+                    let mut lines: Vec<&[Point2<f64>]> = vec![&points];
+                    lines.extend(others.iter().map(|l| l.as_slice()));
+                    match super::estimate::estimate(
+                        &lines,
+                        closed,
+                        position_noise_m,
+                        p.element_length_m,
+                    ) {
+                        Some(e) => {
+                            notes.push(e.note());
+                            let range = e
+                                .range_m
+                                .iter()
+                                .filter_map(|r| {
+                                    Track::from_points(
+                                        &name,
+                                        &resample_spline(r, closed, p.element_length_m),
+                                        closed,
+                                    )
+                                    .ok()
+                                })
+                                .collect::<Vec<_>>();
+                            fit = Some(GeometryFit {
+                                noise_m: e.noise_m,
+                                noise_from_source: e.noise_from
+                                    == super::estimate::NoiseFrom::Source,
+                                bandwidth_m: e.bandwidth_m,
+                                passes: e.passes,
+                                range: if range.len() == 2 { range } else { Vec::new() },
+                            });
+                            e.points_m
+                        }
+                        None => points,
+                    }
+                }
+                Smoothing::Gaussian { sigma_m } => {
+                    if sigma_m > 0.0 {
+                        let mut lines: Vec<&[Point2<f64>]> = vec![&points];
+                        lines.extend(others.iter().map(|l| l.as_slice()));
+                        noise_note = super::estimate::noise_from_points(&lines)
+                            .or(position_noise_m)
+                            .map(|n| (n, sigma_m));
+                        gaussian(&points, closed, sigma_m, p.element_length_m)
+                    } else {
+                        noise_note = super::estimate::noise_from_points(&[&points])
+                            .or(position_noise_m)
+                            .map(|n| (n, 0.0));
+                        points
+                    }
+                }
             };
             let resampled = resample_spline(&smoothed, closed, p.element_length_m);
             let track = Track::from_points(&name, &resampled, closed).map_err(|e| match e {
-                Error::Track { source_name, message } if message.contains("turns back") => {
-                    Error::Track {
-                        source_name,
-                        message: format!(
-                            "{message}; a noisy or coarse source (GPS, cones, pixels) may need --smoothing, e.g. {}",
-                            (2.0 * p.smoothing_m).max(2.0)
-                        ),
+                // The fold was made by noise the smoothing asked for does not remove:
+                // say so (the flag to change is the command's to name).
+                Error::Track {
+                    source_name,
+                    message,
+                } => match noise_note {
+                    Some((noise_m, sigma_m)) if noise_m > 0.05 && sigma_m < 4.0 * noise_m => {
+                        Error::Track {
+                            source_name,
+                            message: format!(
+                                "{message}; the points are noisy (about {noise_m:.2} m), more than {} removes: leave the smoothing at auto",
+                                if sigma_m > 0.0 {
+                                    format!("a {sigma_m} m Gaussian")
+                                } else {
+                                    "no smoothing".to_string()
+                                }
+                            ),
+                        }
                     }
-                }
+                    _ => Error::Track {
+                        source_name,
+                        message,
+                    },
+                },
                 other => other,
             })?;
             (track, resampled)
@@ -299,7 +442,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             (track, points)
         }
     };
-    if let Some(note) = super::smooth::spike_note(&track, p.smoothing_m) {
+    if let Some(note) = super::smooth::spike_note(&track, p.smoothing.gaussian_m()) {
         notes.push(note);
     }
     Ok(Built {
@@ -307,5 +450,6 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         points_m: points,
         notes,
         log,
+        fit,
     })
 }

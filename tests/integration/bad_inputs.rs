@@ -466,7 +466,7 @@ fn cases() -> Vec<Case> {
             "xy_folds_back",
             vec![("t.csv", text("x,y\n0,0\n50,0\n100,0\n50,0\n"))],
             &["run", "--track", "{d}/t.csv"],
-            &["{d}/t.csv", "turns back on itself", "--smoothing"],
+            &["{d}/t.csv", "turns back on itself"],
         ),
         case(
             "xy_nan",

@@ -21,6 +21,8 @@ mod envelope;
 mod events;
 /// Inputs the fuzzers found (crashes, hangs, memory), now clear errors.
 mod fuzz_regressions;
+/// GPS logs of known geometry through the default import: lap time, length, error bar.
+mod geometry;
 /// The track seam: formats by extension and header, sidecars, flags that do not apply.
 mod import;
 /// Physical invariants of every profile: continuity, grip, caps, shapes.

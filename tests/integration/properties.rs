@@ -135,7 +135,9 @@ fn loop_track() -> impl Strategy<Value = Track> {
             };
             let processing = Processing {
                 element_length_m: 0.5,
-                smoothing_m,
+                smoothing: lapsim::track::source::Smoothing::Gaussian {
+                    sigma_m: smoothing_m,
+                },
                 closed: None,
             };
             build(source, &processing)

@@ -313,7 +313,9 @@ fn to_track(canvas: &Canvas, ex: &Extraction) -> Built {
         },
         &Processing {
             element_length_m: ELEMENT_M,
-            smoothing_m: SMOOTHING_M,
+            smoothing: lapsim::track::source::Smoothing::Gaussian {
+                sigma_m: SMOOTHING_M,
+            },
             closed: None,
         },
     )
@@ -719,7 +721,9 @@ fn raster_tum_race_lines_match_their_csv() {
             },
             &Processing {
                 element_length_m: ELEMENT_M,
-                smoothing_m: 1.5 * scale,
+                smoothing: lapsim::track::source::Smoothing::Gaussian {
+                    sigma_m: 1.5 * scale,
+                },
                 closed: None,
             },
         )
@@ -780,7 +784,9 @@ fn raster_fsae_autocross_map_is_one_course() {
         },
         &Processing {
             element_length_m: ELEMENT_M,
-            smoothing_m: 1.5 * scale,
+            smoothing: lapsim::track::source::Smoothing::Gaussian {
+                sigma_m: 1.5 * scale,
+            },
             closed: None,
         },
     )

@@ -28,7 +28,9 @@ fn write(dir: &str, name: &str, text: &str) -> PathBuf {
 fn processing(smoothing_m: f64) -> Processing {
     Processing {
         element_length_m: 0.5,
-        smoothing_m,
+        smoothing: lapsim::track::source::Smoothing::Gaussian {
+            sigma_m: smoothing_m,
+        },
         closed: None,
     }
 }
@@ -427,7 +429,7 @@ fn tum_tracks_and_racelines_import_as_closed_circuits_at_their_length() {
                 source,
                 &Processing {
                     element_length_m: 1.0,
-                    smoothing_m: 0.0,
+                    smoothing: lapsim::track::source::Smoothing::Gaussian { sigma_m: 0.0 },
                     closed: None,
                 },
             )
@@ -639,7 +641,7 @@ fn a_segment_table_runs_as_fast_as_the_generated_track() {
             source,
             &Processing {
                 element_length_m: ELEMENT_M,
-                smoothing_m: 0.0,
+                smoothing: lapsim::track::source::Smoothing::Gaussian { sigma_m: 0.0 },
                 closed: None,
             },
         )

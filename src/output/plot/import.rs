@@ -8,7 +8,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::input::tracks::{Loaded, MapImage};
-use crate::track::source::{build, Built, Processing};
+use crate::track::source::{build, Built, Processing, Smoothing};
 use crate::track::Track;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -147,26 +147,32 @@ fn downscale_into(map: &MapImage, f: f64, out: &mut [u8], w: u32, h: u32) {
     }
 }
 
-/// The smoothing widths compared: none, 1, 2 and 4 m, and the chosen one.
-fn widths(chosen_m: f64) -> Vec<f64> {
-    let mut w = vec![0.0, 1.0, 2.0, 4.0];
-    if chosen_m > 0.0 && !w.iter().any(|x| (x - chosen_m).abs() < 1e-9) {
-        w.push(chosen_m);
+/// The smoothing compared: none, Gaussians of 1, 2 and 4 m, auto, and the chosen one.
+fn widths(chosen: Smoothing) -> Vec<Smoothing> {
+    let mut w: Vec<Smoothing> = [0.0, 1.0, 2.0, 4.0]
+        .into_iter()
+        .map(|sigma_m| Smoothing::Gaussian { sigma_m })
+        .collect();
+    w.push(Smoothing::Auto);
+    if !w.contains(&chosen) {
+        w.push(chosen);
     }
-    w.sort_by(f64::total_cmp);
     w
 }
 
 /// The line under several smoothing widths around its tightest section: the shapes
 /// overlaid on the left, the radius traces on the right.
 pub fn smoothing_png(loaded: &Loaded) -> Result<Vec<u8>> {
-    let chosen = loaded.processing.smoothing_m;
+    let chosen = loaded.processing.smoothing;
     let mut failed = Vec::new();
-    let builds: Vec<(f64, Track)> = widths(chosen)
+    let builds: Vec<(Smoothing, Track)> = widths(chosen)
         .into_iter()
         .filter_map(|s| {
+            if s == chosen {
+                return Some((s, loaded.built.track.clone()));
+            }
             let p = Processing {
-                smoothing_m: s,
+                smoothing: s,
                 ..loaded.processing
             };
             let b = build(loaded.source.clone(), &p).ok().map(|b| (s, b.track));
@@ -184,8 +190,15 @@ pub fn smoothing_png(loaded: &Loaded) -> Result<Vec<u8>> {
         .map(|(i, e)| (i, e.curvature_1pm.abs()))
         .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
     let centre = main.elements[e_min].end;
+    let used = match &loaded.built.fit {
+        Some(f) => format!(
+            "used: auto, noise {:.2} m, bandwidth {:.1} m",
+            f.noise_m, f.bandwidth_m
+        ),
+        None => format!("used: {chosen}"),
+    };
     let title = format!(
-        "{}: smoothing widths around the tightest section ({:.0} m from the start)",
+        "{}: smoothing around the tightest section ({:.0} m from the start); {used}",
         main.name, main.elements[e_min].end_distance_m
     );
     render(|root| {
@@ -210,11 +223,11 @@ pub fn smoothing_png(loaded: &Loaded) -> Result<Vec<u8>> {
     })
 }
 
-fn label(s: f64, chosen: f64) -> String {
-    let base = if s == 0.0 {
-        "no smoothing".to_string()
-    } else {
-        format!("σ = {s} m")
+fn label(s: Smoothing, chosen: Smoothing) -> String {
+    let base = match s {
+        Smoothing::Auto => "auto".to_string(),
+        Smoothing::Gaussian { sigma_m } if sigma_m > 0.0 => format!("σ = {sigma_m} m"),
+        Smoothing::Gaussian { .. } => "no smoothing".to_string(),
     };
     if s == chosen {
         format!("{base} (used)")
@@ -229,9 +242,9 @@ fn near(p: nalgebra::Point2<f64>, c: nalgebra::Point2<f64>) -> bool {
 
 fn draw_shapes(
     area: &Area,
-    builds: &[(f64, Track)],
+    builds: &[(Smoothing, Track)],
     c: nalgebra::Point2<f64>,
-    chosen: f64,
+    chosen: Smoothing,
 ) -> Result<(), String> {
     let (w, h) = area.dim_in_pixel();
     let aspect = (w.saturating_sub(110)) as f64 / (h.saturating_sub(90)).max(1) as f64;
@@ -279,13 +292,13 @@ fn draw_shapes(
 }
 
 /// A smoothing width, its tightest radius in the window, and its radius trace.
-type Trace = (f64, f64, Vec<(f64, f64)>);
+type Trace = (Smoothing, f64, Vec<(f64, f64)>);
 
 fn draw_radii(
     area: &Area,
-    builds: &[(f64, Track)],
+    builds: &[(Smoothing, Track)],
     c: nalgebra::Point2<f64>,
-    chosen: f64,
+    chosen: Smoothing,
 ) -> Result<(), String> {
     // Each build's distance, measured from its element nearest the zoom centre.
     let traces: Vec<Trace> = builds

@@ -1,0 +1,575 @@
+//! Track stage: the centre line estimated from noisy points (issue 13; MODEL.md §2, the
+//! smoothing step of thesis §2.6.2). Pure.
+//!
+//! 1. **Noise.** The position noise σ is the importer's (a course map's scale, a log's
+//!    accuracy column) or, without one, estimated from the points themselves: the third
+//!    difference of consecutive samples, p[i+2] − 3 p[i+1] + 3 p[i] − p[i−1], is pure
+//!    noise (variance 20 σ² per axis) wherever the line's jerk is small, which is most
+//!    of a lap; its median over the log is robust to the corners where it is not.
+//! 2. **One line through every measurement.** Each lap of a log (or the one line of
+//!    another source) is projected onto a reference line, giving every point a distance
+//!    s along it and an offset e across it; the laps are aligned by distance.
+//! 3. **A fit that does not shrink corners.** The line is moved by a normal offset w(s)
+//!    that minimises Σ (e − w)²/σ² + λ ∫ κ'(s)² ds, where κ is the moved line's
+//!    curvature (κ + w'' + κ² w to first order). The penalty is on the change of
+//!    curvature, so an arc of any radius costs nothing and is kept; a Gaussian on x, y
+//!    (or a penalty on x'', y'') pulls a corner of radius R out to about R + σ²/2R. Three
+//!    rounds re-take the reference from the last fit. A circuit is fitted as periodic
+//!    (the data wrap around), so its ends are matched, never joined by a false hairpin.
+//! 4. **The penalty from the noise.** With ρ points per metre (all laps), the fit's
+//!    bandwidth is h = C (σ²/ρ)^(1/5) (the bandwidth that balances the curvature's noise,
+//!    ∝ σ/√(ρ h⁵), against its bias), λ = (ρ/σ²) h⁶, so more noise or fewer samples
+//!    smooth more. The same fit at h/2 and 2h bounds what the geometry can do to the lap.
+//!
+//! Every step is O(n) in the points, plus O(K) in the grid nodes.
+
+use super::resample::{length_m, resample_spline};
+use super::smooth::gaussian;
+use nalgebra::{Point2, Vector2};
+
+/// Bandwidth constant C in h = C (σ²/ρ)^(1/5) (from the generated logs of
+/// `tests/integration/geometry.rs`).
+pub const BANDWIDTH_CONSTANT: f64 = 4.0;
+
+/// Narrowest bandwidth, m: below it the fit follows the points.
+pub const MIN_BANDWIDTH_M: f64 = 0.5;
+
+/// Widest bandwidth, m.
+pub const MAX_BANDWIDTH_M: f64 = 25.0;
+
+/// Least noise assumed, m (a surveyed line still has its rounding).
+pub const MIN_NOISE_M: f64 = 1e-3;
+
+/// Grid spacing of the fit, m (at most).
+const GRID_M: f64 = 0.5;
+
+/// Whether the penalty preserves curvature steps (see [`solve`]).
+const EDGES: bool = true;
+
+/// A curvature step this many times the median step is an edge.
+const EDGE_FACTOR: f64 = 2.0;
+
+/// Rounds of re-referencing.
+const ROUNDS: usize = 3;
+
+/// Most points fitted: a longer log is thinned evenly (every k-th sample of every lap).
+const MAX_SAMPLES: usize = 200_000;
+
+/// Where the noise figure came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoiseFrom {
+    /// The importer knew it (a course map's scale, a log's accuracy column).
+    Source,
+    /// Estimated from the points (third differences).
+    Points,
+}
+
+/// What the estimator chose and found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// The fitted line, evenly spaced (a circuit does not repeat its first point), m.
+    pub points_m: Vec<Point2<f64>>,
+    /// The same fit at half and at twice the bandwidth: the plausible range.
+    pub range_m: [Vec<Point2<f64>>; 2],
+    /// Position noise (standard deviation per axis) used, m.
+    pub noise_m: f64,
+    /// Where that figure came from.
+    pub noise_from: NoiseFrom,
+    /// Bandwidth of the fit, m.
+    pub bandwidth_m: f64,
+    /// How many passes of the line (laps) were fitted together.
+    pub passes: usize,
+    /// Points used.
+    pub samples: usize,
+}
+
+impl Estimate {
+    /// One line for the user: what was chosen and why.
+    pub fn note(&self) -> String {
+        format!(
+            "smoothing auto: position noise {:.2} m ({}), {} pass{} of the line ({} points), fitted with a {:.1} m bandwidth (corners kept: the fit penalises change of curvature)",
+            self.noise_m,
+            match self.noise_from {
+                NoiseFrom::Source => "from the source",
+                NoiseFrom::Points => "estimated from the points",
+            },
+            self.passes,
+            if self.passes == 1 { "" } else { "es" },
+            self.samples,
+            self.bandwidth_m
+        )
+    }
+}
+
+/// Position noise (per axis) of lines of consecutive samples, m: the median of the
+/// third differences' squared length over 20 · 2 ln 2 (a χ² with two degrees of
+/// freedom has median 2 ln 2). `None` with fewer than 8 differences.
+pub fn noise_from_points(lines: &[&[Point2<f64>]]) -> Option<f64> {
+    let mut d3: Vec<f64> = Vec::new();
+    for line in lines {
+        for w in line.windows(4) {
+            let d = w[3].coords - 3.0 * w[2].coords + 3.0 * w[1].coords - w[0].coords;
+            d3.push(d.norm_squared());
+        }
+    }
+    if d3.len() < 8 {
+        return None;
+    }
+    let mid = d3.len() / 2;
+    let (_, median, _) = d3.select_nth_unstable_by(mid, f64::total_cmp);
+    Some((*median / (20.0 * 2.0 * std::f64::consts::LN_2)).sqrt())
+}
+
+/// The reference line: nodes, unit tangents and normals (left), curvature.
+struct Reference {
+    p: Vec<Point2<f64>>,
+    t: Vec<Vector2<f64>>,
+    kappa: Vec<f64>,
+    step_m: f64,
+    closed: bool,
+}
+
+impl Reference {
+    fn new(points: &[Point2<f64>], closed: bool) -> Reference {
+        let total = length_m(points, closed);
+        let k = ((total / GRID_M).ceil() as usize).max(8);
+        let p = resample_spline(points, closed, total / k as f64);
+        let n = p.len();
+        let step_m = length_m(&p, closed) / if closed { n } else { n - 1 } as f64;
+        let at = |i: isize| -> Point2<f64> {
+            if closed {
+                p[i.rem_euclid(n as isize) as usize]
+            } else {
+                p[i.clamp(0, n as isize - 1) as usize]
+            }
+        };
+        let mut t = Vec::with_capacity(n);
+        let mut kappa = Vec::with_capacity(n);
+        for i in 0..n as isize {
+            let (a, b, c) = (at(i - 1), at(i), at(i + 1));
+            let d = c - a;
+            t.push(if d.norm() > 0.0 {
+                d / d.norm()
+            } else {
+                Vector2::x()
+            });
+            kappa.push(if (!closed && (i == 0 || i == n as isize - 1)) || a == c {
+                0.0
+            } else {
+                super::curvature(a, b, c)
+            });
+        }
+        if !closed && n > 2 {
+            kappa[0] = kappa[1];
+            kappa[n - 1] = kappa[n - 2];
+        }
+        Reference {
+            p,
+            t,
+            kappa,
+            step_m,
+            closed,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.p.len()
+    }
+
+    fn normal(&self, i: usize) -> Vector2<f64> {
+        Vector2::new(-self.t[i].y, self.t[i].x)
+    }
+
+    fn length_m(&self) -> f64 {
+        self.step_m
+            * if self.closed {
+                self.len()
+            } else {
+                self.len() - 1
+            } as f64
+    }
+
+    fn wrap(&self, i: isize) -> usize {
+        let n = self.len() as isize;
+        if self.closed {
+            i.rem_euclid(n) as usize
+        } else {
+            i.clamp(0, n - 1) as usize
+        }
+    }
+
+    /// Each point of `line` as (s, offset), by following the line along the reference
+    /// from the node nearest its first point. Points beyond an open line's ends are left
+    /// out.
+    fn project(&self, line: &[Point2<f64>], out: &mut Vec<(f64, f64)>) {
+        let Some(first) = line.first() else { return };
+        let d2 = |i: usize, q: &Point2<f64>| (self.p[i] - q).norm_squared();
+        let mut c = (0..self.len())
+            .min_by(|&a, &b| d2(a, first).total_cmp(&d2(b, first)))
+            .unwrap_or(0);
+        for q in line {
+            // Hill-climb along the reference, a few nodes' patience for flat stretches.
+            loop {
+                let mut best = c;
+                for k in [-3isize, -2, -1, 1, 2, 3, 6, 10] {
+                    let j = self.wrap(c as isize + k);
+                    if d2(j, q) < d2(best, q) {
+                        best = j;
+                    }
+                }
+                if best == c {
+                    break;
+                }
+                c = best;
+            }
+            let r = q - self.p[c];
+            let along = r.dot(&self.t[c]);
+            let s = c as f64 * self.step_m + along;
+            if !self.closed && (s < 0.0 || s > self.length_m()) {
+                continue;
+            }
+            let s = if self.closed {
+                s.rem_euclid(self.length_m())
+            } else {
+                s
+            };
+            out.push((s, r.dot(&self.normal(c))));
+        }
+    }
+}
+
+/// Fit the normal offset on the reference's nodes; the moved nodes.
+fn solve(
+    reference: &Reference,
+    data: &[(f64, f64)],
+    weight: f64,
+    lambda: f64,
+    pad_m: f64,
+    edges: bool,
+) -> Vec<Point2<f64>> {
+    let n = reference.len();
+    let d = reference.step_m;
+    let l = reference.length_m();
+    // A circuit is solved on a grid padded by `pad` nodes at both ends, its data wrapped
+    // into them, and the middle kept: the join is interior, so the fit is periodic.
+    let pad = if reference.closed {
+        ((pad_m / d).ceil() as usize).min(n)
+    } else {
+        0
+    };
+    let m = n + 2 * pad;
+    let node = |u: usize| reference.wrap(u as isize - pad as isize);
+    const B: usize = 3;
+    // Banded lower storage: a[u][k] = A[u][u - k].
+    let mut a = vec![[0.0f64; B + 1]; m];
+    let mut b = vec![0.0f64; m];
+    let add = |a: &mut Vec<[f64; B + 1]>, i: usize, j: usize, v: f64| {
+        let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
+        a[hi][hi - lo] += v;
+    };
+    let place = |s: f64, e: f64, a: &mut Vec<[f64; B + 1]>, b: &mut Vec<f64>| {
+        let x = s / d + pad as f64;
+        if x < 0.0 || x > (m - 1) as f64 {
+            return;
+        }
+        let u = (x.floor() as usize).min(m - 2);
+        let t = x - u as f64;
+        let (c0, c1) = (1.0 - t, t);
+        add(a, u, u, weight * c0 * c0);
+        add(a, u + 1, u + 1, weight * c1 * c1);
+        add(a, u + 1, u, weight * c0 * c1);
+        b[u] += weight * c0 * e;
+        b[u + 1] += weight * c1 * e;
+    };
+    for &(s, e) in data {
+        place(s, e, &mut a, &mut b);
+        if reference.closed {
+            place(s - l, e, &mut a, &mut b);
+            place(s + l, e, &mut a, &mut b);
+        }
+    }
+    let inv_d2 = 1.0 / (d * d);
+    // Edge-preserving weights (iteratively reweighted: a total-variation penalty on κ in
+    // the limit): a step of curvature the last round found, far above the typical step,
+    // is penalised less, so an arc keeps its full curvature up to its ends.
+    let steps: Vec<f64> = (0..n)
+        .map(|i| (reference.kappa[reference.wrap(i as isize + 1)] - reference.kappa[i]).abs())
+        .collect();
+    let eps = {
+        let mut v = steps.clone();
+        let mid = v.len() / 2;
+        let (_, m, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
+        (EDGE_FACTOR * *m).max(1e-6)
+    };
+    for u in 1..m.saturating_sub(2) {
+        let (k0, k1) = (reference.kappa[node(u)], reference.kappa[node(u + 1)]);
+        let step = steps[node(u)];
+        let pen = lambda / d
+            * if edges {
+                eps / (step * step + eps * eps).sqrt()
+            } else {
+                1.0
+            };
+        let row = [
+            (u - 1, -inv_d2),
+            (u, 3.0 * inv_d2 - k0 * k0),
+            (u + 1, -3.0 * inv_d2 + k1 * k1),
+            (u + 2, inv_d2),
+        ];
+        let c = k1 - k0;
+        for &(i, ri) in &row {
+            b[i] -= pen * c * ri;
+            for &(j, rj) in &row {
+                if j <= i {
+                    add(&mut a, i, j, pen * ri * rj);
+                }
+            }
+        }
+    }
+    // A whisper of ridge keeps a stretch with no data and no curvature change solvable.
+    let ridge = 1e-12 * a.iter().map(|r| r[0]).fold(0.0, f64::max).max(1e-300);
+    for r in a.iter_mut() {
+        r[0] += ridge;
+    }
+    let w = band_cholesky_solve(&mut a, b);
+    (0..n)
+        .map(|i| reference.p[i] + reference.normal(i) * w[i + pad])
+        .collect()
+}
+
+/// Solve A x = b for a symmetric positive definite band matrix given by its lower band
+/// (`a[i][k]` = A[i][i − k]), in place, O(n B²).
+fn band_cholesky_solve<const W: usize>(a: &mut [[f64; W]], mut b: Vec<f64>) -> Vec<f64> {
+    let n = a.len();
+    let bw = W - 1;
+    for i in 0..n {
+        for k in (1..=bw.min(i)).rev() {
+            // L[i][i-k] = (A[i][i-k] - Σ_{j<i-k} L[i][j] L[i-k][j]) / L[i-k][i-k]
+            let col = i - k;
+            let mut sum = a[i][k];
+            for j in 1..=(bw - k).min(col) {
+                // L[i][col - j] * L[col][col - j]
+                sum -= a[i][k + j] * a[col][j];
+            }
+            a[i][k] = sum / a[col][0];
+        }
+        let diag = a[i][0] - a[i][1..=bw.min(i)].iter().map(|v| v * v).sum::<f64>();
+        a[i][0] = diag.max(1e-300).sqrt();
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 1..=bw.min(i) {
+            s -= a[i][k] * b[i - k];
+        }
+        b[i] = s / a[i][0];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in 1..=bw.min(n - 1 - i) {
+            s -= a[i + k][k] * b[i + k];
+        }
+        b[i] = s / a[i][0];
+    }
+    b
+}
+
+/// Estimate the centre line from one or more passes of it (`lines[0]` is the one whose
+/// start and direction the result keeps), `closed` for a circuit; `noise_m` is the
+/// importer's noise figure, if it has one. `None` for fewer than 4 points.
+pub fn estimate(
+    lines: &[&[Point2<f64>]],
+    closed: bool,
+    noise_m: Option<f64>,
+    element_length_m: f64,
+) -> Option<Estimate> {
+    let first = lines.first()?;
+    if first.len() < 4 {
+        return None;
+    }
+    let (noise_m, noise_from) = match noise_m.filter(|n| n.is_finite() && *n > 0.0) {
+        Some(n) => (n, NoiseFrom::Source),
+        None => (noise_from_points(lines)?, NoiseFrom::Points),
+    };
+    let noise_m = noise_m.max(MIN_NOISE_M);
+    let all: usize = lines.iter().map(|l| l.len()).sum();
+    let thin = all.div_ceil(MAX_SAMPLES).max(1);
+    let thinned: Vec<Vec<Point2<f64>>>;
+    let lines: Vec<&[Point2<f64>]> = if thin > 1 {
+        thinned = lines
+            .iter()
+            .map(|l| l.iter().step_by(thin).copied().collect())
+            .collect();
+        thinned.iter().map(|l| l.as_slice()).collect()
+    } else {
+        lines.to_vec()
+    };
+    let lines = lines.as_slice();
+    let samples: usize = lines.iter().map(|l| l.len()).sum();
+    let total_m = length_m(first, closed);
+    if !(total_m.is_finite() && total_m > 0.0) {
+        return None;
+    }
+    let rho = samples as f64 / total_m;
+    let bandwidth_m = (BANDWIDTH_CONSTANT * (noise_m * noise_m / rho).powf(0.2))
+        .clamp(MIN_BANDWIDTH_M, MAX_BANDWIDTH_M);
+    // The first reference: the first pass smoothed enough that its tangents are
+    // good (the rounds take out the corners this shrinks).
+    let sigma_ref = (1.5 * bandwidth_m).clamp(1.0, 5.0);
+    let start = gaussian(first, closed, sigma_ref, element_length_m);
+    let mut reference = Reference::new(&start, closed);
+    let weight = 1.0 / (noise_m * noise_m);
+    let lambda_at = |h: f64| rho * weight * h.powi(6);
+    let pad_m = (20.0 * bandwidth_m).max(50.0);
+    let mut data = Vec::with_capacity(samples);
+    let mut fitted = reference.p.clone();
+    for _ in 0..ROUNDS {
+        data.clear();
+        for line in lines {
+            reference.project(line, &mut data);
+        }
+        fitted = solve(
+            &reference,
+            &data,
+            weight,
+            lambda_at(bandwidth_m),
+            pad_m,
+            EDGES,
+        );
+        reference = Reference::new(&fitted, closed);
+    }
+    // The plausible range: the last round at half and twice the bandwidth.
+    data.clear();
+    for line in lines {
+        reference.project(line, &mut data);
+    }
+    let lo = solve(
+        &reference,
+        &data,
+        weight,
+        lambda_at(0.5 * bandwidth_m),
+        pad_m,
+        EDGES,
+    );
+    let hi = solve(
+        &reference,
+        &data,
+        weight,
+        lambda_at(2.0 * bandwidth_m),
+        pad_m,
+        EDGES,
+    );
+    Some(Estimate {
+        points_m: fitted,
+        range_m: [lo, hi],
+        noise_m,
+        noise_from,
+        bandwidth_m,
+        passes: lines.len(),
+        samples,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn circle(r: f64, n: usize) -> Vec<Point2<f64>> {
+        (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                Point2::new(r * a.cos(), r * a.sin())
+            })
+            .collect()
+    }
+
+    /// Deterministic Gaussian noise.
+    pub(super) fn noisy(points: &[Point2<f64>], sigma: f64, seed: u64) -> Vec<Point2<f64>> {
+        let mut s = seed;
+        let mut u = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        points
+            .iter()
+            .map(|p| {
+                let (a, b) = (u(), u());
+                let r = (-2.0 * a.ln()).sqrt();
+                let t = std::f64::consts::TAU * b;
+                p + Vector2::new(r * t.cos(), r * t.sin()) * sigma
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_band_solver_solves_a_known_system() {
+        // A = tridiagonal (−1, 4, −1) with an outer band of 0.5 at distance 3; x = 1..n.
+        let n = 12;
+        let mut a = vec![[0.0f64; 4]; n];
+        for (i, r) in a.iter_mut().enumerate() {
+            r[0] = 4.0;
+            if i >= 1 {
+                r[1] = -1.0;
+            }
+            if i >= 3 {
+                r[3] = 0.5;
+            }
+        }
+        let x: Vec<f64> = (1..=n).map(|v| v as f64).collect();
+        let b: Vec<f64> = (0..n)
+            .map(|i| {
+                x.iter()
+                    .enumerate()
+                    .map(|(j, xj)| {
+                        xj * match i.abs_diff(j) {
+                            0 => 4.0,
+                            1 => -1.0,
+                            3 => 0.5,
+                            _ => 0.0,
+                        }
+                    })
+                    .sum()
+            })
+            .collect();
+        let got = band_cholesky_solve(&mut a, b);
+        for (g, e) in got.iter().zip(&x) {
+            assert!((g - e).abs() < 1e-9, "{g} vs {e}");
+        }
+    }
+
+    #[test]
+    fn the_noise_is_read_from_the_points() {
+        // A 60 m circle sampled every 1.5 m, σ = 0.5 m: within 15 %.
+        let pts = noisy(&circle(60.0, 250), 0.5, 7);
+        let est = noise_from_points(&[&pts]).unwrap();
+        assert!((est / 0.5 - 1.0).abs() < 0.15, "{est}");
+    }
+
+    #[test]
+    fn a_noisy_circle_keeps_its_radius() {
+        // Three passes of a 10 m circle, σ = 0.5 m, a point every 0.6 m: a Gaussian wide
+        // enough to calm the noise would pull the radius out by σ²/2R; the fit keeps it
+        // within 2 %.
+        let truth = circle(10.0, 105);
+        let passes: Vec<Vec<Point2<f64>>> = (0..3).map(|k| noisy(&truth, 0.5, 11 + k)).collect();
+        let lines: Vec<&[Point2<f64>]> = passes.iter().map(|v| v.as_slice()).collect();
+        let e = estimate(&lines, true, None, 0.5).unwrap();
+        let t = crate::track::Track::from_points("c", &e.points_m, true).unwrap();
+        let mean_r = t.length_m() / std::f64::consts::TAU;
+        assert!((mean_r / 10.0 - 1.0).abs() < 0.02, "{mean_r}");
+        let mean_err = t
+            .elements
+            .iter()
+            .map(|el| (el.curvature_1pm * 10.0 - 1.0).abs())
+            .sum::<f64>()
+            / t.elements.len() as f64;
+        assert!(mean_err < 0.1, "curvature off by {mean_err} on average");
+        assert_eq!(e.noise_from, NoiseFrom::Points);
+        // Given noise is used as it is.
+        let given = estimate(&lines, true, Some(0.8), 0.5).unwrap();
+        assert_eq!(given.noise_m, 0.8);
+        assert_eq!(given.noise_from, NoiseFrom::Source);
+        assert!(given.bandwidth_m > e.bandwidth_m);
+    }
+}

@@ -1,0 +1,547 @@
+//! Geometry from GPS logs of known truth (issue 13): random FSAE-like circuits (a polygon
+//! with its corners filleted by arcs down to R 5 m) and open courses (straights and arcs),
+//! driven at the solver's own speed profile, sampled in time at 5–25 Hz, projected to
+//! WGS84, given white noise, a slow drift and the logger's quantisation, written as CSV
+//! and read back through the real import path at the default settings. The truth is the
+//! solver on the exact generated track.
+
+use crate::common::{my20, rel, temp_dir, Rng};
+use lapsim::input::tracks::{load, TrackOptions};
+use lapsim::solver::{SolverOptions, Start};
+use lapsim::track::generate::{Piece, TrackSpec, Turn};
+use lapsim::track::gps::EARTH_RADIUS_M;
+use lapsim::track::Track;
+use lapsim::RunOptions;
+use nalgebra::{Point2, Vector2};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Where the generated tracks are laid, degrees.
+const LAT0_DEG: f64 = 42.0;
+const LON0_DEG: f64 = -84.0;
+
+/// What kind of course.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A circuit, logged for three laps and a bit at a flying start.
+    Circuit,
+    /// An open course from a standstill to a standstill.
+    Open,
+}
+
+/// One generated log.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Case {
+    pub kind: Kind,
+    pub seed: u64,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// White position noise per axis, m.
+    pub sigma_m: f64,
+    /// Amplitude of the slow drift per axis, m.
+    pub drift_m: f64,
+    /// Quantisation of latitude and longitude, degrees (1e-7 or 1e-6).
+    pub quantum_deg: f64,
+    /// Whether the log has a GPS speed column.
+    pub speed_column: bool,
+}
+
+/// A random FSAE-like circuit: a star-shaped polygon whose corners are filleted with arcs
+/// (R 5–20 m, at least one at 5 m), joined by straights.
+pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
+    'retry: loop {
+        let n = 6 + rng.below(5);
+        let v: Vec<Point2<f64>> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * (i as f64 + rng.range(-0.3, 0.3)) / n as f64;
+                let r = rng.range(25.0, 70.0);
+                Point2::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let dir = |i: usize| (v[(i + 1) % n] - v[i]).normalize();
+        let turn: Vec<f64> = (0..n)
+            .map(|i| {
+                let (a, b) = (dir((i + n - 1) % n), dir(i));
+                (a.x * b.y - a.y * b.x).atan2(a.dot(&b))
+            })
+            .collect();
+        if turn
+            .iter()
+            .any(|t| t.abs() > 170f64.to_radians() || t.abs() < 0.1)
+        {
+            continue;
+        }
+        let tight = rng.below(n);
+        let mut radius: Vec<f64> = (0..n)
+            .map(|i| {
+                if i == tight {
+                    5.0
+                } else {
+                    rng.range(5.0, 20.0)
+                }
+            })
+            .collect();
+        for _ in 0..20 {
+            let tangent = |i: usize, r: &[f64]| r[i] * (turn[i].abs() / 2.0).tan();
+            let mut ok = true;
+            for i in 0..n {
+                let j = (i + 1) % n;
+                let len = (v[j] - v[i]).norm();
+                if len - tangent(i, &radius) - tangent(j, &radius) < 3.0 {
+                    ok = false;
+                    radius[i] = (radius[i] * 0.8).max(5.0);
+                    radius[j] = (radius[j] * 0.8).max(5.0);
+                }
+            }
+            if ok {
+                let mut piece = Vec::new();
+                for i in 0..n {
+                    let j = (i + 1) % n;
+                    let len = (v[j] - v[i]).norm();
+                    piece.push(Piece::Straight {
+                        length_m: len - tangent(i, &radius) - tangent(j, &radius),
+                    });
+                    piece.push(Piece::Arc {
+                        radius_m: radius[j],
+                        angle_deg: turn[j].abs().to_degrees(),
+                        turn: if turn[j] > 0.0 {
+                            Turn::Left
+                        } else {
+                            Turn::Right
+                        },
+                    });
+                }
+                let spec = TrackSpec {
+                    name: "circuit".into(),
+                    closed: true,
+                    piece,
+                    points_m: None,
+                };
+                if spec.validate().is_err() || spec.points(0.5).is_err() {
+                    continue 'retry;
+                }
+                return spec;
+            }
+        }
+    }
+}
+
+/// A random open course of 250–500 m: straights and arcs of R 5–25 m, at least one at 5 m,
+/// that does not come back within 25 m of its start (it would read as a lap).
+pub fn random_open(rng: &mut Rng) -> TrackSpec {
+    loop {
+        let spec = random_open_once(rng);
+        let pts = spec.points(1.0).unwrap();
+        if pts.iter().skip(40).all(|p| (p - pts[0]).norm() > 25.0) {
+            return spec;
+        }
+    }
+}
+
+fn random_open_once(rng: &mut Rng) -> TrackSpec {
+    let mut piece = vec![Piece::Straight {
+        length_m: rng.range(15.0, 40.0),
+    }];
+    let mut length_m = piece[0].length_m();
+    let mut hairpin = false;
+    let goal_m = 250.0 + rng.range(0.0, 250.0);
+    while length_m < goal_m || !hairpin {
+        let radius_m = if !hairpin && rng.below(3) == 0 {
+            hairpin = true;
+            5.0
+        } else {
+            rng.range(5.0, 25.0)
+        };
+        piece.push(Piece::Arc {
+            radius_m,
+            angle_deg: rng.range(30.0, 170.0),
+            turn: if rng.below(2) == 0 {
+                Turn::Left
+            } else {
+                Turn::Right
+            },
+        });
+        piece.push(Piece::Straight {
+            length_m: rng.range(5.0, 50.0),
+        });
+        length_m = piece.iter().map(Piece::length_m).sum();
+    }
+    TrackSpec {
+        name: "open".into(),
+        closed: false,
+        piece,
+        points_m: None,
+    }
+}
+
+/// The exact track and its points at `element_length_m`.
+fn exact(spec: &TrackSpec, element_length_m: f64) -> Track {
+    Track::from_points(
+        &spec.name,
+        &spec.points(element_length_m).unwrap(),
+        spec.closed,
+    )
+    .unwrap()
+}
+
+fn run_options(closed: bool) -> RunOptions {
+    RunOptions {
+        solver: SolverOptions {
+            start: if closed {
+                Start::Flying
+            } else {
+                Start::Standing
+            },
+            ..SolverOptions::default()
+        },
+        ..RunOptions::default()
+    }
+}
+
+/// Lap time of `track` with the shipped car, flying on a circuit and standing on an open
+/// course (as `lapsim run` does).
+pub fn lap_time_s(track: &Track) -> f64 {
+    lapsim::simulate(&my20(), track, &run_options(track.closed))
+        .unwrap()
+        .summary
+        .lap_time_s
+}
+
+/// A dense polyline and its distance, for positions at any distance along it.
+struct Path {
+    pts: Vec<Point2<f64>>,
+    s: Vec<f64>,
+    closed: bool,
+}
+
+impl Path {
+    fn new(spec: &TrackSpec) -> Path {
+        let mut pts = spec.points(0.02).unwrap();
+        if spec.closed {
+            pts.push(pts[0]);
+        }
+        let mut s = vec![0.0];
+        for w in pts.windows(2) {
+            s.push(s[s.len() - 1] + (w[1] - w[0]).norm());
+        }
+        Path {
+            pts,
+            s,
+            closed: spec.closed,
+        }
+    }
+    fn length_m(&self) -> f64 {
+        self.s[self.s.len() - 1]
+    }
+    fn at(&self, d: f64) -> Point2<f64> {
+        let l = self.length_m();
+        let d = if self.closed {
+            d.rem_euclid(l)
+        } else {
+            d.clamp(0.0, l)
+        };
+        let i = self
+            .s
+            .partition_point(|&x| x <= d)
+            .clamp(1, self.s.len() - 1);
+        let t = (d - self.s[i - 1]) / (self.s[i] - self.s[i - 1]).max(1e-12);
+        self.pts[i - 1] + (self.pts[i] - self.pts[i - 1]) * t
+    }
+}
+
+/// Gaussian noise by Box–Muller.
+fn gauss(rng: &mut Rng) -> f64 {
+    let u = rng.range(1e-12, 1.0);
+    let v = rng.range(0.0, 1.0);
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+}
+
+/// A generated log: the file, the exact track's lap time and length.
+pub struct Generated {
+    pub path: PathBuf,
+    pub true_lap_s: f64,
+    pub true_length_m: f64,
+}
+
+/// Generate the log of `case` in the test folder `dir`.
+pub fn generate(case: &Case, dir: &str) -> Generated {
+    let mut rng = Rng::new(case.seed);
+    let spec = match case.kind {
+        Kind::Circuit => random_circuit(&mut rng),
+        Kind::Open => random_open(&mut rng),
+    };
+    let truth = exact(&spec, 0.5);
+    let lap = lapsim::simulate(&my20(), &truth, &run_options(spec.closed)).unwrap();
+    let true_lap_s = lap.summary.lap_time_s;
+    let path = Path::new(&spec);
+    // Time to distance along one lap: (0, 0) and each element's end.
+    let mut times = vec![0.0];
+    let mut dists = vec![0.0];
+    for e in &lap.elements {
+        times.push(e.time_s);
+        dists.push(e.distance_m * path.length_m() / truth.length_m());
+    }
+    let dist_at = |t: f64| -> f64 {
+        let i = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1);
+        let f = ((t - times[i - 1]) / (times[i] - times[i - 1])).clamp(0.0, 1.0);
+        dists[i - 1] + f * (dists[i] - dists[i - 1])
+    };
+    let dt = 1.0 / case.rate_hz;
+    // Sample times and distances (negative time: standing at the start).
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new(); // (t, distance, speed)
+    let speed_at = |d: f64| -> f64 {
+        let d = d.rem_euclid(path.length_m().max(1e-9));
+        let i = dists.partition_point(|&x| x <= d).clamp(1, dists.len() - 1);
+        (dists[i] - dists[i - 1]) / (times[i] - times[i - 1]).max(1e-9)
+    };
+    match case.kind {
+        Kind::Circuit => {
+            let laps = 3.0;
+            let total_s = laps * true_lap_s + 3.0;
+            let mut t = 0.0;
+            while t <= total_s {
+                let k = (t / true_lap_s).floor();
+                let d = k * path.length_m() + dist_at(t - k * true_lap_s);
+                samples.push((t, d, speed_at(d)));
+                t += dt;
+            }
+        }
+        Kind::Open => {
+            // Sampled in time, and once at the finish line (the logger runs on).
+            let mut t = -2.0;
+            let mut finished = false;
+            while t <= true_lap_s + 2.0 {
+                if t > true_lap_s && !finished {
+                    finished = true;
+                    samples.push((
+                        true_lap_s,
+                        path.length_m(),
+                        speed_at(path.length_m() - 0.01),
+                    ));
+                }
+                let d = if t < 0.0 {
+                    0.0
+                } else {
+                    dist_at(t.min(true_lap_s))
+                };
+                let v = if t < 0.0 || t > true_lap_s {
+                    0.0
+                } else {
+                    speed_at(d)
+                };
+                samples.push((t, d, v));
+                t += dt;
+            }
+        }
+    }
+    // Rotate the course randomly; drift as two slow sines per axis.
+    let angle = rng.range(0.0, std::f64::consts::TAU);
+    let (ca, sa) = (angle.cos(), angle.sin());
+    let phases: Vec<f64> = (0..4)
+        .map(|_| rng.range(0.0, std::f64::consts::TAU))
+        .collect();
+    let periods = [rng.range(60.0, 120.0), rng.range(120.0, 300.0)];
+    let drift = |t: f64, axis: usize| -> f64 {
+        case.drift_m
+            * 0.5
+            * ((std::f64::consts::TAU * t / periods[0] + phases[axis]).sin()
+                + (std::f64::consts::TAU * t / periods[1] + phases[axis + 2]).sin())
+    };
+    let decimals = (-case.quantum_deg.log10()).round() as usize;
+    let mut csv = String::from(if case.speed_column {
+        "time_s,lat,lon,speed_mps\n"
+    } else {
+        "time_s,lat,lon\n"
+    });
+    let cos0 = LAT0_DEG.to_radians().cos();
+    for &(t, d, v) in &samples {
+        let p = path.at(d);
+        let q = Vector2::new(ca * p.x - sa * p.y, sa * p.x + ca * p.y);
+        let x = q.x + case.sigma_m * gauss(&mut rng) + drift(t, 0);
+        let y = q.y + case.sigma_m * gauss(&mut rng) + drift(t, 1);
+        let lat = LAT0_DEG + (y / EARTH_RADIUS_M).to_degrees();
+        let lon = LON0_DEG + (x / (EARTH_RADIUS_M * cos0)).to_degrees();
+        let _ = write!(
+            csv,
+            "{:.3},{lat:.decimals$},{lon:.decimals$}",
+            t + 2.0,
+            decimals = decimals
+        );
+        if case.speed_column {
+            let _ = write!(csv, ",{:.2}", (v + 0.1 * gauss(&mut rng)).max(0.0));
+        }
+        csv.push('\n');
+    }
+    let file = temp_dir(dir).join("log.csv");
+    std::fs::write(&file, csv).unwrap();
+    Generated {
+        path: file,
+        true_lap_s,
+        true_length_m: truth.length_m(),
+    }
+}
+
+/// What the default import made of a generated log.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub lap_err: f64,
+    pub length_err: f64,
+    /// The reported geometry error bar as a fraction of the lap time (`None` if none).
+    pub bar: Option<f64>,
+    pub refused: Option<String>,
+}
+
+/// Import a generated log at the default settings and compare with the truth.
+pub fn measure(case: &Case, dir: &str) -> Outcome {
+    let g = generate(case, dir);
+    let loaded = match load(&g.path, &TrackOptions::default()) {
+        Ok(l) => l,
+        Err(e) => {
+            return Outcome {
+                lap_err: f64::NAN,
+                length_err: f64::NAN,
+                bar: None,
+                refused: Some(e.to_string()),
+            }
+        }
+    };
+    let track = &loaded.built.track;
+    let opts = run_options(track.closed);
+    let lap = match lapsim::simulate(&my20(), track, &opts) {
+        Ok(l) => l.summary.lap_time_s,
+        Err(e) => {
+            return Outcome {
+                lap_err: f64::NAN,
+                length_err: f64::NAN,
+                bar: None,
+                refused: Some(e.to_string()),
+            }
+        }
+    };
+    let bar = loaded
+        .built
+        .fit
+        .as_ref()
+        .and_then(|f| lapsim::geometry_error_s(&my20(), f, lap, &opts))
+        .map(|b| b / g.true_lap_s);
+    Outcome {
+        lap_err: rel(lap, g.true_lap_s) * (lap - g.true_lap_s).signum(),
+        length_err: track.length_m() / g.true_length_m - 1.0,
+        bar,
+        refused: None,
+    }
+}
+
+/// The noise settings of the issue: (σ, drift, quantum) and the lap-time target.
+const NOISE: [(f64, f64, f64, f64); 5] = [
+    (0.0, 0.0, 1e-7, 0.005),
+    (0.0, 0.0, 1e-6, 0.005),
+    (0.3, 0.3, 1e-7, 0.01),
+    (1.0, 0.5, 1e-7, 0.02),
+    (2.0, 0.5, 1e-7, 0.03),
+];
+
+fn sweep(seeds: u64, rates: &[f64], kinds: &[Kind]) -> Vec<(Case, Outcome, f64)> {
+    let mut out = Vec::new();
+    for &kind in kinds {
+        for &rate_hz in rates {
+            for &(sigma_m, drift_m, quantum_deg, target) in &NOISE {
+                for seed in 0..seeds {
+                    let case = Case {
+                        kind,
+                        seed: 1000 + seed,
+                        rate_hz,
+                        sigma_m,
+                        drift_m,
+                        quantum_deg,
+                        speed_column: seed % 2 == 0,
+                    };
+                    let o = measure(&case, "geometry_sweep");
+                    out.push((case, o, target));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn report(results: &[(Case, Outcome, f64)]) {
+    for (c, o, target) in results {
+        eprintln!(
+            "{:?} {:>4} Hz σ {:.1} q {:.0e} seed {} speed {}: lap {:+.2} % (target {:.1} %) length {:+.2} % bar {} {}",
+            c.kind,
+            c.rate_hz,
+            c.sigma_m,
+            c.quantum_deg,
+            c.seed,
+            c.speed_column,
+            100.0 * o.lap_err,
+            100.0 * target,
+            100.0 * o.length_err,
+            o.bar.map_or("-".into(), |b| format!("{:.2} %", 100.0 * b)),
+            o.refused.as_deref().unwrap_or("")
+        );
+    }
+}
+
+#[test]
+#[ignore = "slow accuracy sweep: run with --ignored"]
+fn gps_accuracy_sweep() {
+    let seeds = std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4);
+    let r = sweep(
+        seeds,
+        &[5.0, 10.0, 20.0, 25.0],
+        &[Kind::Circuit, Kind::Open],
+    );
+    report(&r);
+    summarise(&r);
+}
+
+/// Per noise setting: worst and median error, refusals, error-bar coverage.
+fn summarise(r: &[(Case, Outcome, f64)]) {
+    for kind in [Kind::Circuit, Kind::Open] {
+        for &(sigma_m, _, q, target) in &NOISE {
+            let sel: Vec<&(Case, Outcome, f64)> = r
+                .iter()
+                .filter(|(c, _, _)| c.kind == kind && c.sigma_m == sigma_m && c.quantum_deg == q)
+                .collect();
+            if sel.is_empty() {
+                continue;
+            }
+            let refused = sel.iter().filter(|x| x.1.refused.is_some()).count();
+            let mut errs: Vec<f64> = sel
+                .iter()
+                .filter(|x| x.1.refused.is_none())
+                .map(|x| x.1.lap_err.abs())
+                .collect();
+            errs.sort_by(f64::total_cmp);
+            let within = errs.iter().filter(|&&e| e <= target).count();
+            let covered = sel
+                .iter()
+                .filter(|x| x.1.bar.is_some_and(|b| b >= x.1.lap_err.abs()))
+                .count();
+            let len_worst = sel
+                .iter()
+                .filter(|x| x.1.refused.is_none())
+                .map(|x| x.1.length_err.abs())
+                .fold(0.0, f64::max);
+            let bars: Vec<f64> = sel.iter().filter_map(|x| x.1.bar).collect();
+            eprintln!(
+                "| {kind:?} | σ {sigma_m} m, {q:.0e}° | {} | {}/{} within {:.1} % | median {:.2} % worst {:.2} % | length worst {:.2} % | bar covers {}/{} (median bar {:.2} %) | refused {refused} |",
+                sel.len(),
+                within,
+                sel.len(),
+                100.0 * target,
+                100.0 * errs.get(errs.len() / 2).copied().unwrap_or(f64::NAN),
+                100.0 * errs.last().copied().unwrap_or(f64::NAN),
+                100.0 * len_worst,
+                covered,
+                sel.len(),
+                100.0 * bars.get(bars.len() / 2).copied().unwrap_or(f64::NAN),
+            );
+        }
+    }
+}
