@@ -220,14 +220,17 @@ pub struct TrackArgs {
     /// Element length, m.
     #[arg(long, value_name = "M", allow_negative_numbers = true, default_value_t = lapsim::DEFAULT_ELEMENT_LENGTH_M)]
     pub element_length: f64,
-    /// Gaussian smoothing of the centre line, m (standard deviation along the line).
+    /// Smoothing of an imported centre line: `auto` (estimate the noise and fit a line
+    /// that keeps corners) or a Gaussian width in m (0 for none) [default: the sidecar's,
+    /// else auto].
     #[arg(
         long,
-        value_name = "M",
+        value_name = "auto|M",
+        value_parser = parse_smoothing,
         allow_negative_numbers = true,
         help_heading = "Track import"
     )]
-    pub smoothing: Option<f64>,
+    pub smoothing: Option<SmoothingArg>,
     /// The track is a circuit (where the source cannot tell).
     #[arg(long, conflicts_with = "open", help_heading = "Track import")]
     pub closed: bool,
@@ -277,6 +280,25 @@ pub struct TrackArgs {
     /// GPS logs: which lap, from 1 [default: the first complete lap].
     #[arg(long, value_name = "N", help_heading = "Track import")]
     pub lap: Option<usize>,
+}
+
+/// `--smoothing`: the estimator, or a Gaussian width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SmoothingArg {
+    /// `auto`.
+    Auto,
+    /// A Gaussian width, m.
+    Metres(f64),
+}
+
+fn parse_smoothing(text: &str) -> std::result::Result<SmoothingArg, String> {
+    if text.trim().eq_ignore_ascii_case("auto") {
+        return Ok(SmoothingArg::Auto);
+    }
+    text.trim()
+        .parse::<f64>()
+        .map(SmoothingArg::Metres)
+        .map_err(|_| format!("expected `auto` or a width in m, e.g. 2 (got '{text}')"))
 }
 
 fn parse_colour(text: &str) -> std::result::Result<[u8; 3], String> {
@@ -329,7 +351,10 @@ impl TrackArgs {
         }
         Ok(TrackOptions {
             element_length_m: l,
-            smoothing_m: self.smoothing,
+            smoothing_m: match self.smoothing {
+                Some(SmoothingArg::Metres(m)) => Some(m),
+                Some(SmoothingArg::Auto) | None => None,
+            },
             closed: match (self.closed, self.open) {
                 (true, _) => Some(true),
                 (_, true) => Some(false),

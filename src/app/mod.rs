@@ -30,6 +30,8 @@ pub struct Loaded {
     pub opts: RunOptions,
     /// The speed the track's own source logged (a GPS log with a speed column).
     pub log: Option<lapsim::logged::SpeedLog>,
+    /// What the geometry estimator chose, where it ran (for the geometry error bar).
+    pub fit: Option<lapsim::track::source::GeometryFit>,
 }
 
 /// Load car and track as `case` names them.
@@ -43,6 +45,7 @@ pub fn load(case: &CaseArgs) -> Result<Loaded> {
     let track = lapsim::input::tracks::load(&shipped(&case.track.track, "tracks"), &track_opts)?;
     note(&track.built.notes);
     let log = track.built.log;
+    let fit = track.built.fit;
     let track = track.built.track;
     let opts = case.run_options(track.closed)?;
     Ok(Loaded {
@@ -51,6 +54,7 @@ pub fn load(case: &CaseArgs) -> Result<Loaded> {
         track,
         opts,
         log,
+        fit,
     })
 }
 

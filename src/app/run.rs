@@ -22,6 +22,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
         element_length_m: args.case.track.element_length,
         tolerance_mps: l.opts.solver.tolerance_mps,
         overrides: l.overrides.iter().map(|o| o.to_string()).collect(),
+        lap_time_geometry_s: l
+            .fit
+            .as_ref()
+            .and_then(|f| lapsim::geometry_error_s(&car, f, lap.summary.lap_time_s, &l.opts)),
     };
     let json = output::summary::json_text(&lap, &info);
     let mut files = vec![

@@ -21,6 +21,9 @@ pub struct RunInfo {
     pub tolerance_mps: f64,
     /// `--set` overrides applied to the car file, as `KEY=VALUE`.
     pub overrides: Vec<String>,
+    /// How much the lap time could move from the geometry's uncertainty, s (`None` for
+    /// exact geometry or an explicit `--smoothing`).
+    pub lap_time_geometry_s: Option<f64>,
 }
 
 /// The summary object: the lap's [`Summary`] (its keys first, then `car` and `track`:
@@ -46,6 +49,9 @@ pub struct SummaryJson<'a> {
     pub lapsim_version: &'a str,
     /// `--set` overrides applied to the car file.
     pub overrides: &'a [String],
+    /// How much the lap time could move from the geometry's uncertainty, s (null for
+    /// exact geometry or an explicit `--smoothing`).
+    pub lap_time_geometry_s: Option<f64>,
 }
 
 /// The summary object of a run.
@@ -60,6 +66,7 @@ pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         tolerance_mps: info.tolerance_mps,
         lapsim_version: env!("CARGO_PKG_VERSION"),
         overrides: &info.overrides,
+        lap_time_geometry_s: info.lap_time_geometry_s,
     }
 }
 
@@ -101,6 +108,11 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
         p = s.max_power_kw,
         e = s.energy_kwh,
     );
+    if let Some(g) = info.lap_time_geometry_s {
+        text.push_str(&format!(
+            "geometry      ±{g:.3} s   (how far the lap time could move from the track's estimated shape)\n"
+        ));
+    }
     if !info.overrides.is_empty() {
         text.push_str(&format!("overrides     {}\n", info.overrides.join(", ")));
     }

@@ -101,9 +101,10 @@ impl std::fmt::Display for Smoothing {
 }
 
 /// The geometry error bar is this many times the larger lap-time change between the
-/// fit and the fits at the ends of its plausible range (calibrated on the generated logs
-/// of `tests/integration/geometry.rs` so that it covers the true error in 90 % of them).
-pub const GEOMETRY_ERROR_FACTOR: f64 = 1.0;
+/// fit and the fits at the ends of its plausible range (calibrated on the 144 generated logs
+/// of `tests/integration/geometry.rs` the sweep drives: the true error over the range's
+/// change is under 3.2 in 90 % of them).
+pub const GEOMETRY_ERROR_FACTOR: f64 = 3.2;
 
 /// What the geometry estimator chose, and the tracks at the ends of its plausible range.
 #[derive(Debug, Clone, PartialEq)]
@@ -345,12 +346,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
                     lines.extend(others.iter().map(|l| l.as_slice()));
-                    match super::estimate::estimate(
-                        &lines,
-                        closed,
-                        position_noise_m,
-                        p.element_length_m,
-                    ) {
+                    match super::estimate::estimate(&lines, closed, position_noise_m) {
                         Some(e) => {
                             notes.push(e.note());
                             let range = e

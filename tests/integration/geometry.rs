@@ -5,7 +5,7 @@
 //! and read back through the real import path at the default settings. The truth is the
 //! solver on the exact generated track.
 
-use crate::common::{my20, rel, temp_dir, Rng};
+use crate::common::{lapsim as lapsim_bin, my20, rel, temp_dir, Rng};
 use lapsim::input::tracks::{load, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
@@ -127,12 +127,15 @@ pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
 }
 
 /// A random open course of 250–500 m: straights and arcs of R 5–25 m, at least one at 5 m,
-/// that does not come back within 25 m of its start (it would read as a lap).
+/// that never comes back within 25 m of itself (a lap would be read in it).
 pub fn random_open(rng: &mut Rng) -> TrackSpec {
     loop {
         let spec = random_open_once(rng);
+        // Points 1 m apart: any two more than 60 m apart along it are over 25 m apart.
         let pts = spec.points(1.0).unwrap();
-        if pts.iter().skip(40).all(|p| (p - pts[0]).norm() > 25.0) {
+        let apart =
+            (0..pts.len()).all(|i| (i + 60..pts.len()).all(|j| (pts[i] - pts[j]).norm() > 25.0));
+        if apart {
             return spec;
         }
     }
@@ -196,15 +199,6 @@ fn run_options(closed: bool) -> RunOptions {
         },
         ..RunOptions::default()
     }
-}
-
-/// Lap time of `track` with the shipped car, flying on a circuit and standing on an open
-/// course (as `lapsim run` does).
-pub fn lap_time_s(track: &Track) -> f64 {
-    lapsim::simulate(&my20(), track, &run_options(track.closed))
-        .unwrap()
-        .summary
-        .lap_time_s
 }
 
 /// A dense polyline and its distance, for positions at any distance along it.
@@ -454,7 +448,7 @@ fn sweep(seeds: u64, rates: &[f64], kinds: &[Kind]) -> Vec<(Case, Outcome, f64)>
                         sigma_m,
                         drift_m,
                         quantum_deg,
-                        speed_column: seed % 2 == 0,
+                        speed_column: seed.is_multiple_of(2),
                     };
                     let o = measure(&case, "geometry_sweep");
                     out.push((case, o, target));
@@ -544,4 +538,127 @@ fn summarise(r: &[(Case, Outcome, f64)]) {
             );
         }
     }
+}
+
+fn circuit(seed: u64, sigma_m: f64, drift_m: f64) -> Case {
+    Case {
+        kind: Kind::Circuit,
+        seed,
+        rate_hz: 10.0,
+        sigma_m,
+        drift_m,
+        quantum_deg: 1e-7,
+        speed_column: seed.is_multiple_of(2),
+    }
+}
+
+/// Three laps at 10 Hz, noise-free to σ = 1 m with a drift, at the default settings:
+/// within 1–2 % of the exact track's lap, its length within 0.5 %, never refused, and
+/// the reported geometry error bar covers the error. (Before the estimator these logs
+/// were +190 % at σ = 0.3 m and refused at σ = 1 m.)
+#[test]
+fn gps_circuits_of_three_laps_come_out_near_the_true_lap() {
+    for seed in [1000, 1001] {
+        for (sigma_m, drift_m, bound) in [(0.0, 0.0, 0.01), (0.3, 0.3, 0.02), (1.0, 0.5, 0.02)] {
+            let case = circuit(seed, sigma_m, drift_m);
+            let o = measure(&case, "geometry_circuit");
+            assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
+            assert!(
+                o.lap_err.abs() < bound,
+                "{case:?}: lap {:+.2} %",
+                100.0 * o.lap_err
+            );
+            assert!(
+                o.length_err.abs() < 0.005,
+                "{case:?}: length {:+.2} %",
+                100.0 * o.length_err
+            );
+            let bar = o.bar.expect("auto smoothing reports an error bar");
+            assert!(
+                bar >= o.lap_err.abs(),
+                "{case:?}: bar {bar} under the error {}",
+                o.lap_err
+            );
+        }
+    }
+}
+
+/// An open course from a standstill, noise-free at 10 Hz: within 1.5 % and its length
+/// within 0.3 %; at σ = 0.3 m still driven (within 5 %), no false hairpin at the start.
+#[test]
+fn gps_open_courses_come_out_near_the_true_lap() {
+    for seed in [1000, 1001] {
+        for (sigma_m, bound, length_bound) in [(0.0, 0.015, 0.003), (0.3, 0.05, 0.006)] {
+            let case = Case {
+                kind: Kind::Open,
+                seed,
+                rate_hz: 10.0,
+                sigma_m,
+                drift_m: sigma_m,
+                quantum_deg: 1e-7,
+                speed_column: seed.is_multiple_of(2),
+            };
+            let o = measure(&case, "geometry_open");
+            assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
+            assert!(
+                o.lap_err.abs() < bound,
+                "{case:?}: lap {:+.2} %",
+                100.0 * o.lap_err
+            );
+            assert!(
+                o.length_err.abs() < length_bound,
+                "{case:?}: length {:+.2} %",
+                100.0 * o.length_err
+            );
+        }
+    }
+}
+
+/// `lapsim run` reports the geometry error bar (text and JSON) and `lapsim track` the
+/// chosen smoothing and noise; an explicit `--smoothing` has no bar.
+#[test]
+fn the_cli_reports_the_smoothing_and_the_geometry_error_bar() {
+    let g = generate(&circuit(1000, 0.3, 0.3), "geometry_cli");
+    let track = g.path.to_str().unwrap();
+    let out = g.path.with_file_name("out");
+    let out = out.to_str().unwrap();
+    let o = lapsim_bin(&[
+        "run",
+        "--track",
+        track,
+        "--no-plots",
+        "--format",
+        "json",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let bar = json["lap_time_geometry_s"].as_f64().expect("a number");
+    let lap = json["lap_time_s"].as_f64().unwrap();
+    assert!(bar > 0.0 && bar < lap, "{bar} on {lap}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("smoothing auto: position noise"));
+    let o = lapsim_bin(&["run", "--track", track, "--no-plots", "--out", out]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("geometry      ±"));
+    let o = lapsim_bin(&[
+        "run",
+        "--track",
+        track,
+        "--no-plots",
+        "--format",
+        "json",
+        "--out",
+        out,
+        "--smoothing",
+        "2",
+    ]);
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(json["lap_time_geometry_s"].is_null());
+    let o = lapsim_bin(&["track", "--track", track, "--no-plots", "--out", out]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("smoothing     auto: position noise"),
+        "{text}"
+    );
+    assert!(text.contains("geometry      ±"), "{text}");
 }
