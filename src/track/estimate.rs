@@ -39,7 +39,7 @@ pub const BANDWIDTH_CONSTANT: f64 = 3.0;
 pub const SPACING_FLOOR: f64 = 1.5;
 
 /// Narrowest bandwidth, m: below it the fit follows the points.
-pub const MIN_BANDWIDTH_M: f64 = 0.5;
+pub const MIN_BANDWIDTH_M: f64 = 1.0;
 
 /// Widest bandwidth, m.
 pub const MAX_BANDWIDTH_M: f64 = 25.0;
@@ -469,7 +469,13 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     let rho = samples as f64 / (spacing_m * first.len() as f64);
     // Never narrower than the samples' own spacing: between samples only the penalty
     // decides, and a fit narrower than that follows each sample's rounding.
-    let floor_m = (SPACING_FLOOR / rho).max(MIN_BANDWIDTH_M);
+    // (A line with no measurable noise, written to the millimetre, has no rounding to
+    // follow: only the absolute floor.)
+    let floor_m = if noise_m > 2.0 * MIN_NOISE_M {
+        (SPACING_FLOOR / rho).max(MIN_BANDWIDTH_M)
+    } else {
+        MIN_BANDWIDTH_M
+    };
     let bandwidth_m = (BANDWIDTH_CONSTANT * (noise_m * noise_m / rho).powf(0.2))
         .clamp(floor_m, MAX_BANDWIDTH_M.max(floor_m));
     // The first reference: the first pass smoothed in sample order (noise larger than

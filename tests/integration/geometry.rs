@@ -459,6 +459,91 @@ fn sweep(seeds: u64, rates: &[f64], kinds: &[Kind]) -> Vec<(Case, Outcome, f64)>
     out
 }
 
+/// An x/y centre line of a random circuit (one pass), a point every `spacing_m`, white
+/// noise σ per axis: the lap error of the default import.
+fn measure_xy(seed: u64, spacing_m: f64, sigma_m: f64) -> Outcome {
+    let mut rng = Rng::new(seed);
+    let spec = random_circuit(&mut rng);
+    let truth = exact(&spec, 0.5);
+    let true_lap_s = lapsim::simulate(&my20(), &truth, &run_options(true))
+        .unwrap()
+        .summary
+        .lap_time_s;
+    let path = Path::new(&spec);
+    let n = (path.length_m() / spacing_m).round() as usize;
+    let mut csv = String::from("x,y\n");
+    for k in 0..n {
+        let p = path.at(k as f64 * path.length_m() / n as f64);
+        let _ = writeln!(
+            csv,
+            "{:.4},{:.4}",
+            p.x + sigma_m * gauss(&mut rng),
+            p.y + sigma_m * gauss(&mut rng)
+        );
+    }
+    let file = temp_dir("geometry_xy").join("line.csv");
+    std::fs::write(&file, csv).unwrap();
+    match load(&file, &TrackOptions::default()) {
+        Ok(l) => {
+            let t = &l.built.track;
+            let opts = run_options(t.closed);
+            let lap = lapsim::simulate(&my20(), t, &opts)
+                .unwrap()
+                .summary
+                .lap_time_s;
+            Outcome {
+                lap_err: lap / true_lap_s - 1.0,
+                length_err: t.length_m() / truth.length_m() - 1.0,
+                bar: l
+                    .built
+                    .fit
+                    .as_ref()
+                    .and_then(|f| lapsim::geometry_error_s(&my20(), f, lap, &opts))
+                    .map(|b| b / true_lap_s),
+                refused: None,
+            }
+        }
+        Err(e) => Outcome {
+            lap_err: f64::NAN,
+            length_err: f64::NAN,
+            bar: None,
+            refused: Some(e.to_string()),
+        },
+    }
+}
+
+#[test]
+#[ignore = "slow accuracy sweep: run with --ignored"]
+fn xy_accuracy_sweep() {
+    let seeds = std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4u64);
+    for spacing_m in [0.5, 2.0] {
+        for sigma_m in [0.0, 0.1, 0.3] {
+            let o: Vec<Outcome> = (0..seeds)
+                .map(|s| measure_xy(2000 + s, spacing_m, sigma_m))
+                .collect();
+            let mut errs: Vec<f64> = o.iter().map(|x| x.lap_err.abs()).collect();
+            errs.sort_by(f64::total_cmp);
+            let covered = o
+                .iter()
+                .filter(|x| x.bar.is_some_and(|b| b >= x.lap_err.abs()))
+                .count();
+            let len_worst = o.iter().map(|x| x.length_err.abs()).fold(0.0, f64::max);
+            eprintln!(
+                "| x/y every {spacing_m} m | σ {sigma_m} m | {} | median {:.2} % worst {:.2} % | length worst {:.2} % | bar covers {covered}/{} | refused {} |",
+                o.len(),
+                100.0 * errs[errs.len() / 2],
+                100.0 * errs[errs.len() - 1],
+                100.0 * len_worst,
+                o.len(),
+                o.iter().filter(|x| x.refused.is_some()).count()
+            );
+        }
+    }
+}
+
 fn report(results: &[(Case, Outcome, f64)]) {
     for (c, o, target) in results {
         eprintln!(
