@@ -5,7 +5,8 @@
 //!    accuracy column) or, without one, estimated from the points themselves: the third
 //!    difference of consecutive samples, p[i+2] − 3 p[i+1] + 3 p[i] − p[i−1], is pure
 //!    noise (variance 20 σ² per axis) wherever the line's jerk is small, which is most
-//!    of a lap; its median over the log is robust to the corners where it is not.
+//!    of a lap (its component across the line: along it, arcs and speed changes show);
+//!    its median over the log is robust to the corners' entries where it is not.
 //! 2. **One line through every measurement.** Each lap of a log (or the one line of
 //!    another source) is projected onto a reference line, giving every point a distance
 //!    s along it and an offset e across it; the laps are aligned by distance.
@@ -63,7 +64,7 @@ const RANGE_FACTOR: f64 = std::f64::consts::SQRT_2;
 const ROUNDS: usize = 5;
 
 /// Most points fitted: a longer log is thinned evenly (every k-th sample of every lap).
-const MAX_SAMPLES: usize = 200_000;
+const MAX_SAMPLES: usize = 100_000;
 
 /// Where the noise figure came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,15 +112,25 @@ impl Estimate {
     }
 }
 
-/// Position noise (per axis) of lines of consecutive samples, m: the median of the
-/// third differences' squared length over 20 · 2 ln 2 (a χ² with two degrees of
-/// freedom has median 2 ln 2). `None` with fewer than 8 differences.
+/// Position noise (per axis) of lines of consecutive samples, m: from the third
+/// difference across the line (its component normal to the chord of the four samples),
+/// whose variance is 20 σ² for white noise and whose signal is small — on an arc or a
+/// straight the third difference lies along the line, and so does a change of speed.
+/// The median of its square over 20 · 0.455 (a χ² with one degree of freedom has median
+/// 0.455) is robust to the corners' entries where it is not. `None` with fewer than 8
+/// differences.
 pub fn noise_from_points(lines: &[&[Point2<f64>]]) -> Option<f64> {
+    const CHI2_1_MEDIAN: f64 = 0.454_936;
     let mut d3: Vec<f64> = Vec::new();
     for line in lines {
         for w in line.windows(4) {
             let d = w[3].coords - 3.0 * w[2].coords + 3.0 * w[1].coords - w[0].coords;
-            d3.push(d.norm_squared());
+            let chord = w[3] - w[0];
+            let n = chord.norm();
+            if n > 0.0 {
+                let normal = Vector2::new(-chord.y, chord.x) / n;
+                d3.push(d.dot(&normal).powi(2));
+            }
         }
     }
     if d3.len() < 8 {
@@ -127,7 +138,7 @@ pub fn noise_from_points(lines: &[&[Point2<f64>]]) -> Option<f64> {
     }
     let mid = d3.len() / 2;
     let (_, median, _) = d3.select_nth_unstable_by(mid, f64::total_cmp);
-    Some((*median / (20.0 * 2.0 * std::f64::consts::LN_2)).sqrt())
+    Some((*median / (20.0 * CHI2_1_MEDIAN)).sqrt())
 }
 
 /// A Gaussian over the samples by their index (σ in samples), wrapped on a circuit and
