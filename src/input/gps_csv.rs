@@ -323,7 +323,16 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
     }
 
     let moving_pts: Vec<Point2<f64>> = keep.iter().map(|&i| points[i]).collect();
-    let split = gps::split_laps(&moving_pts, GATE_HALF_WIDTH_M);
+    // Laps are found on the line with its noise calmed: noise larger than the spacing
+    // makes the raw polyline zigzag, far longer than the line, and its lengths and gate
+    // crossings unreliable. The laps' samples are the raw ones.
+    let split = match crate::track::estimate::noise_from_points(&[&moving_pts]) {
+        Some(noise_m) if noise_m > 0.2 => gps::split_laps(
+            &crate::track::estimate::calmed(&moving_pts, noise_m),
+            GATE_HALF_WIDTH_M,
+        ),
+        _ => gps::split_laps(&moving_pts, GATE_HALF_WIDTH_M),
+    };
     Ok(GpsLog {
         name,
         path: path.into(),

@@ -141,6 +141,32 @@ pub fn noise_from_points(lines: &[&[Point2<f64>]]) -> Option<f64> {
     Some((*median / (20.0 * CHI2_1_MEDIAN)).sqrt())
 }
 
+/// The spacing of consecutive samples, m, from chords ten samples long: a noisy
+/// polyline is far longer than the line (its steps zigzag), a chord is not.
+pub fn sample_spacing_m(points: &[Point2<f64>], closed: bool) -> f64 {
+    let mut c: Vec<f64> = points
+        .windows(11)
+        .map(|w| (w[10] - w[0]).norm() / 10.0)
+        .collect();
+    if c.is_empty() {
+        length_m(points, closed) / points.len().max(1) as f64
+    } else {
+        let mid = c.len() / 2;
+        *c.select_nth_unstable_by(mid, f64::total_cmp).1
+    }
+}
+
+/// The line smoothed enough that noise of `noise_m` no longer steps it back and forth
+/// (a Gaussian of 2σ along it, by sample order): for finding laps in a noisy log, whose
+/// polyline is otherwise far longer than the line. Indices are kept.
+pub fn calmed(points: &[Point2<f64>], noise_m: f64) -> Vec<Point2<f64>> {
+    let spacing_m = sample_spacing_m(points, false);
+    if !(spacing_m > 0.0 && spacing_m.is_finite()) {
+        return points.to_vec();
+    }
+    by_index(points, false, 2.0 * noise_m / spacing_m)
+}
+
 /// A Gaussian over the samples by their index (σ in samples), wrapped on a circuit and
 /// reflected about the ends of an open line.
 fn by_index(points: &[Point2<f64>], closed: bool, sigma: f64) -> Vec<Point2<f64>> {
@@ -460,20 +486,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     };
     let lines = lines.as_slice();
     let samples: usize = lines.iter().map(|l| l.len()).sum();
-    // The spacing of the samples from chords ten samples long: a noisy polyline is far
-    // longer than the line (its steps zigzag), a chord is not.
-    let spacing_m = {
-        let mut c: Vec<f64> = first
-            .windows(11)
-            .map(|w| (w[10] - w[0]).norm() / 10.0)
-            .collect();
-        if c.is_empty() {
-            length_m(first, closed) / first.len() as f64
-        } else {
-            let mid = c.len() / 2;
-            *c.select_nth_unstable_by(mid, f64::total_cmp).1
-        }
-    };
+    let spacing_m = sample_spacing_m(first, closed);
     if !(spacing_m.is_finite() && spacing_m > 0.0) {
         return None;
     }

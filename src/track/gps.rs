@@ -22,6 +22,11 @@ pub const STANDSTILL_SPEED_MPS: f64 = 0.5;
 /// A step between two fixes faster than this is a glitch (a fix before lock, a jump), m/s.
 pub const MAX_SPEED_MPS: f64 = 150.0;
 
+/// A step shorter than this is never a glitch, m: at 25 Hz, white noise of σ = 2 m makes
+/// steps of 5 m between fixes 0.04 s apart (125 m/s), and a glitch is a jump of tens of
+/// metres.
+pub const MIN_GLITCH_M: f64 = 15.0;
+
 /// Without time, a single step longer than this is a glitch, m.
 pub const MAX_STEP_M: f64 = 100.0;
 
@@ -110,7 +115,8 @@ pub fn moving(points: &[Point2<f64>], speed_mps: Option<&[f64]>) -> Vec<usize> {
     kept
 }
 
-/// The longest run of samples without a glitch (a step faster than [`MAX_SPEED_MPS`],
+/// The longest run of samples without a glitch (a step faster than [`MAX_SPEED_MPS`] and
+/// longer than [`MIN_GLITCH_M`],
 /// or longer than [`MAX_STEP_M`] without time), as an index range. `time_s` must
 /// increase strictly (pass `None` otherwise).
 pub fn longest_clean_run(points: &[Point2<f64>], time_s: Option<&[f64]>) -> std::ops::Range<usize> {
@@ -120,7 +126,7 @@ pub fn longest_clean_run(points: &[Point2<f64>], time_s: Option<&[f64]>) -> std:
         let jump = i < points.len() && {
             let step_m = (points[i] - points[i - 1]).norm();
             match time_s {
-                Some(t) => step_m > 1.0 && step_m > MAX_SPEED_MPS * (t[i] - t[i - 1]),
+                Some(t) => step_m > MIN_GLITCH_M && step_m > MAX_SPEED_MPS * (t[i] - t[i - 1]),
                 None => step_m > MAX_STEP_M,
             }
         };
