@@ -18,7 +18,7 @@
 //!    penalty is reweighted each round so that a curvature step well above the typical
 //!    one (a corner's entry) costs less (towards a total-variation penalty: straights
 //!    and arcs). Five rounds re-take the reference from the last fit; the first
-//!    reference is the first pass smoothed in sample order. A circuit is fitted as
+//!    reference is the first pass smoothed in sample order, then along its length. A circuit is fitted as
 //!    periodic (the data wrap around), so its ends are matched, never joined by a false
 //!    hairpin.
 //! 4. **The penalty from the noise.** With ρ points per metre (all laps), the fit's
@@ -507,7 +507,13 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     // polyline's length would follow) enough that its tangents are good; the rounds
     // take out the corners this shrinks.
     let sigma_ref = (1.5 * bandwidth_m).clamp(1.0, 5.0);
-    let start = by_index(first, closed, sigma_ref / spacing_m);
+    // Then along its length, for where the samples bunch up (a slow start).
+    let start = super::smooth::gaussian(
+        &by_index(first, closed, sigma_ref / spacing_m),
+        closed,
+        sigma_ref,
+        GRID_M,
+    );
     let mut reference = Reference::new(&start, closed);
     let weight = 1.0 / (noise_m * noise_m);
     let lambda_at = |h: f64| rho * weight * h.powi(6);
