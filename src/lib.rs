@@ -85,21 +85,17 @@ pub fn simulate_with<V: vehicle::VehicleModel + ?Sized>(
 }
 
 /// How far the lap time of `lap_time_s` on `fit`'s track could move from the geometry's
-/// uncertainty, s: the larger change of lap time on the tracks fitted at the ends of the
-/// estimator's plausible range (half and twice its bandwidth;
-/// [`track::source::GeometryFit::range`]). Two extra solves; `None` when there is no
-/// range (an exact source, an explicit `--smoothing`) or one of them cannot be driven.
+/// uncertainty, s: the change of lap time on the track fitted at the wide end of the
+/// estimator's plausible range ([`track::source::GeometryFit::wider`], √2 times its
+/// bandwidth), times [`track::source::GEOMETRY_ERROR_FACTOR`]. One extra solve; `None`
+/// when there is no such track (an exact source, an explicit `--smoothing`) or it cannot
+/// be driven.
 pub fn geometry_error_s(
     car: &CarSpec,
     fit: &track::source::GeometryFit,
     lap_time_s: f64,
     opts: &RunOptions,
 ) -> Option<f64> {
-    let mut worst: Option<f64> = None;
-    for t in &fit.range {
-        let lap = simulate(car, t, opts).ok()?;
-        let d = (lap.summary.lap_time_s - lap_time_s).abs();
-        worst = Some(worst.map_or(d, |w: f64| w.max(d)));
-    }
-    worst.map(|w| w * track::source::GEOMETRY_ERROR_FACTOR)
+    let lap = simulate(car, fit.wider.as_ref()?, opts).ok()?;
+    Some((lap.summary.lap_time_s - lap_time_s).abs() * track::source::GEOMETRY_ERROR_FACTOR)
 }

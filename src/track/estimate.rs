@@ -24,8 +24,8 @@
 //! 4. **The penalty from the noise.** With ρ points per metre (all laps), the fit's
 //!    bandwidth is h = C (σ²/ρ)^(1/5) (the bandwidth that balances the curvature's noise,
 //!    ∝ σ/√(ρ h⁵), against its bias), λ = (ρ/σ²) h⁶, so more noise or fewer samples
-//!    smooth more; never narrower than 1.5 sample spacings. The same fit at h/√2 and
-//!    h√2 shows what the geometry's uncertainty can do to the lap.
+//!    smooth more; never narrower than 1.5 sample spacings (1 m at least). The same fit
+//!    at h√2 shows what the geometry's uncertainty can do to the lap.
 //!
 //! Every step is O(n) in the points, plus O(K) in the grid nodes.
 
@@ -57,7 +57,7 @@ const EDGES: bool = true;
 /// A curvature step this many times the median step is an edge.
 const EDGE_FACTOR: f64 = 2.0;
 
-/// The plausible range of the bandwidth: from h / this to h × this.
+/// The wide end of the plausible bandwidth: h × this.
 const RANGE_FACTOR: f64 = std::f64::consts::SQRT_2;
 
 /// Rounds of re-referencing.
@@ -80,8 +80,8 @@ pub enum NoiseFrom {
 pub struct Estimate {
     /// The fitted line, evenly spaced (a circuit does not repeat its first point), m.
     pub points_m: Vec<Point2<f64>>,
-    /// The same fit at half and at twice the bandwidth: the plausible range.
-    pub range_m: [Vec<Point2<f64>>; 2],
+    /// The same fit at √2 times the bandwidth (the wide end of its plausible range).
+    pub wider_m: Vec<Point2<f64>>,
     /// Position noise (standard deviation per axis) used, m.
     pub noise_m: f64,
     /// Where that figure came from.
@@ -535,20 +535,12 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         );
         reference = Reference::new(&fitted, closed);
     }
-    // The plausible range: the last round at half and twice the bandwidth.
+    // The wide end of the plausible range: the last round at √2 times the bandwidth.
     data.clear();
     for line in lines {
         reference.project(line, &mut data);
     }
-    let lo = solve(
-        &reference,
-        &data,
-        weight,
-        lambda_at(RANGE_FACTOR.recip() * bandwidth_m),
-        pad_m,
-        EDGES,
-    );
-    let hi = solve(
+    let wider = solve(
         &reference,
         &data,
         weight,
@@ -558,7 +550,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     );
     Some(Estimate {
         points_m: fitted,
-        range_m: [lo, hi],
+        wider_m: wider,
         noise_m,
         noise_from,
         bandwidth_m,

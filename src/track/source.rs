@@ -100,13 +100,13 @@ impl std::fmt::Display for Smoothing {
     }
 }
 
-/// The geometry error bar is this many times the larger lap-time change between the
-/// fit and the fits at the ends of its plausible range (calibrated on the 144 generated logs
-/// of `tests/integration/geometry.rs` the sweep drives: the true error over the range's
-/// change is under 3.2 in 90 % of them).
-pub const GEOMETRY_ERROR_FACTOR: f64 = 3.2;
+/// The geometry error bar is this many times the lap-time change between the fit and the
+/// fit at √2 times its bandwidth (calibrated on the 152 driven generated logs of
+/// `tests/integration/geometry.rs`'s sweep: the true error over that change is under 3.5
+/// in 90 % of them).
+pub const GEOMETRY_ERROR_FACTOR: f64 = 3.5;
 
-/// What the geometry estimator chose, and the tracks at the ends of its plausible range.
+/// What the geometry estimator chose, and the track at the wide end of its plausible range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometryFit {
     /// Position noise used (per axis), m.
@@ -117,9 +117,9 @@ pub struct GeometryFit {
     pub bandwidth_m: f64,
     /// Passes of the line (laps) fitted together.
     pub passes: usize,
-    /// The track fitted at half and at twice the bandwidth (for the geometry error bar);
-    /// empty where one of them could not be built.
-    pub range: Vec<Track>,
+    /// The track fitted at √2 times the bandwidth (for the geometry error bar); `None`
+    /// where it could not be built.
+    pub wider: Option<Track>,
 }
 
 /// A built track and what was noticed on the way.
@@ -349,25 +349,19 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     match super::estimate::estimate(&lines, closed, position_noise_m) {
                         Some(e) => {
                             notes.push(e.note());
-                            let range = e
-                                .range_m
-                                .iter()
-                                .filter_map(|r| {
-                                    Track::from_points(
-                                        &name,
-                                        &resample_spline(r, closed, p.element_length_m),
-                                        closed,
-                                    )
-                                    .ok()
-                                })
-                                .collect::<Vec<_>>();
+                            let wider = Track::from_points(
+                                &name,
+                                &resample_spline(&e.wider_m, closed, p.element_length_m),
+                                closed,
+                            )
+                            .ok();
                             fit = Some(GeometryFit {
                                 noise_m: e.noise_m,
                                 noise_from_source: e.noise_from
                                     == super::estimate::NoiseFrom::Source,
                                 bandwidth_m: e.bandwidth_m,
                                 passes: e.passes,
-                                range: if range.len() == 2 { range } else { Vec::new() },
+                                wider,
                             });
                             e.points_m
                         }
