@@ -139,3 +139,19 @@ pub fn simulate_with<V: vehicle::VehicleModel + ?Sized>(
     let profile = solver::solve(track, &segments, vehicle, &opts.solver)?;
     Lap::new(track, segments, &profile, vehicle).computed()
 }
+
+/// How far the lap time of `lap_time_s` on `fit`'s track could move from the geometry's
+/// uncertainty, s: the change of lap time on the track fitted at the wide end of the
+/// estimator's plausible range ([`track::source::GeometryFit::wider`], √2 times its
+/// bandwidth), times [`track::source::GEOMETRY_ERROR_FACTOR`]. One extra solve; `None`
+/// when there is no such track (an exact source, an explicit `--smoothing`) or it cannot
+/// be driven.
+pub fn geometry_error_s(
+    car: &CarSpec,
+    fit: &track::source::GeometryFit,
+    lap_time_s: f64,
+    opts: &RunOptions,
+) -> Option<f64> {
+    let lap = simulate(car, fit.wider.as_ref()?, opts).ok()?;
+    Some((lap.summary.lap_time_s - lap_time_s).abs() * track::source::GEOMETRY_ERROR_FACTOR)
+}

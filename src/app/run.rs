@@ -33,6 +33,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
         overrides: l.overrides.iter().map(|o| o.to_string()).collect(),
         lap_time_error_s: refined.error_s,
         lap_tolerance_s: args.lap_tolerance,
+        lap_time_geometry_s: l
+            .fit
+            .as_ref()
+            .and_then(|f| lapsim::geometry_error_s(&car, f, lap.summary.lap_time_s, &l.opts)),
     };
     let json = output::summary::json_text(&lap, &info);
     let mut files = vec![

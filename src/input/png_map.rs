@@ -109,7 +109,12 @@ pub fn from_bytes(
             return Err(fail(format!("the start pixel ({x}, {y}) is not a number")));
         }
     }
-    let processing = processing(opts, side)?;
+    let mut processing = processing(opts, side)?;
+    // The extraction already smooths along the line as far as the scale and the edges
+    // need (src/track/raster): auto adds nothing, and a further fit would round corners.
+    if processing.smoothing == crate::track::source::Smoothing::Auto {
+        processing.smoothing = crate::track::source::Smoothing::Gaussian { sigma_m: 0.0 };
+    }
     let ropts = RasterOptions {
         colour,
         tolerance,

@@ -25,6 +25,9 @@ pub struct RunInfo {
     pub lap_time_error_s: f64,
     /// The lap tolerance asked for with `--lap-tolerance`, s, if any.
     pub lap_tolerance_s: Option<f64>,
+    /// How much the lap time could move from the geometry's uncertainty, s (`None` for
+    /// exact geometry or an explicit `--smoothing`).
+    pub lap_time_geometry_s: Option<f64>,
 }
 
 /// The summary object: the lap's [`Summary`] (its keys first, then `car` and `track`:
@@ -54,6 +57,9 @@ pub struct SummaryJson<'a> {
     pub lap_time_error_s: f64,
     /// The lap tolerance asked for, s (`null` without `--lap-tolerance`).
     pub lap_tolerance_s: Option<f64>,
+    /// How much the lap time could move from the geometry's uncertainty, s (null for
+    /// exact geometry or an explicit `--smoothing`).
+    pub lap_time_geometry_s: Option<f64>,
 }
 
 /// The summary object of a run.
@@ -70,6 +76,7 @@ pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         overrides: &info.overrides,
         lap_time_error_s: info.lap_time_error_s,
         lap_tolerance_s: info.lap_tolerance_s,
+        lap_time_geometry_s: info.lap_time_geometry_s,
     }
 }
 
@@ -125,6 +132,11 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
         p = s.max_power_kw,
         e = s.energy_kwh,
     );
+    if let Some(g) = info.lap_time_geometry_s {
+        text.push_str(&format!(
+            "geometry      ±{g:.3} s   (how far the lap time could move from the track's estimated shape)\n"
+        ));
+    }
     if !info.overrides.is_empty() {
         text.push_str(&format!("overrides     {}\n", info.overrides.join(", ")));
     }

@@ -24,6 +24,8 @@ mod envelope;
 mod events;
 /// Inputs the fuzzers found (crashes, hangs, memory), now clear errors.
 mod fuzz_regressions;
+/// GPS logs of known geometry through the default import: lap time, length, error bar.
+mod geometry;
 /// The track seam: formats by extension and header, sidecars, flags that do not apply.
 mod import;
 /// The binary from an empty folder: the built-in cars, tracks, rules and field.
