@@ -155,7 +155,16 @@ fn main() {
         black_box(lapsim::output::csv::velocity_csv(&lap));
     });
     case("plots: all five PNGs", "1600 × 900".into(), &mut || {
-        black_box(plot::all(&lap, &autocross, "MY20 on autocross", None).unwrap());
+        black_box(
+            plot::all(
+                &lap,
+                &autocross,
+                "MY20 on autocross",
+                &plot::lap_timing(&lap),
+                None,
+            )
+            .unwrap(),
+        );
     });
     let course = lapsim::prepared::Prepared::new(&autocross, RunOptions::default());
     let masses: Vec<lapsim::car::Override> = (0..1000)

@@ -93,7 +93,13 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         };
         files.push((
             "compare_speed.png",
-            plot::velocity_png(&lap, &title, plot::VelocityAxis::Distance, Some(&shifted))?,
+            plot::velocity_png(
+                &lap,
+                &title,
+                &plot::lap_timing(&lap),
+                plot::VelocityAxis::Distance,
+                Some(&shifted),
+            )?,
         ));
         files.push(("compare_delta.png", plot::delta_png(&cmp, &title)?));
     }

@@ -41,7 +41,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
     ];
     if !args.output.no_plots {
         let title = format!("{} on {}", info.car, info.track);
-        files.extend(output::plot::all(&lap, &l.track, &title, log.as_ref())?);
+        let timing = output::plot::lap_timing(&lap);
+        files.extend(output::plot::all(
+            &lap,
+            &l.track,
+            &title,
+            &timing,
+            log.as_ref(),
+        )?);
     }
     let written = output::write_files(&args.output.out_dir(crate::cli::DEFAULT_OUT), &files)?;
     let text = match args.output.format {

@@ -26,7 +26,14 @@ fn count(img: &image::RgbImage, pred: impl Fn([u8; 3]) -> bool) -> usize {
 fn every_plot_of_the_autocross_decodes_and_shows_its_content() {
     let track = shipped("autocross");
     let lap = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap();
-    let plots = plot::all(&lap, &track, "MY20 on autocross", None).unwrap();
+    let plots = plot::all(
+        &lap,
+        &track,
+        "MY20 on autocross",
+        &plot::lap_timing(&lap),
+        None,
+    )
+    .unwrap();
     let names: Vec<_> = plots.iter().map(|(n, _)| *n).collect();
     assert_eq!(
         names,
@@ -257,5 +264,39 @@ fn a_log_without_the_columns_or_going_backwards_is_refused() {
         assert_eq!(o.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(name) && err.contains(needle), "{name}: {err}");
         assert!(!dir.join("o").exists(), "{name}: no output written");
+    }
+}
+
+#[test]
+fn the_finish_label_of_a_straight_is_not_cut_at_the_image_edge() {
+    // The straight's finish is at the right edge of its map: its label goes on its left.
+    let track = shipped("acceleration");
+    assert!(!track.closed);
+    let lap = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap();
+    let timing = plot::lap_timing(&lap);
+    for (name, png) in [
+        (
+            "segments",
+            plot::segments_png(&lap, &track, "straight").unwrap(),
+        ),
+        (
+            "track_speed",
+            plot::track_speed_png(&lap, &track, "straight", &timing).unwrap(),
+        ),
+    ] {
+        let img = decode(&png);
+        let (w, h) = img.dimensions();
+        // Nothing dark (text) in the last 40 px of the map (the 24 px margin and the plot's
+        // edge; the speed map's ends at its colour bar) beside the track: the finish mark
+        // is 65 px in from the edge and its label went on from it to the right.
+        let right = if name == "segments" { w } else { w - 160 };
+        let dark = (right - 40..right)
+            .flat_map(|x| (h / 3..2 * h / 3).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c < 90))
+            .count();
+        assert_eq!(
+            dark, 0,
+            "{name}: dark pixels at the right edge beside the finish"
+        );
     }
 }

@@ -54,29 +54,47 @@ pub(super) const PALETTE: [RGBColor; 10] = [
 const LOGGED: RGBColor = RGBColor(240, 140, 0);
 
 /// The plots of a run: (file name, PNG bytes), in a fixed order; a logged speed, where
-/// known, is overlaid on the velocity plots.
+/// known, is overlaid on the velocity plots. `title` names car and course; `timing`
+/// says what time the plotted lap stands for, after the title of the velocity and speed
+/// plots: [`lap_timing`] for a lap, or what an event scores and which part of its run
+/// is shown (an acceleration run is timed from the line, not from staging).
 pub fn all(
     lap: &Lap,
     track: &Track,
     title: &str,
+    timing: &str,
     log: Option<&SpeedLog>,
 ) -> Result<Vec<(&'static str, Vec<u8>)>> {
+    let velocity = |axis| velocity_png(lap, title, timing, axis, log);
     Ok(vec![
+        ("velocity_distance.png", velocity(VelocityAxis::Distance)?),
+        ("velocity_time.png", velocity(VelocityAxis::Time)?),
+        ("velocity_element.png", velocity(VelocityAxis::Element)?),
         (
-            "velocity_distance.png",
-            velocity_png(lap, title, VelocityAxis::Distance, log)?,
+            "track_speed.png",
+            track_speed_png(lap, track, title, timing)?,
         ),
-        (
-            "velocity_time.png",
-            velocity_png(lap, title, VelocityAxis::Time, log)?,
-        ),
-        (
-            "velocity_element.png",
-            velocity_png(lap, title, VelocityAxis::Element, log)?,
-        ),
-        ("track_speed.png", track_speed_png(lap, track, title)?),
         ("segments.png", segments_png(lap, track, title)?),
     ])
+}
+
+/// The timing phrase of a plotted lap that is the whole of what is timed: `lap 49.045 s`.
+pub fn lap_timing(lap: &Lap) -> String {
+    format!("lap {:.3} s", lap.summary.lap_time_s)
+}
+
+/// The title font size at which `caption` fits `width_px` (less two margins): the
+/// usual size, or smaller for a long caption, so that no title is cut at the edges.
+fn title_px(area: &Area, caption: &str, width_px: u32) -> u32 {
+    let room = width_px.saturating_sub(2 * 24) as f64;
+    let at_full = area
+        .estimate_text_size(caption, &font(TITLE_PX))
+        .map_or(0, |(w, _)| w) as f64;
+    if at_full <= room || at_full <= 0.0 {
+        TITLE_PX
+    } else {
+        ((TITLE_PX as f64 * room / at_full).floor() as u32).max(TICK_PX)
+    }
 }
 
 fn register_font() {

@@ -134,46 +134,121 @@ fn element_line(track: &Track, e: usize, colour: RGBColor) -> PathElement<(f64, 
     )
 }
 
-/// A title centred at the top of `area`.
+/// A title centred at the top of `area`, smaller where it would not fit.
 fn draw_title(area: &Area, caption: &str) -> Result<(), String> {
     let w = area.dim_in_pixel().0;
-    let style = font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Top));
+    let px = super::title_px(area, caption, w);
+    let style = font(px).pos(Pos::new(HPos::Center, VPos::Top));
     area.draw_text(caption, &style, ((w / 2) as i32, MARGIN_PX as i32))
         .map_err(err)
 }
 
-/// The start: a black ring and a label; on an open track, the finish too.
+/// Room a start or finish label needs beside its mark, px.
+const LABEL_ROOM_PX: i32 = 140;
+/// Marks closer than this share one label, px.
+const SHARED_LABEL_PX: i32 = 40;
+
+/// A label beside a mark: its text and which side of the mark it is on.
+#[derive(Debug, Clone, PartialEq)]
+struct Label {
+    text: &'static str,
+    /// True for the right of the mark (where there is room), false for the left.
+    right: bool,
+}
+
+/// The labels of the start (at `start_px`) and of the finish of an open track (at
+/// `finish_px`) on a plot spanning `plot_x_px`: each on the right of its mark unless that
+/// would run past the plot's right edge; one "start / finish" where the finish is at the
+/// start (laps of a circuit driven as one run), not two labels over each other.
+fn end_labels(
+    start_px: (i32, i32),
+    finish_px: Option<(i32, i32)>,
+    plot_x_px: std::ops::Range<i32>,
+) -> (Label, Option<Label>) {
+    let right = |x: i32| x + LABEL_ROOM_PX <= plot_x_px.end;
+    let near = |(ax, ay): (i32, i32), (bx, by): (i32, i32)| {
+        (ax - bx).abs() < SHARED_LABEL_PX && (ay - by).abs() < SHARED_LABEL_PX
+    };
+    match finish_px {
+        Some(f) if near(start_px, f) => (
+            Label {
+                text: "start / finish",
+                right: start_px.0 + 2 * LABEL_ROOM_PX <= plot_x_px.end,
+            },
+            None,
+        ),
+        Some(f) => (
+            Label {
+                text: "start",
+                right: right(start_px.0),
+            },
+            Some(Label {
+                text: "finish",
+                right: right(f.0),
+            }),
+        ),
+        None => (
+            Label {
+                text: "start",
+                right: right(start_px.0),
+            },
+            None,
+        ),
+    }
+}
+
+/// `label` beside the mark at `at`, above it (`vpos` Bottom) or below it (Top).
+fn draw_label(
+    chart: &mut MapChart,
+    label: &Label,
+    at: (f64, f64),
+    vpos: VPos,
+) -> Result<(), String> {
+    let (text, hpos) = if label.right {
+        (format!("  {}", label.text), HPos::Left)
+    } else {
+        (format!("{}  ", label.text), HPos::Right)
+    };
+    let style = font(AXIS_PX).pos(Pos::new(hpos, vpos));
+    chart
+        .draw_series([Text::new(text, at, style)])
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The start: a black ring and a label; on an open track, the finish too (a square).
 fn mark_start(chart: &mut MapChart, track: &Track) -> Result<(), String> {
     let s = (track.start.x, track.start.y);
     chart
         .draw_series([Circle::new(s, 11, BLACK.stroke_width(3))])
         .map_err(err)?;
-    let style = font(AXIS_PX).pos(Pos::new(HPos::Left, VPos::Bottom));
-    chart
-        .draw_series([Text::new("  start", s, style)])
-        .map_err(err)?;
-    if !track.closed {
-        if let Some(end) = track.elements.last().map(|e| (e.end.x, e.end.y)) {
-            chart
-                .draw_series([
-                    EmptyElement::at(end) + Rectangle::new([(-8, -8), (8, 8)], BLACK.filled())
-                ])
-                .map_err(err)?;
-            let style = font(AXIS_PX).pos(Pos::new(HPos::Left, VPos::Top));
-            chart
-                .draw_series([Text::new("  finish", end, style)])
-                .map_err(err)?;
-        }
+    let end = match track.closed {
+        true => None,
+        false => track.elements.last().map(|e| (e.end.x, e.end.y)),
+    };
+    if let Some(end) = end {
+        chart
+            .draw_series([
+                EmptyElement::at(end) + Rectangle::new([(-8, -8), (8, 8)], BLACK.filled())
+            ])
+            .map_err(err)?;
+    }
+    let (start_label, finish_label) = end_labels(
+        chart.backend_coord(&s),
+        end.map(|p| chart.backend_coord(&p)),
+        chart.plotting_area().get_pixel_range().0,
+    );
+    draw_label(chart, &start_label, s, VPos::Bottom)?;
+    if let (Some(label), Some(end)) = (finish_label, end) {
+        draw_label(chart, &label, end, VPos::Top)?;
     }
     Ok(())
 }
 
-/// The track coloured by average speed per element, with a colour bar in m/s.
-pub fn track_speed_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
-    let caption = format!(
-        "{title} — speed on track, lap {:.3} s",
-        lap.summary.lap_time_s
-    );
+/// The track coloured by average speed per element, with a colour bar in m/s; titled
+/// "`title` — speed on track, `timing`" (see [`super::all`]).
+pub fn track_speed_png(lap: &Lap, track: &Track, title: &str, timing: &str) -> Result<Vec<u8>> {
+    let caption = format!("{title} — speed on track, {timing}");
     let w = fitted_width(track, BAR_PX, &caption);
     render_map(w, |root| {
         let (map, bar) = root.split_horizontally(w - BAR_PX);
@@ -282,4 +357,32 @@ pub fn segments_png(lap: &Lap, track: &Track, title: &str) -> Result<Vec<u8>> {
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_finish_at_the_plot_edge_is_labelled_on_its_left() {
+        // The acceleration straight: start at the left, finish at the right edge.
+        let (start, finish) = end_labels((130, 450), Some((1500, 450)), 120..1560);
+        assert!(start.right && start.text == "start");
+        let finish = finish.expect("an open track has a finish label");
+        assert!(!finish.right && finish.text == "finish");
+        // With room on the right, the label goes there.
+        let (_, finish) = end_labels((130, 450), Some((900, 450)), 120..1560);
+        assert!(finish.unwrap().right);
+    }
+
+    #[test]
+    fn a_finish_at_the_start_shares_one_label() {
+        // Laps of a circuit as one open run end where they start.
+        let (start, finish) = end_labels((800, 380), Some((803, 378)), 120..1300);
+        assert_eq!(start.text, "start / finish");
+        assert_eq!(finish, None);
+        // A closed track has no finish at all.
+        let (start, finish) = end_labels((800, 380), None, 120..1300);
+        assert_eq!((start.text, finish), ("start", None));
+    }
 }

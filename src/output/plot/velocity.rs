@@ -1,7 +1,7 @@
 //! Speed against distance, time or element number (thesis §2.7.1, fig. 3-2 to 3-9), with
 //! the segment boundaries and the apexes marked.
 
-use super::{err, font, legend, render, Area, APEX, BOUNDARY, LINE, LOGGED, TITLE_PX};
+use super::{err, font, legend, render, Area, APEX, BOUNDARY, LINE, LOGGED};
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::logged::SpeedLog;
@@ -49,15 +49,18 @@ impl VelocityAxis {
     }
 }
 
-/// A velocity plot of `lap`; `title` names car and track; a logged speed, if given, is
-/// drawn beside the simulated one (thesis fig. 3-10).
+/// A velocity plot of `lap`, titled "`title` — `timing`" (`title` names car and track,
+/// `timing` what time the lap stands for: [`super::lap_timing`] for a lap); a logged
+/// speed, if given, is drawn beside the simulated one (thesis fig. 3-10).
 pub fn velocity_png(
     lap: &Lap,
     title: &str,
+    timing: &str,
     axis: VelocityAxis,
     log: Option<&SpeedLog>,
 ) -> Result<Vec<u8>> {
-    render(|root| draw(root, lap, title, axis, log))
+    let caption = format!("{title} — {timing}");
+    render(|root| draw(root, lap, &caption, axis, log))
 }
 
 /// Where a logged sample at `distance_m` / `time_s` lies on the axis.
@@ -86,7 +89,7 @@ fn log_x(axis: VelocityAxis, lap: &Lap, distance_m: f64, time_s: f64) -> f64 {
 fn draw(
     root: &Area,
     lap: &Lap,
-    title: &str,
+    caption: &str,
     axis: VelocityAxis,
     log: Option<&SpeedLog>,
 ) -> Result<(), String> {
@@ -102,9 +105,9 @@ fn draw(
     let x_max = axis.node(lap, n).max(log_x_max).max(1e-9);
     let log_v_max = log.map_or(0.0, |l| l.speed_mps.iter().copied().fold(0.0, f64::max));
     let v_max = lap.summary.max_speed_mps.max(log_v_max).max(1.0) * 1.08;
-    let caption = format!("{title} — lap {:.3} s", lap.summary.lap_time_s);
+    let title_px = super::title_px(root, caption, root.dim_in_pixel().0);
     let mut chart = ChartBuilder::on(root)
-        .caption(caption, font(TITLE_PX))
+        .caption(caption, font(title_px))
         .margin(24)
         .x_label_area_size(70)
         .y_label_area_size(90)
