@@ -64,6 +64,22 @@ fn usage_error(e: clap::Error) -> ExitCode {
         }
         line.push_str(part);
     }
+    if e.kind() == clap::error::ErrorKind::UnknownArgument {
+        if let Some(hint) = set_hint(std::env::args().skip(1)) {
+            line.push_str("; ");
+            line.push_str(&hint);
+        }
+    }
     eprintln!("lapsim: error: {line} (see lapsim --help)");
     ExitCode::from(2)
+}
+
+/// For `--set mass_kg 250` (the value as a word of its own, which clap then finds
+/// unexpected): that `--set` takes `KEY=VALUE` in one word.
+fn set_hint(args: impl Iterator<Item = String>) -> Option<String> {
+    let args: Vec<String> = args.collect();
+    args.windows(3).find_map(|w| {
+        let spaced = w[0] == "--set" && !w[1].contains('=') && !w[2].starts_with('-');
+        spaced.then(|| format!("--set takes KEY=VALUE as one word: --set {}={}", w[1], w[2]))
+    })
 }

@@ -86,9 +86,17 @@ fn setup(args: &EventsArgs) -> Result<Setup> {
         smoothing_m,
         ..opts.clone()
     };
-    let autocross = load_track(&args.autocross, &smoothed(args.autocross_smoothing))?;
+    let autocross = load_track(
+        &args.autocross,
+        &smoothed(args.autocross_smoothing),
+        "autocross-smoothing",
+    )?;
     let endurance_path = shipped(&args.endurance, "tracks");
-    let endurance = load_track(&endurance_path, &smoothed(args.endurance_smoothing))?;
+    let endurance = load_track(
+        &endurance_path,
+        &smoothed(args.endurance_smoothing),
+        "endurance-smoothing",
+    )?;
     if !endurance.closed {
         return Err(Error::Track {
             source_name: endurance_path.display().to_string(),
@@ -126,10 +134,46 @@ fn setup(args: &EventsArgs) -> Result<Setup> {
     })
 }
 
-fn load_track(path: &Path, opts: &TrackOptions) -> Result<Track> {
-    let loaded = lapsim::input::tracks::load(&shipped(path, "tracks"), opts)?;
-    note(&loaded.built.notes);
+/// Load a course; `smoothing_flag` is its smoothing flag here, named in its notes and
+/// errors where the track builder names `run`'s and `track`'s `--smoothing` (which
+/// `events` does not have).
+fn load_track(path: &Path, opts: &TrackOptions, smoothing_flag: &str) -> Result<Track> {
+    let flag = |text: &str| with_smoothing_flag(text, smoothing_flag);
+    let loaded =
+        lapsim::input::tracks::load(&shipped(path, "tracks"), opts).map_err(|e| match e {
+            Error::Track {
+                source_name,
+                message,
+            } => Error::Track {
+                source_name,
+                message: flag(&message),
+            },
+            other => other,
+        })?;
+    let notes: Vec<String> = loaded.built.notes.iter().map(|n| flag(n)).collect();
+    note(&notes);
     Ok(loaded.built.track)
+}
+
+/// `text` with each mention of the flag `--smoothing` (not of a longer flag such as
+/// `--smoothing-foo`) naming `--{flag}` instead.
+fn with_smoothing_flag(text: &str, flag: &str) -> String {
+    const FLAG: &str = "--smoothing";
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(FLAG) {
+        let after = &rest[i + FLAG.len()..];
+        out.push_str(&rest[..i]);
+        if after.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+            out.push_str(FLAG);
+        } else {
+            out.push_str("--");
+            out.push_str(flag);
+        }
+        rest = after;
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The JSON of one competition.
@@ -651,6 +695,27 @@ mod tests {
         assert!(
             !timing.contains(&t(d.time_s)),
             "not the whole run's time: {timing}"
+        );
+    }
+
+    #[test]
+    fn a_smoothing_hint_names_the_events_flag_of_its_course() {
+        let hint = "the line turns back; a noisy source may need --smoothing, e.g. 2";
+        assert_eq!(
+            with_smoothing_flag(hint, "autocross-smoothing"),
+            "the line turns back; a noisy source may need --autocross-smoothing, e.g. 2"
+        );
+        assert_eq!(
+            with_smoothing_flag(
+                "--smoothing 4 leaves; a wider --smoothing",
+                "endurance-smoothing"
+            ),
+            "--endurance-smoothing 4 leaves; a wider --endurance-smoothing"
+        );
+        // Other flags are left alone.
+        assert_eq!(
+            with_smoothing_flag("see --smoothing-auto and --element-length", "x"),
+            "see --smoothing-auto and --element-length"
         );
     }
 }

@@ -378,3 +378,22 @@ fn lap_tolerance_refines_until_the_estimated_error_is_below_it_and_says_what_it_
         assert!(err.contains("lap-tolerance"), "{err}");
     }
 }
+
+#[test]
+fn a_set_value_given_as_its_own_word_is_told_to_be_key_equals_value() {
+    for command in ["run", "events", "sweep"] {
+        let o = lapsim(&[command, "--set", "mass_kg", "250"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert!(
+            err.contains("KEY=VALUE") && err.contains("--set mass_kg=250"),
+            "{command}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{command}: one line: {err}");
+    }
+    // Another stray word gets no such hint.
+    let o = lapsim(&["run", "--set", "mass_kg=250", "stray"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!err.contains("KEY=VALUE"), "{err}");
+}

@@ -564,3 +564,38 @@ fn a_file_in_the_way_of_an_event_folder_is_refused_before_anything_is_made() {
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
     assert_eq!(left.len(), 1, "only the file that was there");
 }
+
+#[test]
+fn a_course_that_folds_is_refused_naming_the_events_smoothing_flag() {
+    // A hairpin of zero radius: the line turns straight back on itself.
+    let dir = temp_dir("events_fold");
+    let course = dir.join("hairpin.csv");
+    std::fs::write(&course, "x,y\n0,0\n50,0\n100,0\n50,0\n").unwrap();
+    let course = course.to_str().unwrap();
+    for (flag, other) in [
+        ("--autocross", "--endurance-smoothing"),
+        ("--endurance", "--autocross-smoothing"),
+    ] {
+        let o = lapsim(&[
+            "events",
+            flag,
+            course,
+            "--no-plots",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {err}");
+        let own = format!("{flag}-smoothing");
+        assert!(
+            err.contains("turns back on itself") && err.contains(&own),
+            "{flag}: {err}"
+        );
+        // `events` has no --smoothing, and the other course's flag is not the cause.
+        assert!(
+            !err.contains(" --smoothing") && !err.contains(other),
+            "{flag}: {err}"
+        );
+        assert!(!dir.join("out").exists(), "{flag}: nothing written");
+    }
+}
