@@ -152,35 +152,38 @@ pub fn summarize<V: VehicleModel + ?Sized>(
     vehicle: &V,
 ) -> Summary {
     summary_of(
-        track,
+        track.length_m(),
         segments.len(),
-        profile,
         rows(track, segments, profile, vehicle),
     )
 }
 
+/// The summary of `rows` (in driving order from the start) over `distance_m`, in
+/// `segments` segments: the one computation of a [`Summary`], for a whole lap and for
+/// the first elements of one ([`Lap::head`]).
 fn summary_of(
-    track: &Track,
+    distance_m: f64,
     segments: usize,
-    profile: &Profile,
     rows: impl Iterator<Item = ElementResult>,
 ) -> Summary {
     let mut s = Summary {
         lap_time_s: 0.0,
-        distance_m: track.length_m(),
-        max_speed_mps: profile.v_mps.iter().copied().fold(0.0, f64::max),
+        distance_m,
+        max_speed_mps: 0.0,
         min_speed_mps: f64::INFINITY,
         mean_speed_mps: 0.0,
         max_power_kw: 0.0,
         energy_kwh: 0.0,
         segments,
-        elements: track.elements.len(),
+        elements: 0,
     };
     for r in rows {
         s.lap_time_s = r.time_s;
         s.energy_kwh = r.energy_kj / 3600.0;
+        s.max_speed_mps = s.max_speed_mps.max(r.v_in_mps).max(r.v_out_mps);
         s.min_speed_mps = s.min_speed_mps.min(r.v_ave_mps);
         s.max_power_kw = s.max_power_kw.max(r.power_kw);
+        s.elements += 1;
     }
     s.mean_speed_mps = s.distance_m / s.lap_time_s;
     s
@@ -258,7 +261,7 @@ impl Lap {
         vehicle: &V,
     ) -> Lap {
         let elements: Vec<ElementResult> = rows(track, &segments, profile, vehicle).collect();
-        let summary = summary_of(track, segments.len(), profile, elements.iter().copied());
+        let summary = summary_of(track.length_m(), segments.len(), elements.iter().copied());
         Lap {
             elements,
             summary,
@@ -319,24 +322,8 @@ impl Lap {
                 ..*s
             })
             .collect();
-        let mut summary = self.summary;
-        if let Some(last) = rows.last() {
-            summary.lap_time_s = last.time_s;
-            summary.distance_m = last.distance_m;
-            summary.energy_kwh = last.energy_kj / 3600.0;
-            summary.mean_speed_mps = last.distance_m / last.time_s;
-        }
-        summary.max_speed_mps = rows
-            .iter()
-            .map(|r| r.v_out_mps.max(r.v_in_mps))
-            .fold(0.0, f64::max);
-        summary.min_speed_mps = rows
-            .iter()
-            .map(|r| r.v_ave_mps)
-            .fold(f64::INFINITY, f64::min);
-        summary.max_power_kw = rows.iter().map(|r| r.power_kw).fold(0.0, f64::max);
-        summary.segments = segments.len();
-        summary.elements = n;
+        let distance_m = rows.last().map_or(0.0, |r| r.distance_m);
+        let summary = summary_of(distance_m, segments.len(), rows.iter().copied());
         Lap {
             elements: rows,
             summary,

@@ -267,6 +267,23 @@ fn event_times_match_the_core_cases_and_endurance_adds_up() {
     assert!(rel(head.summary.lap_time_s, d.laps[0].time_s + d.laps[1].time_s) < 1e-12);
     assert!(rel(head.summary.distance_m, 2.0 * c.endurance_lap.length_m()) < 1e-12);
     assert!(head.segments.iter().all(|s| s.last < head.elements.len()));
+    let energy = d.laps[0].energy_kwh + d.laps[1].energy_kwh;
+    assert!(rel(head.summary.energy_kwh, energy) < 1e-9);
+    assert_eq!(head.summary.elements, head.elements.len());
+    assert!(head.summary.max_speed_mps <= laps.endurance.summary.max_speed_mps);
+    // The head of the whole run is the run, summary and all.
+    let whole = laps.endurance.head(usize::MAX);
+    let full = laps.endurance.summary;
+    assert!(rel(whole.summary.distance_m, full.distance_m) < 1e-12);
+    assert_eq!(
+        lapsim::lap::Summary {
+            distance_m: full.distance_m,
+            mean_speed_mps: full.mean_speed_mps,
+            ..whole.summary
+        },
+        full
+    );
+    assert!(rel(whole.summary.mean_speed_mps, full.mean_speed_mps) < 1e-12);
     // Points never exceed the event's maximum, and the total is their sum.
     for e in &o.events {
         assert!(e.points >= 0.0 && e.points <= e.max_points + 1e-9, "{e:?}");
