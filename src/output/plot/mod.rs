@@ -83,10 +83,13 @@ pub fn lap_timing(lap: &Lap) -> String {
     format!("lap {:.3} s", lap.summary.lap_time_s)
 }
 
-/// The title font size at which `caption` fits `width_px` (less two margins): the
+/// Room kept clear beside a title at each side of the image, px (the plots' margin).
+const TITLE_SIDE_PX: u32 = 24;
+
+/// The title font size at which `caption` fits `width_px` (less a margin each side): the
 /// usual size, or smaller for a long caption, so that no title is cut at the edges.
 fn title_px(area: &Area, caption: &str, width_px: u32) -> u32 {
-    let room = width_px.saturating_sub(2 * 24) as f64;
+    let room = width_px.saturating_sub(2 * TITLE_SIDE_PX) as f64;
     let at_full = area
         .estimate_text_size(caption, &font(TITLE_PX))
         .map_or(0, |(w, _)| w) as f64;
