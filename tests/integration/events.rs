@@ -268,6 +268,23 @@ fn event_times_match_the_core_cases_and_endurance_adds_up() {
     assert!(rel(head.summary.lap_time_s, d.laps[0].time_s + d.laps[1].time_s) < 1e-12);
     assert!(rel(head.summary.distance_m, 2.0 * c.endurance_lap.length_m()) < 1e-12);
     assert!(head.segments.iter().all(|s| s.last < head.elements.len()));
+    let energy = d.laps[0].energy_kwh + d.laps[1].energy_kwh;
+    assert!(rel(head.summary.energy_kwh, energy) < 1e-9);
+    assert_eq!(head.summary.elements, head.elements.len());
+    assert!(head.summary.max_speed_mps <= laps.endurance.summary.max_speed_mps);
+    // The head of the whole run is the run, summary and all.
+    let whole = laps.endurance.head(usize::MAX);
+    let full = laps.endurance.summary;
+    assert!(rel(whole.summary.distance_m, full.distance_m) < 1e-12);
+    assert_eq!(
+        lapsim::lap::Summary {
+            distance_m: full.distance_m,
+            mean_speed_mps: full.mean_speed_mps,
+            ..whole.summary
+        },
+        full
+    );
+    assert!(rel(whole.summary.mean_speed_mps, full.mean_speed_mps) < 1e-12);
     // Points never exceed the event's maximum, and the total is their sum.
     for e in &o.events {
         assert!(e.points >= 0.0 && e.points <= e.max_points + 1e-9, "{e:?}");
@@ -574,4 +591,36 @@ fn a_file_in_the_way_of_an_event_folder_is_refused_before_anything_is_made() {
     assert!(err.contains("skidpad: exists and is not a folder"), "{err}");
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
     assert_eq!(left.len(), 1, "only the file that was there");
+}
+
+#[test]
+fn a_course_that_folds_is_refused_with_no_advice_of_a_flag_events_lacks() {
+    // A hairpin of zero radius: the line turns straight back on itself.
+    let dir = temp_dir("events_fold");
+    let course = dir.join("hairpin.csv");
+    std::fs::write(&course, "x,y\n0,0\n50,0\n100,0\n50,0\n").unwrap();
+    let course = course.to_str().unwrap();
+    for (flag, other) in [
+        ("--autocross", "--endurance-smoothing"),
+        ("--endurance", "--autocross-smoothing"),
+    ] {
+        let o = lapsim(&[
+            "events",
+            flag,
+            course,
+            "--no-plots",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {err}");
+        // A real reversal, not noise: no smoothing is advised at all.
+        assert!(err.contains("turns back on itself"), "{flag}: {err}");
+        // `events` has no --smoothing, and the other course's flag is not the cause.
+        assert!(
+            !err.contains(" --smoothing") && !err.contains(other),
+            "{flag}: {err}"
+        );
+        assert!(!dir.join("out").exists(), "{flag}: nothing written");
+    }
 }
