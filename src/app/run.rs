@@ -104,49 +104,43 @@ fn refine(
     let mut element_length_m = args.case.track.element_length;
     let (mut track, mut opts) = (track, opts);
     let (mut lap, mut error_s) = solve(&track, &opts)?;
-    let Some(goal_s) = args.lap_tolerance else {
-        return Ok(Refined {
-            lap,
-            track,
-            opts,
-            element_length_m,
-            error_s,
-        });
-    };
-    // A speed error below δv everywhere moves the lap by less than δv / v_mean of it:
-    // a tenth of the goal goes to the steps, the rest to the elements.
-    let asked_mps = opts.solver.tolerance_mps;
-    let step_mps = |lap: &lapsim::lap::Lap| {
-        let s = &lap.summary;
-        (0.1 * goal_s * s.mean_speed_mps / s.lap_time_s).clamp(1e-9, asked_mps)
-    };
-    loop {
-        let tolerance_mps = step_mps(&lap);
-        let converged = error_s <= goal_s && opts.solver.tolerance_mps <= tolerance_mps;
-        let finer_m = 0.5 * element_length_m;
-        if converged || finer_m < FINEST_ELEMENT_M || track.elements.len() * 2 > MAX_ELEMENTS {
-            if !converged {
+    if let Some(goal_s) = args.lap_tolerance {
+        // A speed error below δv everywhere moves the lap by less than δv / v_mean of it:
+        // a tenth of the goal goes to the steps, the rest to the elements.
+        let asked_mps = opts.solver.tolerance_mps;
+        let step_mps = |lap: &lapsim::lap::Lap| {
+            let s = &lap.summary;
+            (0.1 * goal_s * s.mean_speed_mps / s.lap_time_s).clamp(1e-9, asked_mps)
+        };
+        loop {
+            let tolerance_mps = step_mps(&lap);
+            let converged = error_s <= goal_s && opts.solver.tolerance_mps <= tolerance_mps;
+            let finer_m = 0.5 * element_length_m;
+            if converged || finer_m < FINEST_ELEMENT_M || track.elements.len() * 2 > MAX_ELEMENTS {
+                if !converged {
+                    super::note(&[format!(
+                        "--lap-tolerance {goal_s} s not reached: {error_s:.2e} s at the finest elements allowed ({element_length_m} m)"
+                    )]);
+                }
                 super::note(&[format!(
-                    "--lap-tolerance {goal_s} s not reached: {error_s:.2e} s at the finest elements allowed ({element_length_m} m)"
+                    "--lap-tolerance {goal_s} s: {element_length_m} m elements, step tolerance {:.1e} m/s, estimated error {error_s:.2e} s",
+                    opts.solver.tolerance_mps
                 )]);
+                break;
             }
-            super::note(&[format!(
-                "--lap-tolerance {goal_s} s: {element_length_m} m elements, step tolerance {:.1e} m/s, estimated error {error_s:.2e} s",
-                opts.solver.tolerance_mps
-            )]);
-            return Ok(Refined {
-                lap,
-                track,
-                opts,
-                element_length_m,
-                error_s,
-            });
+            if error_s > goal_s {
+                element_length_m = finer_m;
+                track = super::load_track_at(&args.case, element_length_m)?;
+            }
+            opts.solver.tolerance_mps = opts.solver.tolerance_mps.min(tolerance_mps);
+            (lap, error_s) = solve(&track, &opts)?;
         }
-        if error_s > goal_s {
-            element_length_m = finer_m;
-            track = super::load_track_at(&args.case, element_length_m)?;
-        }
-        opts.solver.tolerance_mps = opts.solver.tolerance_mps.min(tolerance_mps);
-        (lap, error_s) = solve(&track, &opts)?;
     }
+    Ok(Refined {
+        lap,
+        track,
+        opts,
+        element_length_m,
+        error_s,
+    })
 }

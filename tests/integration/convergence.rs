@@ -151,6 +151,14 @@ fn every_shipped_generated_track_is_within_0_05_percent_of_its_exact_lap() {
     }
 }
 
+fn random_turn(rng: &mut Rng) -> Turn {
+    if rng.below(2) == 0 {
+        Turn::Left
+    } else {
+        Turn::Right
+    }
+}
+
 /// Random pieces with lengths at any millimetre, so that the joins fall anywhere on a
 /// 0.5 m grid; `sine` adds variable-radius turns.
 fn random_spec(rng: &mut Rng, name: String, sine: bool) -> TrackSpec {
@@ -162,11 +170,7 @@ fn random_spec(rng: &mut Rng, name: String, sine: bool) -> TrackSpec {
             1 if sine => Piece::Sine {
                 length_m: rng.range(8.0, 40.0),
                 angle_deg: rng.range(20.0, 150.0),
-                turn: if rng.below(2) == 0 {
-                    Turn::Left
-                } else {
-                    Turn::Right
-                },
+                turn: random_turn(rng),
             },
             1 => Piece::Straight {
                 length_m: rng.range(2.0, 60.0),
@@ -174,11 +178,7 @@ fn random_spec(rng: &mut Rng, name: String, sine: bool) -> TrackSpec {
             _ => Piece::Arc {
                 radius_m: rng.range(4.5, 25.0),
                 angle_deg: rng.range(10.0, 180.0),
-                turn: if rng.below(2) == 0 {
-                    Turn::Left
-                } else {
-                    Turn::Right
-                },
+                turn: random_turn(rng),
             },
         })
         .collect();
