@@ -9,7 +9,7 @@
 use lapsim::car::CarSpec;
 use lapsim::lap::Lap;
 use lapsim::solver::{SolverOptions, Start};
-use lapsim::track::source::{self, Geometry, Processing, TrackSource};
+use lapsim::track::source::{self, Geometry, Processing, Smoothing, TrackSource};
 use lapsim::track::Track;
 use lapsim::{Error, RunOptions};
 use nalgebra::Point2;
@@ -187,13 +187,17 @@ pub fn closed_flag(b: u8) -> Option<bool> {
     }
 }
 
-/// One of a few element lengths and smoothing widths the binary accepts.
+/// One of a few element lengths and smoothings the binary accepts (auto, none, or a
+/// Gaussian width).
 pub fn processing(b: &mut Bytes) -> Processing {
     let element_length_m = [0.5, 0.25, 1.0, 2.0][usize::from(b.u8() % 4)];
-    let smoothing_m = [0.0, 0.0, 1.0, 2.0, 0.3, 10.0][usize::from(b.u8() % 6)];
+    let smoothing = match [-1.0, 0.0, 1.0, 2.0, 0.3, 10.0][usize::from(b.u8() % 6)] {
+        s if s < 0.0 => Smoothing::Auto,
+        sigma_m => Smoothing::Gaussian { sigma_m },
+    };
     Processing {
         element_length_m,
-        smoothing_m,
+        smoothing,
         closed: closed_flag(b.u8()),
     }
 }
