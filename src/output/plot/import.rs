@@ -202,8 +202,8 @@ pub fn smoothing_png(loaded: &Loaded) -> Result<Vec<u8>> {
         main.name, main.elements[e_min].end_distance_m
     );
     render(|root| {
-        let style = font(TITLE_PX).pos(Pos::new(HPos::Center, VPos::Top));
         let (w, _) = root.dim_in_pixel();
+        let style = font(super::title_px(root, &title, w)).pos(Pos::new(HPos::Center, VPos::Top));
         root.draw_text(&title, &style, ((w / 2) as i32, 16))
             .map_err(err)?;
         if !failed.is_empty() {
