@@ -1,0 +1,230 @@
+//! The text and JSON `lapsim events` prints, mode by mode: a competition's table and
+//! notes (with the energy budget's line) and its `events.json`; the `--vary` table; the
+//! `--sensitivity` table; and the JSON of those two modes, labelled with the car, rules
+//! and field they were computed for. Rendering only: the modes compute what is shown.
+
+use super::sensitivity::SensitivityRow;
+use super::vary::CaseResult;
+use super::Setup;
+use lapsim::car::Override;
+use lapsim::events::{Budget, Event, Outcome};
+use lapsim::sensitivity::Difference;
+use lapsim::sweep::Grid;
+use serde::Serialize;
+
+/// The JSON of one competition.
+#[derive(Serialize)]
+struct Report<'a> {
+    car: &'a str,
+    rules: &'a str,
+    field: &'a str,
+    #[serde(flatten)]
+    outcome: &'a Outcome,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy_budget: Option<&'a Budget>,
+}
+
+/// A competition's JSON (`events.json`, and what `--format json` prints).
+pub(super) fn competition_json(s: &Setup, outcome: &Outcome, budget: Option<&Budget>) -> String {
+    let report = Report {
+        car: &s.car.name,
+        rules: &s.rules.name,
+        field: &s.field.name,
+        outcome,
+        energy_budget: budget,
+    };
+    serde_json::to_string_pretty(&report).expect("events JSON") + "\n"
+}
+
+/// A competition's text: the events' table, then the notes on skidpad, endurance,
+/// efficiency and, where asked, the energy budget.
+pub(super) fn competition_text(s: &Setup, o: &Outcome, budget: Option<&Budget>) -> String {
+    let mut t = format!(
+        "{} at {} ({})\n\n{:<14}{:>12}{:>13}{:>9}{:>7}\n",
+        s.car.name, s.field.name, s.rules.name, "event", "time", "energy", "points", "max"
+    );
+    let field_best = |event| match event {
+        Event::Acceleration => Some(s.field.acceleration.tmin_s),
+        Event::Skidpad => Some(s.field.skidpad.tmin_s),
+        Event::Autocross => Some(s.field.autocross.tmin_s),
+        Event::Endurance => Some(s.field.endurance.tmin_s),
+        Event::Efficiency => None,
+    };
+    let mut any_best = false;
+    for e in &o.events {
+        let scored = match e.event {
+            Event::Endurance => Some(o.endurance.scored_time_s),
+            _ => e.time_s,
+        };
+        let best = matches!((scored, field_best(e.event)), (Some(t), Some(b)) if t <= b);
+        any_best |= best;
+        let time = e.time_s.map_or("—".to_string(), |t| format!("{t:.3} s"));
+        let energy = e
+            .energy_kwh
+            .map_or(String::new(), |k| format!("{k:.3} kWh"));
+        t.push_str(&format!(
+            "{:<14}{time:>12}{energy:>13}{:>9.1}{:>7.1}{}\n",
+            e.event.name(),
+            e.points,
+            e.max_points,
+            if best { "  *" } else { "" }
+        ));
+    }
+    let max: f64 = o.events.iter().map(|e| e.max_points).sum();
+    t.push_str(&format!(
+        "{:<14}{:>34.1}{max:>7.1}\n",
+        "total", o.total_points
+    ));
+    if any_best {
+        t.push_str("* faster than the field's best: the car sets Tmin and scores full points\n");
+    }
+    t.push('\n');
+    let d = &o.endurance;
+    let [right, left] = o.skidpad_laps_s;
+    t.push_str(&format!(
+        "skidpad       timed laps {right:.3} s right, {left:.3} s left\n"
+    ));
+    let (first, rest) = (d.laps[0], &d.laps[1..]);
+    let flying =
+        rest.iter()
+            .map(|l| l.time_s)
+            .fold(f64::NAN, |a, b| if a.is_nan() { b } else { a.max(b) });
+    t.push_str(&format!(
+        "endurance     {} lap{} of {} ({:.2} km): first {:.3} s, then {}; scored as {:.3} s over the field's {} km\n",
+        d.laps.len(),
+        if d.laps.len() == 1 { "" } else { "s" },
+        s.courses.endurance_lap.name,
+        d.distance_m / 1000.0,
+        first.time_s,
+        if rest.is_empty() {
+            "none".to_string()
+        } else {
+            format!("{flying:.3} s")
+        },
+        d.scored_time_s,
+        s.field.endurance.distance_km
+    ));
+    let f = &o.efficiency;
+    t.push_str(&format!(
+        "efficiency    {:.3} kWh = {:.2} kg CO2; factor {:.3} (min {:.3}, max {:.3}){}\n",
+        d.energy_kwh,
+        f.co2_kg,
+        f.factor,
+        f.factor_min,
+        f.factor_max,
+        if f.eligible { "" } else { ": not eligible" }
+    ));
+    if let Some(b) = budget {
+        t.push_str(&budget_line(b));
+    }
+    t
+}
+
+/// The energy budget's line of text.
+fn budget_line(b: &Budget) -> String {
+    format!(
+        "energy budget {:.3} kWh: {}; endurance {:.3} s, {:.3} kWh, {:.1} points; efficiency {:.1} points\n",
+        b.budget_kwh,
+        if b.binding {
+            format!("power limit {:.2} kW", b.power_limit_kw)
+        } else {
+            format!("does not bind at the car's {:.2} kW", b.power_limit_kw)
+        },
+        b.endurance.time_s,
+        b.endurance.energy_kwh,
+        b.endurance_points,
+        b.efficiency.points
+    )
+}
+
+/// `body` (an object) after the car, rules and field it was computed for, as JSON text.
+pub(super) fn labelled_json(s: &Setup, body: serde_json::Value) -> String {
+    let mut out = serde_json::Map::new();
+    out.insert("car".into(), s.car.name.clone().into());
+    out.insert("rules".into(), s.rules.name.clone().into());
+    out.insert("field".into(), s.field.name.clone().into());
+    if let serde_json::Value::Object(body) = body {
+        out.extend(body);
+    }
+    serde_json::to_string_pretty(&out).expect("events JSON") + "\n"
+}
+
+/// A car parameter's value as JSON.
+pub(super) fn json_value(v: &lapsim::car::Value) -> serde_json::Value {
+    use lapsim::car::Value;
+    match v {
+        // A whole number as an integer (`250`, as the CSV of a sweep writes it).
+        Value::Number(x) if x.fract() == 0.0 && x.abs() < 9.0e15 => serde_json::json!(*x as i64),
+        Value::Number(x) => serde_json::json!(x),
+        Value::Text(t) => serde_json::json!(t),
+        Value::Points(p) => serde_json::json!(p),
+    }
+}
+
+/// The `--vary` table: a row of each event's points for each case.
+pub(super) fn vary_text(s: &Setup, grid: &Grid, results: &[(Vec<Override>, CaseResult)]) -> String {
+    let varies = grid.varies();
+    let mut t = format!(
+        "{} at {} ({}): points\n\n",
+        s.car.name, s.field.name, s.rules.name
+    );
+    let width = |k: &str| k.len().max(10) + 2;
+    for v in varies {
+        t.push_str(&format!("{:<w$}", v.key(), w = width(v.key())));
+    }
+    for e in Event::ALL {
+        t.push_str(&format!("{:>13}", e.name()));
+    }
+    t.push_str(&format!("{:>9}\n", "total"));
+    for (case, r) in results {
+        for (o, v) in case.iter().zip(varies) {
+            t.push_str(&format!("{:<w$}", o.value.to_string(), w = width(v.key())));
+        }
+        match (&r.events, r.total_points) {
+            (Some(events), Some(total)) => {
+                for e in events {
+                    t.push_str(&format!("{:>13.2}", e.points));
+                }
+                t.push_str(&format!("{total:>9.2}\n"));
+            }
+            _ => t.push_str(&format!(
+                "  cannot run: {}\n",
+                r.error.as_deref().unwrap_or("")
+            )),
+        }
+    }
+    t
+}
+
+/// The `--sensitivity` table: the points a change of each parameter gains, event by event.
+pub(super) fn sensitivity_text(s: &Setup, total: f64, rows: &[SensitivityRow]) -> String {
+    let mut t = format!(
+        "{} at {} ({}): {:.1} points\npoints gained by central differences (one-sided where marked)\n\n{:<25}{:>10}{:>12}",
+        s.car.name, s.field.name, s.rules.name, total, "parameter", "value", "change"
+    );
+    for e in Event::ALL {
+        t.push_str(&format!("{:>13}", e.name()));
+    }
+    t.push_str(&format!("{:>9}\n", "total"));
+    for r in rows {
+        t.push_str(&format!("{:<25}{:>10.4}{:>12}", r.key, r.value, r.per));
+        match (&r.points, r.total_points) {
+            (Some(p), Some(total)) => {
+                for e in Event::ALL {
+                    let v = p[e.name()].as_f64().unwrap_or(f64::NAN);
+                    t.push_str(&format!("{v:>13.3}"));
+                }
+                t.push_str(&format!("{total:>9.3}"));
+                if r.difference != Difference::Central {
+                    t.push_str(&format!("  ({} difference)", r.difference.name()));
+                }
+                t.push('\n');
+            }
+            _ => t.push_str(&format!(
+                "  cannot vary: {}\n",
+                r.error.as_deref().unwrap_or("")
+            )),
+        }
+    }
+    t
+}
