@@ -87,6 +87,7 @@ pub struct Lap {
 /// tolerance only, so the node speeds can imply a little more drive than the car has
 /// (80.0005 kW on an 80 kW car): the force the step used is at most the full-throttle
 /// force at v_ave.
+#[inline]
 pub(crate) fn step_force_n<V: VehicleModel + ?Sized>(
     vehicle: &V,
     v_ave: f64,
@@ -95,7 +96,25 @@ pub(crate) fn step_force_n<V: VehicleModel + ?Sized>(
 ) -> f64 {
     let force_n = vehicle.tyre_force_n(v_ave, a_long);
     if force_n > 0.0 {
-        force_n.min(vehicle.accel_force_n(v_ave, curvature_1pm) + vehicle.drag_n(v_ave))
+        capped_drive_force_n(vehicle, v_ave, curvature_1pm, force_n)
+    } else {
+        force_n
+    }
+}
+
+/// A driving tyre force `force_n` (> 0, not NaN) at `v_ave` on curvature `curvature_1pm`, held to
+/// the full-throttle force there (the cap of [`step_force_n`]), N.
+#[inline]
+pub(crate) fn capped_drive_force_n<V: VehicleModel + ?Sized>(
+    vehicle: &V,
+    v_ave: f64,
+    curvature_1pm: f64,
+    force_n: f64,
+) -> f64 {
+    let cap_n = vehicle.accel_force_n(v_ave, curvature_1pm) + vehicle.drag_n(v_ave);
+    // `force_n.min(cap_n)` for a `force_n` that is a number (> 0): fewer instructions.
+    if cap_n < force_n {
+        cap_n
     } else {
         force_n
     }

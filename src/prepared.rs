@@ -102,39 +102,50 @@ impl<'a> Prepared<'a> {
 
 /// The numbers of [`CaseResult`] from node speeds, element by element as
 /// [`crate::lap::Lap`] computes them (average speed, constant acceleration, the vehicle's
-/// own force and power), to the same bits. Two passes: each element's time and power
-/// (independent of each other, so the compiler vectorises it), then the sums and maxima
-/// in element order.
+/// own force and power), to the same bits, in one pass that allocates nothing. Only
+/// driving elements (tyre force > 0) need the force cap and the power: a braking or
+/// coasting element draws exactly 0 W (or −0 W), and adding ±0 kJ to the energy sum
+/// (which starts at +0) leaves its bits as they are, so skipping it changes nothing.
 fn case_result<V: VehicleModel>(
     lengths_m: &[f64],
     curvatures_1pm: &[f64],
     v_mps: &[f64],
     vehicle: &V,
 ) -> CaseResult {
-    let v_out = v_mps.get(1..).unwrap_or_default();
-    let per_element: Vec<[f64; 2]> = lengths_m
-        .iter()
-        .zip(curvatures_1pm)
-        .zip(v_mps)
-        .zip(v_out)
-        .map(|(((&l, &k), &v_in), &v_out)| {
-            let v_ave = 0.5 * (v_in + v_out);
-            let a_long = (v_out * v_out - v_in * v_in) / (2.0 * l);
-            let force_n = crate::lap::step_force_n(vehicle, v_ave, a_long, k);
-            let power_w = vehicle.motor_power_w(v_ave, force_n);
-            [l / v_ave, power_w / 1000.0]
-        })
-        .collect();
+    // Equal lengths up front, so the loop indexes without checks.
+    let n = lengths_m
+        .len()
+        .min(curvatures_1pm.len())
+        .min(v_mps.len().saturating_sub(1));
+    let (ls, ks, vs) = (&lengths_m[..n], &curvatures_1pm[..n], &v_mps[..n]);
+    let v_outs = v_mps.get(1..n + 1).unwrap_or_default();
     let (mut time_s, mut energy_kj, mut max_power_kw) = (0.0, 0.0, 0.0);
-    for &[dt, p] in &per_element {
+    // `>` keeps the larger and skips NaN, as `f64::max` does.
+    let mut max_speed_mps = 0.0;
+    for i in 0..v_outs.len() {
+        let (l, v_in, v_out) = (ls[i], vs[i], v_outs[i]);
+        if v_in > max_speed_mps {
+            max_speed_mps = v_in;
+        }
+        let v_ave = 0.5 * (v_in + v_out);
+        let dt = l / v_ave;
         time_s += dt;
-        energy_kj += p * dt;
-        // `>` keeps the larger and skips NaN, as `f64::max` does.
-        if p > max_power_kw {
-            max_power_kw = p;
+        let a_long = (v_out * v_out - v_in * v_in) / (2.0 * l);
+        let tyre_force_n = vehicle.tyre_force_n(v_ave, a_long);
+        if tyre_force_n > 0.0 {
+            let force_n = crate::lap::capped_drive_force_n(vehicle, v_ave, ks[i], tyre_force_n);
+            let p = vehicle.motor_power_w(v_ave, force_n) / 1000.0;
+            energy_kj += p * dt;
+            if p > max_power_kw {
+                max_power_kw = p;
+            }
         }
     }
-    let max_speed_mps = v_mps.iter().fold(0.0, |m, &v| if v > m { v } else { m });
+    if let Some(&v) = v_mps.last() {
+        if v > max_speed_mps {
+            max_speed_mps = v;
+        }
+    }
     CaseResult {
         lap_time_s: time_s,
         max_speed_mps,
