@@ -481,7 +481,6 @@ mod tests {
                 }
             }
         }
-        eprintln!("{total} crossings");
         assert!(
             total > 1000,
             "the walks come back through their gates: {total}"

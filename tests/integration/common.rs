@@ -116,14 +116,15 @@ pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// A file of the shared real-data folder (`../shared/data`), or `None` with a printed note
-/// when it is absent (a user's clone has no `../shared`).
-pub fn shared_data(rel_path: &str) -> Option<PathBuf> {
+/// A file of the shared real-data folder (`../shared/data`). Only tests marked
+/// `#[ignore = "needs ../shared/data"]` call this (`.ci/run` runs them where the folder
+/// exists); a missing file fails the test, it never passes by skipping.
+pub fn shared_data(rel_path: &str) -> PathBuf {
     let p = repo("../shared/data").join(rel_path);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping: {} not found", p.display());
-        None
-    }
+    assert!(
+        p.exists(),
+        "{} not found: this test needs ../shared/data",
+        p.display()
+    );
+    p
 }

@@ -305,17 +305,36 @@ fn the_envelope_agrees_with_the_segment_solver_on_random_tracks() {
     }
 }
 
+/// Solver and envelope agree on imported tracks (three of the stress cars), flying on a
+/// circuit and from rest on an open course.
+fn assert_agree_imported(tracks: &[(&str, Track)]) {
+    for (label, track) in tracks {
+        let start = if track.closed {
+            Start::Flying
+        } else {
+            Start::Standing
+        };
+        for (car_name, car) in test_cars().into_iter().take(3) {
+            assert_agree(&format!("{label}, {car_name}"), &car, track, start);
+        }
+    }
+}
+
 #[test]
-fn the_envelope_agrees_on_imported_tracks() {
-    // Imported lines have what generated ones lack: pixel and GPS noise in the radius,
-    // spline-resampled steps, curvature profiles built without points.
+fn the_envelope_agrees_on_the_shipped_course_map() {
+    // Imported lines have what generated ones lack: pixel noise in the radius and
+    // spline-resampled steps.
     let opts = lapsim::input::TrackOptions::default();
-    let mut tracks = vec![(
-        "course map",
-        lapsim::input::load_track(&crate::common::repo("tracks/fsae_autocross.png"), &opts)
-            .unwrap(),
-    )];
-    for (label, rel, smoothing) in [
+    let map = lapsim::input::load_track(&crate::common::repo("tracks/fsae_autocross.png"), &opts)
+        .unwrap();
+    assert_agree_imported(&[("course map", map)]);
+}
+
+#[test]
+#[ignore = "needs ../shared/data"]
+fn the_envelope_agrees_on_real_imported_tracks() {
+    // GPS noise in the radius, curvature profiles built without points, cone maps.
+    let tracks: Vec<(&str, Track)> = [
         (
             "Terps GPS lap",
             "terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv",
@@ -327,23 +346,16 @@ fn the_envelope_agrees_on_imported_tracks() {
             "epfl-track-database/data/track_1/track_1_cones.csv",
             None,
         ),
-    ] {
-        if let Some(path) = crate::common::shared_data(rel) {
-            let o = lapsim::input::TrackOptions {
-                smoothing_m: smoothing,
-                ..Default::default()
-            };
-            tracks.push((label, lapsim::input::load_track(&path, &o).unwrap()));
-        }
-    }
-    for (label, track) in &tracks {
-        let start = if track.closed {
-            Start::Flying
-        } else {
-            Start::Standing
+    ]
+    .into_iter()
+    .map(|(label, rel, smoothing)| {
+        let o = lapsim::input::TrackOptions {
+            smoothing_m: smoothing,
+            ..Default::default()
         };
-        for (car_name, car) in test_cars().into_iter().take(3) {
-            assert_agree(&format!("{label}, {car_name}"), &car, track, start);
-        }
-    }
+        let path = crate::common::shared_data(rel);
+        (label, lapsim::input::load_track(&path, &o).unwrap())
+    })
+    .collect();
+    assert_agree_imported(&tracks);
 }

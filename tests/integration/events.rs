@@ -124,9 +124,7 @@ fn the_rules_formulas_reproduce_the_2019_michigan_scores_shipped_with_the_tests(
 #[test]
 #[ignore = "needs ../shared/data"]
 fn the_rules_formulas_reproduce_published_michigan_scores_2019_to_2023() {
-    let Some(dir) = shared_data("fsae-database/FSAE-Michigan/Internal Combustion") else {
-        return;
-    };
+    let dir = shared_data("fsae-database/FSAE-Michigan/Internal Combustion");
     let r = rules();
     let (mut checked, mut penalised) = (0, 0);
     for year in ["2019", "2021", "2022_May", "2022_June", "2023"] {
@@ -516,9 +514,7 @@ fn bad_rules_field_and_courses_are_refused_with_the_file_and_key() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn a_logged_lap_is_an_endurance_course() {
-    let Some(log) = shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv") else {
-        return;
-    };
+    let log = shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv");
     let out = temp_dir("events_gps");
     let o = lapsim(&[
         "events",

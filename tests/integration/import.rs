@@ -480,11 +480,7 @@ fn the_terps_endurance_lap_correlates_with_the_terps_car() {
     // cars/terps_ev.toml (the team's published values). The thesis reports r = 0.8067 for
     // its own car and log (§3.4); the endurance lap is driven well below the limit, so the
     // simulated lap must be faster, and fitting grip and power must bring it close.
-    let Some(path) =
-        crate::common::shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv")
-    else {
-        return;
-    };
+    let path = crate::common::shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv");
     let o = lapsim(&[
         "compare",
         "--car",
@@ -664,11 +660,8 @@ fn flags_that_do_not_apply_to_the_source_are_refused() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn an_acceleration_cone_map_with_start_and_finish_gates_keeps_its_whole_straight() {
-    let Some(path) =
-        crate::common::shared_data("epfl-track-database/data/acceleration/acceleration_cones.csv")
-    else {
-        return;
-    };
+    let path =
+        crate::common::shared_data("epfl-track-database/data/acceleration/acceleration_cones.csv");
     let v = track_json("import_accel_cones", path.to_str().unwrap(), &[]);
     let l = v["length_m"].as_f64().unwrap();
     assert!((60.0..80.0).contains(&l), "{v}");
@@ -733,12 +726,9 @@ fn real_course_maps_run_through_the_command_line() {
     // The TUM Spielberg race-line plot (scale read from its grid, 200 m per 349 px) as a
     // user would run it, against its own CSV; and the Wazzu handbook map (1400 ft across
     // its 1909 px) as one open course with its flag icons dropped.
-    let (Some(png), Some(csv)) = (
-        crate::common::shared_data("tumftm-racetrack-database/racelines/Spielberg_raceline.png"),
-        crate::common::shared_data("tumftm-racetrack-database/racelines/Spielberg.csv"),
-    ) else {
-        return;
-    };
+    let png =
+        crate::common::shared_data("tumftm-racetrack-database/racelines/Spielberg_raceline.png");
+    let csv = crate::common::shared_data("tumftm-racetrack-database/racelines/Spielberg.csv");
     let scale = format!("{}", 200.0 / 349.0);
     let map = track_json(
         "import_cli_tum",
@@ -753,11 +743,7 @@ fn real_course_maps_run_through_the_command_line() {
         line["length_m"].as_f64().unwrap(),
     );
     assert!(crate::common::rel(a, b) < 0.02, "map {a} m, CSV {b} m");
-    let Some(wazzu) =
-        crate::common::shared_data("wazzu-racing-lapsim/Data/Track_Images/autocross.png")
-    else {
-        return;
-    };
+    let wazzu = crate::common::shared_data("wazzu-racing-lapsim/Data/Track_Images/autocross.png");
     let scale = format!("{}", 1400.0 * 0.3048 / 1909.0);
     let out = temp_dir("import_cli_wazzu");
     let o = lapsim(&[

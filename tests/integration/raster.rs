@@ -689,11 +689,9 @@ fn raster_tum_race_lines_match_their_csv() {
         ("BrandsHatch", 1353.0, 0.0, 404.0, 0.0, 200.0 / 294.29),
     ];
     for (name, gx, gx_m, gy, gy_m, scale) in cases {
-        let Some(png) = data(&format!(
+        let png = data(&format!(
             "tumftm-racetrack-database/racelines/{name}_raceline.png"
-        )) else {
-            return;
-        };
+        ));
         let csv = csv_points(&png.with_file_name(format!("{name}.csv")));
         let truth_m = closed_length(&csv);
         let (w, h, rgba) = decode(&png);
@@ -759,9 +757,7 @@ fn raster_tum_race_lines_match_their_csv() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn raster_fsae_autocross_map_is_one_course() {
-    let Some(png) = data("wazzu-racing-lapsim/Data/Track_Images/autocross.png") else {
-        return;
-    };
+    let png = data("wazzu-racing-lapsim/Data/Track_Images/autocross.png");
     let (w, h, rgba) = decode(&png);
     let img = Image {
         width: w,

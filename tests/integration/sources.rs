@@ -225,9 +225,7 @@ fn a_gps_lap_can_be_chosen_and_a_missing_lap_is_an_error() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn terps_first_lap_imports_at_its_trip_distance_with_its_speed_log() {
-    let Some(path) = shared("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv") else {
-        return;
-    };
+    let path = shared("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv");
     assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Gps);
     let source = gps_csv::load(&path, &ImportOptions::default()).unwrap();
     eprintln!("terps notes: {:#?}", source.notes);
@@ -264,9 +262,7 @@ fn terps_first_lap_imports_at_its_trip_distance_with_its_speed_log() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn lhr_drive_day_splits_into_laps_of_one_loop() {
-    let Some(path) = shared("lhr-jomama-lapsim/racing_lines/drive_day_2023.csv") else {
-        return;
-    };
+    let path = shared("lhr-jomama-lapsim/racing_lines/drive_day_2023.csv");
     // The corrupt cell (`136+E85:E96`, line 96) is in the unused `y` column.
     let log = gps_csv::read(&path, &ImportOptions::default()).unwrap();
     let lengths: Vec<f64> = log.split.laps.iter().map(|l| l.length_m).collect();
@@ -308,9 +304,7 @@ fn lhr_drive_day_splits_into_laps_of_one_loop() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
-    let Some(path) = shared("wazzu-racing-lapsim/validator/data/18.csv") else {
-        return;
-    };
+    let path = shared("wazzu-racing-lapsim/validator/data/18.csv");
     let source = gps_csv::load(&path, &ImportOptions::default()).unwrap();
     eprintln!("wazzu notes: {:#?}", source.notes);
     let notes = source.notes.join("\n");
@@ -331,7 +325,8 @@ fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn race_keeper_export_and_a_headerless_lon_lat_trace_import() {
-    if let Some(path) = shared("rkd-telemetry-extractor/sample_output.csv") {
+    {
+        let path = shared("rkd-telemetry-extractor/sample_output.csv");
         assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Gps);
         let source = gps_csv::load(&path, &ImportOptions::default()).unwrap();
         let notes = source.notes.join("\n");
@@ -353,7 +348,8 @@ fn race_keeper_export_and_a_headerless_lon_lat_trace_import() {
         );
         assert!(!b.track.closed);
     }
-    if let Some(path) = shared("gps2curv-tfs/Toijala.txt") {
+    {
+        let path = shared("gps2curv-tfs/Toijala.txt");
         assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Gps);
         let err = gps_csv::load(&path, &ImportOptions::default())
             .unwrap_err()
@@ -415,9 +411,7 @@ fn xy_headers_with_and_without_hash_and_scientific_numbers_read_the_same() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn tum_tracks_and_racelines_import_as_closed_circuits_at_their_length() {
-    let Some(dir) = shared("tumftm-racetrack-database") else {
-        return;
-    };
+    let dir = shared("tumftm-racetrack-database");
     let mut count = 0;
     for sub in ["tracks", "racelines"] {
         let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join(sub))
@@ -455,9 +449,7 @@ fn tum_tracks_and_racelines_import_as_closed_circuits_at_their_length() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn epfl_centre_lines_import_with_either_header_style() {
-    let Some(dir) = shared("epfl-track-database/data") else {
-        return;
-    };
+    let dir = shared("epfl-track-database/data");
     let mut styles = [0, 0];
     for n in 1..=5 {
         let path = dir.join(format!("track_{n}/track_{n}_center_line.csv"));
@@ -535,9 +527,7 @@ fn peer_profiles_run_as_closed_circuits_at_their_recorded_length() {
     ];
     let mut times = Vec::new();
     for (file, length_m) in recorded {
-        let Some(path) = shared(&format!("peer-profiles/{file}")) else {
-            return;
-        };
+        let path = shared(&format!("peer-profiles/{file}"));
         assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Curvature);
         let source = profile_csv::load(&path, &ImportOptions::default()).unwrap();
         assert_eq!(source.closed, Some(true), "{file}: {:?}", source.notes);
@@ -564,9 +554,7 @@ fn peer_profiles_run_as_closed_circuits_at_their_recorded_length() {
 #[test]
 #[ignore = "needs ../shared/data"]
 fn openlapsim_michigan_profile_reads_as_an_unsigned_1070_m_course() {
-    let Some(path) = shared("openlapsim/src/trackFiles/MichiganEndurance2014.txt") else {
-        return;
-    };
+    let path = shared("openlapsim/src/trackFiles/MichiganEndurance2014.txt");
     assert_eq!(sniff_csv(&path).unwrap(), CsvKind::Curvature);
     let source = profile_csv::load(&path, &ImportOptions::default()).unwrap();
     let notes = source.notes.join("\n");
@@ -833,14 +821,16 @@ fn eufs_and_epfl_cone_maps_give_their_centre_lines() {
         ("Hairpin_02_03_2023.csv", false),
         ("FSDS_Training.csv", true),
     ] {
-        if let Some(path) = shared(&format!("eufs-sim-qut/csv/{file}")) {
+        {
+            let path = shared(&format!("eufs-sim-qut/csv/{file}"));
             check_cones(&path, in_order);
         }
     }
     for n in 1..=5 {
-        if let Some(path) = shared(&format!(
-            "epfl-track-database/data/track_{n}/track_{n}_cones.csv"
-        )) {
+        {
+            let path = shared(&format!(
+                "epfl-track-database/data/track_{n}/track_{n}_cones.csv"
+            ));
             let l = check_cones(&path, true);
             assert!((280.0..450.0).contains(&l), "track_{n}: {l}");
             // EPFL's own centre line of the same track.
