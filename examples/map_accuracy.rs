@@ -16,11 +16,11 @@
 
 use lapsim::input::png_map;
 use lapsim::input::sidecar::Found;
-use lapsim::input::{MapOptions, Scale, TrackOptions};
+use lapsim::input::TrackOptions;
 #[path = "../tests/common/course_map.rs"]
 mod course_map;
 
-use course_map::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
+use course_map::{course_map_styled, MapStyle, MapText};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use lapsim::track::Track;
 use std::path::Path;
@@ -188,21 +188,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
             return None;
         }
     };
-    if let Ok(name) = std::env::var("DUMP") {
-        if spec.name.starts_with(&name) {
-            let _ = std::fs::write(format!("/tmp/dump_{scale}_{width}_{aa}.png"), &map.png);
-        }
-    }
-    let opts = TrackOptions {
-        map: MapOptions {
-            track_color: Some(TRACK_COLOR),
-            scale: Some(Scale::MetresPerPixel(scale)),
-            // Where the course starts, as the map's start gate shows (and its sidecar says).
-            start_px: Some([map.start_px.0 as f64, map.start_px.1 as f64]),
-            ..MapOptions::default()
-        },
-        ..TrackOptions::default()
-    };
+    let opts = map.import_options(scale);
     let edge = if aa { "aa  " } else { "hard" };
     let loaded = match png_map::from_bytes(Path::new("map.png"), &map.png, &opts, &Found::default())
     {

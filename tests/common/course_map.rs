@@ -481,6 +481,23 @@ pub fn course_map(spec: &TrackSpec, text: &MapText) -> Result<CourseMap> {
     course_map_styled(spec, text, &MapStyle::default())
 }
 
+impl CourseMap {
+    /// The import options a user would give for this map at `m_per_px`: its colour, its
+    /// scale and where its start gate is (what its sidecar says); all else default.
+    pub fn import_options(&self, m_per_px: f64) -> lapsim::input::TrackOptions {
+        use lapsim::input::tracks::{MapOptions, Scale};
+        lapsim::input::TrackOptions {
+            map: MapOptions {
+                track_color: Some(TRACK_COLOR),
+                scale: Some(Scale::MetresPerPixel(m_per_px)),
+                start_px: Some([self.start_px.0 as f64, self.start_px.1 as f64]),
+                ..MapOptions::default()
+            },
+            ..lapsim::input::TrackOptions::default()
+        }
+    }
+}
+
 /// [`course_map`] with the line drawn in `style`.
 pub fn course_map_styled(spec: &TrackSpec, text: &MapText, style: &MapStyle) -> Result<CourseMap> {
     let track_error = |e: lapsim::car::InvalidKey| Error::Track {

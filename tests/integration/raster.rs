@@ -813,10 +813,9 @@ fn raster_fsae_autocross_map_is_one_course() {
 
 // ---------------------------------------------------------------- drawn maps, full import
 
-use crate::map_fixture::{course_map_styled, MapStyle, MapText, TRACK_COLOR};
+use crate::map_fixture::{course_map_styled, MapStyle, MapText};
 use lapsim::input::png_map;
 use lapsim::input::sidecar::Found;
-use lapsim::input::{MapOptions, Scale, TrackOptions};
 use lapsim::track::generate::{Piece as SpecPiece, TrackSpec, Turn as SpecTurn};
 
 const SWEEP_TEXT: MapText<'static> = MapText {
@@ -887,15 +886,7 @@ fn drawn_and_imported(
         anti_aliased,
     };
     let map = course_map_styled(spec, &SWEEP_TEXT, &style).unwrap();
-    let opts = TrackOptions {
-        map: MapOptions {
-            track_color: Some(TRACK_COLOR),
-            scale: Some(Scale::MetresPerPixel(scale)),
-            start_px: Some([map.start_px.0 as f64, map.start_px.1 as f64]),
-            ..MapOptions::default()
-        },
-        ..TrackOptions::default()
-    };
+    let opts = map.import_options(scale);
     png_map::from_bytes(Path::new("map.png"), &map.png, &opts, &Found::default()).unwrap()
 }
 
