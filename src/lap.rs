@@ -309,6 +309,44 @@ impl Lap {
         (t0 + dt, (e0_kj + r.power_kw * dt) / 3600.0)
     }
 
+    /// Append `next` (driven after this lap ends) as one run: its elements, segments,
+    /// distances, times and energies go on from this lap's end; the summary is the whole
+    /// run's.
+    pub fn append(&mut self, next: &Lap) {
+        let (n, segs) = (self.elements.len(), self.segments.len());
+        let (d0, t0, e0) = self
+            .elements
+            .last()
+            .map_or((0.0, 0.0, 0.0), |r| (r.distance_m, r.time_s, r.energy_kj));
+        self.elements
+            .extend(next.elements.iter().map(|r| ElementResult {
+                element: r.element + n,
+                segment: r.segment + segs,
+                distance_m: r.distance_m + d0,
+                time_s: r.time_s + t0,
+                energy_kj: r.energy_kj + e0,
+                ..*r
+            }));
+        self.segments.extend(next.segments.iter().map(|s| Segment {
+            first: s.first + n,
+            last: s.last + n,
+            apex: s.apex.map(|a| a + n),
+            ..*s
+        }));
+        let distance_m = d0 + next.summary.distance_m;
+        self.summary = summary_of(
+            distance_m,
+            self.segments.len(),
+            self.elements.iter().copied(),
+        );
+        let (a, b) = (&mut self.stats, &next.stats);
+        a.step.steps += b.step.steps;
+        a.step.evaluations += b.step.evaluations;
+        a.step.bisections += b.step.bisections;
+        a.repaired_elements += b.repaired_elements;
+        a.passes += b.passes;
+    }
+
     /// The first `elements` elements of this lap as a lap of their own (the first laps
     /// of an endurance run, for plots a 22 km trace would crowd): rows as they are,
     /// segments cut at the end, the summary over those rows.

@@ -45,6 +45,7 @@ pub mod prepared;
 pub mod segment;
 pub mod sensitivity;
 pub mod solver;
+pub mod stint;
 pub mod sweep;
 pub mod track;
 pub mod vehicle;

@@ -79,6 +79,29 @@ impl<'a> Prepared<'a> {
         })
     }
 
+    /// The lap of a built `vehicle` with every element's results, entered at `entry_mps`
+    /// where given (a lap of a stint after the first), else started as the options say.
+    pub fn lap_with(
+        &self,
+        ws: &mut Workspace,
+        vehicle: &Vehicle,
+        entry_mps: Option<f64>,
+    ) -> Result<Lap> {
+        crate::with_vehicle!(vehicle, |v| {
+            let profile = match entry_mps {
+                None => self.solve(ws, v)?,
+                Some(entry) => ws.solve_entered(
+                    self.track,
+                    &self.segments,
+                    v,
+                    self.opts.solver.tolerance_mps,
+                    entry,
+                )?,
+            };
+            Lap::new(self.track, self.segments.clone(), profile, v).computed()
+        })
+    }
+
     /// `car`'s lap time, top speed, energy and peak power (a sweep's case): the solve and
     /// its row numbers ([`case_result`]), no per-element report.
     pub fn case(&self, ws: &mut Workspace, car: &CarSpec) -> Result<CaseResult> {

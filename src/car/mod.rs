@@ -43,6 +43,58 @@ pub struct CarSpec {
     /// Brake split (axle model; absent: ideal).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub brakes: Option<BrakesSpec>,
+    /// The traction battery (absent: energy is counted at the motor, with no state of
+    /// charge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accumulator: Option<AccumulatorSpec>,
+}
+
+/// Where the power limit `powertrain.max_power_kw` is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PowerLimitAt {
+    /// At the accumulator's terminals (the FSAE rule, EV 2.2: 80 kW out of the
+    /// accumulator): the motor gets that times the inverter's and its own efficiency.
+    #[default]
+    Accumulator,
+    /// At the motor's shaft.
+    Motor,
+}
+
+/// `[accumulator]`: the traction battery of an electric car, cells in series and
+/// parallel, each an open-circuit voltage against state of charge behind a resistance.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AccumulatorSpec {
+    /// Cells in series (a whole number).
+    pub cells_series: f64,
+    /// Cells in parallel in each series group (a whole number).
+    pub cells_parallel: f64,
+    /// Capacity of one cell, A·h.
+    pub cell_capacity_ah: f64,
+    /// Internal (DC) resistance of one cell, Ω.
+    pub cell_resistance_ohm: f64,
+    /// Open-circuit voltage of one cell against state of charge: `[soc, V]` pairs, soc
+    /// from 0 (empty) to 1 (full) strictly increasing, linear between points.
+    pub ocv_v: Vec<[f64; 2]>,
+    /// Lowest cell voltage under load, V (default: the OCV table's lowest voltage).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_cell_voltage_v: Option<f64>,
+    /// Most current the pack may give, A (default: no limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discharge_current_limit_a: Option<f64>,
+    /// Most current regeneration may push into the pack, A (default: no limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub charge_current_limit_a: Option<f64>,
+    /// Highest cell voltage while charging, V (default: the OCV table's highest).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_cell_voltage_v: Option<f64>,
+    /// State of charge at the start of a run, 0 to 1 (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_soc: Option<f64>,
+    /// Where `powertrain.max_power_kw` is measured (default: the accumulator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub power_limit_at: Option<PowerLimitAt>,
 }
 
 /// `[chassis]`: where the mass is and how the load moves (MODEL.md §8). Every key
@@ -242,6 +294,25 @@ pub struct PowertrainSpec {
     /// Rolling resistance coefficient C_rr (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rolling_resistance: Option<f64>,
+    /// Electric: the motor's efficiency, electric power in to shaft power out (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor_efficiency: Option<f64>,
+    /// Electric: the inverter's efficiency, accumulator power in to motor power out
+    /// (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inverter_efficiency: Option<f64>,
+    /// Electric: share of the driven axles' brake force the motor takes back as
+    /// regeneration, 0 to 1 (default 0: friction brakes only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regen_fraction: Option<f64>,
+    /// Electric: most regenerating power at the motor's shaft, kW (default
+    /// `max_power_kw`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regen_power_kw: Option<f64>,
+    /// Electric: most regenerating torque at the motor, N·m (default: the torque curve's
+    /// at the motor's speed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regen_torque_nm: Option<f64>,
     /// Drivetrain efficiency, in (0, 1].
     pub efficiency: f64,
     /// Motor power limit, kW (80 kW is the FSAE electric limit).

@@ -17,8 +17,8 @@
 
 use super::axle::{Driven, Fuel, PowertrainKind};
 use super::{
-    AeroSpec, AxleTireSpec, BiasKind, BrakesSpec, CarSpec, ChassisSpec, InvalidKey, PowertrainSpec,
-    TireModelKind, TireSpec,
+    AccumulatorSpec, AeroSpec, AxleTireSpec, BiasKind, BrakesSpec, CarSpec, ChassisSpec,
+    InvalidKey, PowerLimitAt, PowertrainSpec, TireModelKind, TireSpec,
 };
 use std::fmt;
 
@@ -141,6 +141,7 @@ named!(Driven { All => "all", Rear => "rear", Front => "front" });
 named!(PowertrainKind { Electric => "electric", Combustion => "combustion" });
 named!(Fuel { Gasoline => "gasoline", E85 => "e85" });
 named!(BiasKind { Ideal => "ideal" });
+named!(PowerLimitAt { Accumulator => "accumulator", Motor => "motor" });
 
 /// What a parameter holds, with its typed accessors. A getter returns `None` where the
 /// car file leaves the key out and it has no default (`tire.mu` on a car with linear
@@ -285,6 +286,31 @@ fn chassis(c: &CarSpec) -> &ChassisSpec {
 fn chassis_mut(c: &mut CarSpec) -> &mut ChassisSpec {
     c.chassis.get_or_insert_with(Default::default)
 }
+static NO_ACCUMULATOR: AccumulatorSpec = AccumulatorSpec {
+    cells_series: f64::NAN,
+    cells_parallel: f64::NAN,
+    cell_capacity_ah: f64::NAN,
+    cell_resistance_ohm: f64::NAN,
+    ocv_v: Vec::new(),
+    min_cell_voltage_v: None,
+    discharge_current_limit_a: None,
+    charge_current_limit_a: None,
+    max_cell_voltage_v: None,
+    initial_soc: None,
+    power_limit_at: None,
+};
+/// The accumulator, if the car has one.
+fn pack(c: &CarSpec) -> Option<&AccumulatorSpec> {
+    c.accumulator.as_ref()
+}
+/// The accumulator section for writing: created empty (its required keys NaN, which the
+/// checks refuse until they are set) when the car has none.
+fn pack_mut(c: &mut CarSpec) -> &mut AccumulatorSpec {
+    c.accumulator.get_or_insert_with(|| NO_ACCUMULATOR.clone())
+}
+fn pack_or_none(c: &CarSpec) -> &AccumulatorSpec {
+    pack(c).unwrap_or(&NO_ACCUMULATOR)
+}
 fn brakes(c: &CarSpec) -> &BrakesSpec {
     c.brakes.as_ref().unwrap_or(&NO_BRAKES)
 }
@@ -389,6 +415,41 @@ macro_rules! points {
                 check: $check,
                 get: |c| &c.$($field).+,
                 set: |c, v| c.$($field).+ = v,
+            },
+        }
+    };
+}
+
+/// A required number of `[accumulator]`: key, unit, range, field (none without the
+/// section).
+macro_rules! pack_number {
+    ($key:literal, $unit:literal, $range:expr, $field:ident) => {
+        Param {
+            key: $key,
+            kind: Kind::Number {
+                unit: $unit,
+                range: $range,
+                get: |c| pack(c).map(|a| a.$field),
+                set: |c, v| pack_mut(c).$field = v,
+            },
+        }
+    };
+}
+
+/// An optional number of `[accumulator]`: key, unit, range, field, its default from the
+/// section (none without the section).
+macro_rules! pack_opt {
+    ($key:literal, $unit:literal, $range:expr, $field:ident, $default:expr) => {
+        Param {
+            key: $key,
+            kind: Kind::Number {
+                unit: $unit,
+                range: $range,
+                get: |c| {
+                    let default: fn(&AccumulatorSpec) -> Option<f64> = $default;
+                    pack(c).and_then(|a| a.$field.or_else(|| default(a)))
+                },
+                set: |c, v| pack_mut(c).$field = Some(v),
             },
         }
     };
@@ -770,6 +831,51 @@ pub static PARAMS: &[Param] = &[
         rolling_resistance,
         |_| Some(0.0)
     ),
+    opt!(
+        "powertrain.motor_efficiency",
+        "",
+        Range::Share,
+        powertrain,
+        powertrain_mut,
+        motor_efficiency,
+        |_| Some(1.0)
+    ),
+    opt!(
+        "powertrain.inverter_efficiency",
+        "",
+        Range::Share,
+        powertrain,
+        powertrain_mut,
+        inverter_efficiency,
+        |_| Some(1.0)
+    ),
+    opt!(
+        "powertrain.regen_fraction",
+        "",
+        FRACTION,
+        powertrain,
+        powertrain_mut,
+        regen_fraction,
+        |_| Some(0.0)
+    ),
+    opt!(
+        "powertrain.regen_power_kw",
+        "kW",
+        Range::Between(0.0, 1.0e5),
+        powertrain,
+        powertrain_mut,
+        regen_power_kw,
+        |c| Some(c.powertrain.max_power_kw)
+    ),
+    opt!(
+        "powertrain.regen_torque_nm",
+        "N·m",
+        Range::Between(0.0, 1.0e6),
+        powertrain,
+        powertrain_mut,
+        regen_torque_nm,
+        |_| None
+    ),
     number!(
         "powertrain.efficiency",
         "",
@@ -821,6 +927,79 @@ pub static PARAMS: &[Param] = &[
                 let b = brakes_mut(c);
                 (b.bias_front, b.bias) = (None, BiasKind::from_name(v));
             },
+        },
+    },
+    // [accumulator]: read only where the car has one (an absent section has no values).
+    pack_number!(
+        "accumulator.cells_series",
+        "",
+        Range::AboveAtMost(0.0, 1.0e4),
+        cells_series
+    ),
+    pack_number!(
+        "accumulator.cells_parallel",
+        "",
+        Range::AboveAtMost(0.0, 1.0e4),
+        cells_parallel
+    ),
+    pack_number!(
+        "accumulator.cell_capacity_ah",
+        "A·h",
+        Range::AboveAtMost(0.0, 1.0e4),
+        cell_capacity_ah
+    ),
+    pack_number!(
+        "accumulator.cell_resistance_ohm",
+        "Ω",
+        Range::Between(0.0, 10.0),
+        cell_resistance_ohm
+    ),
+    Param {
+        key: "accumulator.ocv_v",
+        kind: Kind::Points {
+            unit: "[soc, V]",
+            check: ocv_curve,
+            get: |c| &pack_or_none(c).ocv_v,
+            set: |c, v| pack_mut(c).ocv_v = v,
+        },
+    },
+    pack_opt!(
+        "accumulator.min_cell_voltage_v",
+        "V",
+        Range::AboveAtMost(0.0, 100.0),
+        min_cell_voltage_v,
+        |a| { a.ocv_v.iter().map(|p| p[1]).reduce(f64::min) }
+    ),
+    pack_opt!(
+        "accumulator.max_cell_voltage_v",
+        "V",
+        Range::AboveAtMost(0.0, 100.0),
+        max_cell_voltage_v,
+        |a| { a.ocv_v.iter().map(|p| p[1]).reduce(f64::max) }
+    ),
+    pack_opt!(
+        "accumulator.discharge_current_limit_a",
+        "A",
+        Range::AboveAtMost(0.0, 1.0e6),
+        discharge_current_limit_a,
+        |_| None
+    ),
+    pack_opt!(
+        "accumulator.charge_current_limit_a",
+        "A",
+        Range::Between(0.0, 1.0e6),
+        charge_current_limit_a,
+        |_| None
+    ),
+    pack_opt!("accumulator.initial_soc", "", FRACTION, initial_soc, |_| {
+        Some(1.0)
+    }),
+    Param {
+        key: "accumulator.power_limit_at",
+        kind: Kind::Choice {
+            choices: PowerLimitAt::NAMES,
+            get: |c| pack(c).map(|a| a.power_limit_at.unwrap_or_default().name()),
+            set: |c, v| pack_mut(c).power_limit_at = PowerLimitAt::from_name(v),
         },
     },
 ];
@@ -1174,6 +1353,41 @@ fn torque_curve(curve: &[[f64; 2]]) -> Result<(), String> {
             return Err(format!(
                 "rpm must increase from point to point (point {n} has {rpm} after {})",
                 curve[i - 1][0]
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An open-circuit voltage table: `[soc, V]` points, soc in [0, 1] strictly increasing,
+/// voltages positive and never falling as the charge rises. (An empty table is the absent
+/// section's; a present section needs two points, [`super::rules`] says so.)
+fn ocv_curve(curve: &[[f64; 2]]) -> Result<(), String> {
+    for (i, &[soc, v]) in curve.iter().enumerate() {
+        let n = i + 1;
+        if !soc.is_finite() || !v.is_finite() {
+            return Err(format!(
+                "point {n} must be finite numbers (got [{soc}, {v}])"
+            ));
+        }
+        if !(0.0..=1.0).contains(&soc) {
+            return Err(format!(
+                "point {n}: the state of charge must be from 0 to 1 (got {soc})"
+            ));
+        }
+        if v <= 0.0 {
+            return Err(format!("point {n}: the voltage must be > 0 V (got {v})"));
+        }
+        if i > 0 && soc <= curve[i - 1][0] {
+            return Err(format!(
+                "the state of charge must increase from point to point (point {n} has {soc} after {})",
+                curve[i - 1][0]
+            ));
+        }
+        if i > 0 && v < curve[i - 1][1] {
+            return Err(format!(
+                "the voltage must not fall as the charge rises (point {n} has {v} V after {} V)",
+                curve[i - 1][1]
             ));
         }
     }

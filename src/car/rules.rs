@@ -19,7 +19,68 @@ pub fn check(car: &CarSpec) -> Result<(), InvalidKey> {
     tires(car)?;
     gearing(car)?;
     engine(car)?;
-    brakes(car)
+    brakes(car)?;
+    accumulator(car)
+}
+
+/// An accumulator needs an electric car, whole numbers of cells, an OCV table from two
+/// points, and limits the table can meet (the lowest cell voltage below its highest
+/// open-circuit voltage, the highest above its lowest).
+fn accumulator(car: &CarSpec) -> Result<(), InvalidKey> {
+    let Some(a) = &car.accumulator else {
+        return Ok(());
+    };
+    let bad = |key: &str, message: String| InvalidKey {
+        key: format!("accumulator.{key}"),
+        message,
+    };
+    if car.powertrain.kind == Some(super::PowertrainKind::Combustion) {
+        return Err(bad(
+            "cells_series",
+            "an accumulator needs an electric car (powertrain.kind is \"combustion\")".into(),
+        ));
+    }
+    for (key, n) in [
+        ("cells_series", a.cells_series),
+        ("cells_parallel", a.cells_parallel),
+    ] {
+        if n.fract() != 0.0 || n < 1.0 {
+            return Err(bad(
+                key,
+                format!("must be a whole number of cells, at least 1 (got {n})"),
+            ));
+        }
+    }
+    if a.ocv_v.len() < 2 {
+        return Err(bad(
+            "ocv_v",
+            format!(
+                "needs at least two [soc, V] points, e.g. [[0.0, 3.0], [1.0, 4.2]] (got {})",
+                a.ocv_v.len()
+            ),
+        ));
+    }
+    let top_v = a.ocv_v.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+    let bottom_v = a.ocv_v.iter().map(|p| p[1]).fold(f64::MAX, f64::min);
+    if let Some(v) = a.min_cell_voltage_v {
+        if v >= top_v {
+            return Err(bad(
+                "min_cell_voltage_v",
+                format!(
+                    "must be below the highest open-circuit voltage of ocv_v, {top_v} V (got {v})"
+                ),
+            ));
+        }
+    }
+    if let Some(v) = a.max_cell_voltage_v {
+        if v <= bottom_v {
+            return Err(bad(
+                "max_cell_voltage_v",
+                format!("must be above the lowest open-circuit voltage of ocv_v, {bottom_v} V (got {v})"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Keys of one tyre table that only some model reads: (key, the model that reads it).

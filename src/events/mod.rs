@@ -78,6 +78,11 @@ pub struct Courses {
     pub endurance: Track,
     /// Number of endurance laps.
     pub endurance_laps: usize,
+    /// Two laps as one open run: a lap of an electric car's stint and the lap after it,
+    /// whose first corner the car may brake for before the line.
+    pub endurance_pair: Track,
+    /// One lap as an open run: a stint's last lap.
+    pub endurance_single: Track,
 }
 
 impl Courses {
@@ -96,6 +101,8 @@ impl Courses {
             acceleration: courses::acceleration(&rules.acceleration, element_length_m)?,
             skidpad: courses::skidpad(&rules.skidpad, element_length_m)?,
             endurance: endurance_lap.laps(laps)?,
+            endurance_pair: endurance_lap.laps(2)?,
+            endurance_single: endurance_lap.laps(1)?,
             autocross,
             endurance_lap,
             endurance_laps: laps,
@@ -164,8 +171,43 @@ pub struct LapSplit {
     pub lap: usize,
     /// Lap time, s.
     pub time_s: f64,
-    /// Motor energy over the lap, kWh.
+    /// Energy over the lap, kWh: out of the accumulator net of regeneration for a car
+    /// with one, else at the motor.
     pub energy_kwh: f64,
+    /// With an accumulator: its state of charge at the lap's end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub soc_end: Option<f64>,
+    /// With an accumulator: regeneration into it over the lap, kWh.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regen_kwh: Option<f64>,
+    /// With an accumulator: the power limit at the motor the lap was driven at (the
+    /// pack's, lower as it empties), kW.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor_power_limit_kw: Option<f64>,
+}
+
+/// An electric car's accumulator over endurance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AccumulatorDetail {
+    /// State of charge at the start.
+    pub soc_start: f64,
+    /// State of charge at the finish.
+    pub soc_end: f64,
+    /// Where the energy went.
+    pub energy: crate::stint::EnergyBalance,
+}
+
+/// The pack along an electric car's endurance run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndurancePack {
+    /// Every element.
+    pub rows: Vec<crate::stint::PackRow>,
+    /// Every lap.
+    pub laps: Vec<crate::stint::StintLap>,
+    /// The totals.
+    pub energy: crate::stint::EnergyBalance,
+    /// State of charge at the start.
+    pub soc_start: f64,
 }
 
 /// Endurance in detail.
@@ -177,8 +219,12 @@ pub struct EnduranceDetail {
     pub distance_m: f64,
     /// Total time, s.
     pub time_s: f64,
-    /// Total motor energy, kWh.
+    /// Total energy, kWh: out of the accumulator net of regeneration for a car with one
+    /// (what the rules' energy meter measures), else at the motor.
     pub energy_kwh: f64,
+    /// With an accumulator: its state of charge and energy balance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accumulator: Option<AccumulatorDetail>,
     /// The time over the field's endurance distance, which is what is scored (the laps of
     /// the simulated course rarely add up to the field's distance exactly): the driven
     /// time plus the difference in distance at the flying laps' pace, s.
@@ -221,6 +267,8 @@ pub struct EventLaps {
     pub autocross: Lap,
     /// The endurance run, every lap.
     pub endurance: Lap,
+    /// With an accumulator: the pack along the endurance run.
+    pub endurance_pack: Option<EndurancePack>,
 }
 
 /// A competition ready to score cars: the courses segmented and seen by driver vision
@@ -233,6 +281,8 @@ pub struct Competition<'a> {
     skidpad: Prepared<'a>,
     autocross: Prepared<'a>,
     endurance: Prepared<'a>,
+    endurance_pair: Prepared<'a>,
+    endurance_single: Prepared<'a>,
 }
 
 impl<'a> Competition<'a> {
@@ -260,6 +310,8 @@ impl<'a> Competition<'a> {
             skidpad: Prepared::new(&courses.skidpad, opts),
             autocross: Prepared::new(&courses.autocross, opts),
             endurance: Prepared::new(&courses.endurance, opts),
+            endurance_pair: Prepared::new(&courses.endurance_pair, opts),
+            endurance_single: Prepared::new(&courses.endurance_single, opts),
         })
     }
 
@@ -275,11 +327,16 @@ impl<'a> Competition<'a> {
         let mut drive = |event: Event, course: &Prepared, track: &Track| {
             course.lap(ws, car).map_err(|e| in_event(event, track, e))
         };
+        let acceleration = drive(Event::Acceleration, &self.acceleration, &c.acceleration)?;
+        let skidpad = drive(Event::Skidpad, &self.skidpad, &c.skidpad)?;
+        let autocross = drive(Event::Autocross, &self.autocross, &c.autocross)?;
+        let (endurance, endurance_pack) = self.drive_endurance(ws, car)?;
         let laps = EventLaps {
-            acceleration: drive(Event::Acceleration, &self.acceleration, &c.acceleration)?,
-            skidpad: drive(Event::Skidpad, &self.skidpad, &c.skidpad)?,
-            autocross: drive(Event::Autocross, &self.autocross, &c.autocross)?,
-            endurance: drive(Event::Endurance, &self.endurance, &c.endurance)?,
+            acceleration,
+            skidpad,
+            autocross,
+            endurance,
+            endurance_pack,
         };
         Ok((self.score(&laps, source), laps))
     }
@@ -292,25 +349,59 @@ impl<'a> Competition<'a> {
         car: &CarSpec,
     ) -> Result<(EnduranceDetail, f64, EfficiencyScore)> {
         let source = energy_source(car)?;
-        let lap = self
-            .endurance
-            .lap(ws, car)
-            .map_err(|e| in_event(Event::Endurance, &self.courses.endurance, e))?;
-        let detail = self.endurance_detail(&lap);
+        let (lap, stint) = self.drive_endurance(ws, car)?;
+        let detail = self.endurance_detail(&lap, stint.as_ref());
         let (points, efficiency) = self.endurance_points(&detail, source);
         Ok((detail, points, efficiency))
     }
 
-    fn endurance_detail(&self, lap: &Lap) -> EnduranceDetail {
+    /// The endurance run of `car`: all its laps as one run, and for a car with an
+    /// accumulator its pack along the run (the laps then driven one by one, each from the
+    /// state the one before left, [`crate::stint`]).
+    fn drive_endurance(
+        &self,
+        ws: &mut Workspace,
+        car: &CarSpec,
+    ) -> Result<(Lap, Option<EndurancePack>)> {
+        let in_endurance = |e| in_event(Event::Endurance, &self.courses.endurance, e);
+        if car.accumulator.is_none() {
+            return Ok((self.endurance.lap(ws, car).map_err(in_endurance)?, None));
+        }
+        let n = self.courses.endurance_laps;
+        let lap_elements = self.courses.endurance_lap.elements.len();
+        let stint = crate::stint::drive(car, n, |k, vehicle, entry| {
+            if k + 1 == n {
+                self.endurance_single.lap_with(ws, vehicle, entry)
+            } else {
+                let pair = self.endurance_pair.lap_with(ws, vehicle, entry)?;
+                Ok(pair.head(lap_elements))
+            }
+        })
+        .map_err(in_endurance)?;
+        let pack = EndurancePack {
+            rows: stint.pack,
+            laps: stint.laps,
+            energy: stint.energy,
+            soc_start: stint.soc_start,
+        };
+        Ok((stint.lap, Some(pack)))
+    }
+
+    fn endurance_detail(&self, lap: &Lap, pack: Option<&EndurancePack>) -> EnduranceDetail {
         let lap_m = self.courses.endurance_lap.length_m();
         let mut before = (0.0, 0.0);
         let laps: Vec<LapSplit> = (1..=self.courses.endurance_laps)
             .map(|k| {
                 let (t, e) = lap.at_distance(k as f64 * lap_m);
+                let stint_lap = pack.and_then(|p| p.laps.get(k - 1));
                 let split = LapSplit {
                     lap: k,
                     time_s: t - before.0,
-                    energy_kwh: e - before.1,
+                    // An electric car's energy is what left its accumulator.
+                    energy_kwh: stint_lap.map_or(e - before.1, |l| l.energy_kwh),
+                    soc_end: stint_lap.map(|l| l.soc_end),
+                    regen_kwh: stint_lap.map(|l| l.regen_kwh),
+                    motor_power_limit_kw: stint_lap.map(|l| l.motor_power_limit_kw),
                 };
                 before = (t, e);
                 split
@@ -331,7 +422,12 @@ impl<'a> Competition<'a> {
             laps,
             distance_m: s.distance_m,
             time_s: s.lap_time_s,
-            energy_kwh: s.energy_kwh,
+            energy_kwh: pack.map_or(s.energy_kwh, |p| p.energy.battery_kwh),
+            accumulator: pack.map(|p| AccumulatorDetail {
+                soc_start: p.soc_start,
+                soc_end: p.laps.last().map_or(p.soc_start, |l| l.soc_end),
+                energy: p.energy,
+            }),
         }
     }
 
@@ -373,7 +469,7 @@ impl<'a> Competition<'a> {
         let skidpad_laps_s = [between(&laps.skidpad, right), between(&laps.skidpad, left)];
         let skidpad_s = 0.5 * (skidpad_laps_s[0] + skidpad_laps_s[1]);
         let autocross_s = laps.autocross.summary.lap_time_s;
-        let endurance = self.endurance_detail(&laps.endurance);
+        let endurance = self.endurance_detail(&laps.endurance, laps.endurance_pack.as_ref());
         let (endurance_points, efficiency) = self.endurance_points(&endurance, source);
         let timed = |event, t: f64, lap: &Lap, score: &rules::TimeScore, t_field_s| EventScore {
             event,

@@ -167,13 +167,42 @@ impl Workspace {
         vehicle: &V,
         opts: &SolverOptions,
     ) -> Result<&Profile> {
+        self.solve_with(track, segments, vehicle, opts, None)
+    }
+
+    /// Solve an open `track` entered at `v_entry_mps` (capped by the first node's limit):
+    /// a lap of a stint, which begins at the speed the lap before it crossed the line.
+    pub fn solve_entered<V: VehicleModel + ?Sized>(
+        &mut self,
+        track: &Track,
+        segments: &[Segment],
+        vehicle: &V,
+        tolerance_mps: f64,
+        v_entry_mps: f64,
+    ) -> Result<&Profile> {
+        let opts = SolverOptions {
+            tolerance_mps,
+            start: Start::Standing,
+        };
+        self.solve_with(track, segments, vehicle, &opts, Some(v_entry_mps))
+    }
+
+    fn solve_with<V: VehicleModel + ?Sized>(
+        &mut self,
+        track: &Track,
+        segments: &[Segment],
+        vehicle: &V,
+        opts: &SolverOptions,
+        entry_mps: Option<f64>,
+    ) -> Result<&Profile> {
         check_segments(track, segments)?;
         opts.validate()?;
         let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self);
-        match (opts.start, track.closed) {
-            (Start::Standing, _) => s.solve_open(segments, 0.0),
-            (Start::Flying, false) => s.solve_open(segments, s.sustainable_speed(0)),
-            (Start::Flying, true) => s.solve_periodic(segments),
+        match (entry_mps, opts.start, track.closed) {
+            (Some(v), _, _) => s.solve_open(segments, v),
+            (None, Start::Standing, _) => s.solve_open(segments, 0.0),
+            (None, Start::Flying, false) => s.solve_open(segments, s.sustainable_speed(0)),
+            (None, Start::Flying, true) => s.solve_periodic(segments),
         }
         s.apply_shifts();
         let moving = s.check_moving();

@@ -5,7 +5,9 @@
 //! load-sensitive tyre or a bicycle model drops in as a new file here without touching
 //! the solver. [`PointMass`] is the thesis' single-mass model.
 
+pub mod accumulator;
 pub mod axle;
+pub mod electric;
 mod gears;
 mod point_mass;
 mod powertrain;
@@ -28,13 +30,44 @@ pub enum Vehicle {
 }
 
 impl Vehicle {
-    /// The model of a valid car (its `.tir` files read).
+    /// The model of a valid car (its `.tir` files read). A car with an accumulator is
+    /// built at its pack's power limit at the initial state of charge
+    /// ([`electric::Electric::motor_power_limit_kw`]; a stint lowers it as the pack
+    /// empties).
     pub fn new(car: &CarSpec) -> Vehicle {
+        if let Some(e) = electric::Electric::of(car) {
+            let kw = e.motor_power_limit_kw(e.pack().initial_soc());
+            if kw != car.powertrain.max_power_kw {
+                let mut capped = car.clone();
+                capped.powertrain.max_power_kw = kw;
+                return Self::build(&capped);
+            }
+        }
+        Self::build(car)
+    }
+
+    fn build(car: &CarSpec) -> Vehicle {
         let spec = car.axle_spec();
         if spec.is_single_mass() {
             Vehicle::PointMass(PointMass::with_spec(car, &spec))
         } else {
             Vehicle::Axle(Box::new(AxleModel::with_spec(car, spec)))
+        }
+    }
+
+    /// The same car with the motor's power limit at `max_power_kw` (a battery's state of
+    /// charge, an energy strategy's cap), without rebuilding what does not depend on it
+    /// (the axle model's g-g-v table).
+    pub fn with_max_power_kw(&self, car: &CarSpec, max_power_kw: f64) -> Vehicle {
+        let mut powertrain = car.powertrain.clone();
+        powertrain.max_power_kw = max_power_kw;
+        match self {
+            Vehicle::PointMass(p) => {
+                Vehicle::PointMass(p.with_powertrain(&powertrain, car.tire.radius_m))
+            }
+            Vehicle::Axle(a) => {
+                Vehicle::Axle(Box::new(a.with_powertrain(&powertrain, car.tire.radius_m)))
+            }
         }
     }
 

@@ -46,6 +46,14 @@ impl PointMass {
         }
     }
 
+    /// This car with another powertrain (tyre radius `tire_radius_m`).
+    pub fn with_powertrain(&self, spec: &crate::car::PowertrainSpec, tire_radius_m: f64) -> Self {
+        PointMass {
+            powertrain: Powertrain::new(spec, tire_radius_m),
+            ..self.clone()
+        }
+    }
+
     /// F_t² − F_c² at speed² `v2`, N² (negative where turning needs more than the tyres
     /// have).
     #[inline]

@@ -20,7 +20,13 @@ fn every_shipped_car_loads_and_is_valid() {
     names.sort();
     assert_eq!(
         names,
-        ["ev_rwd.toml", "ice_4cyl.toml", "my20.toml", "terps_ev.toml"]
+        [
+            "ev_endurance.toml",
+            "ev_rwd.toml",
+            "ice_4cyl.toml",
+            "my20.toml",
+            "terps_ev.toml"
+        ]
     );
 }
 

@@ -60,22 +60,7 @@ impl AxleModel {
         };
         let top = (gearbox.speed_cap_mps() * TABLE_HEADROOM).min(TABLE_MAX_MPS);
         let table = GgvTable::build(&eq, top);
-        let surplus = |v: f64| gearbox.drive_force_n(v) - eq.resist_n(v * v);
-        let cap = gearbox.speed_cap_mps();
-        let motor_top_mps = if surplus(cap) >= 0.0 {
-            f64::INFINITY
-        } else {
-            let (mut lo, mut hi) = (0.0, cap);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if surplus(mid) >= 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo
-        };
+        let motor_top_mps = motor_top_mps(&eq, &gearbox);
         AxleModel {
             motor_top_mps,
             table,
@@ -85,6 +70,18 @@ impl AxleModel {
             inv_mass: 1.0 / car.mass_kg,
             shift_time_s,
             eq,
+        }
+    }
+
+    /// This car with another powertrain of the same gearing (tyre radius
+    /// `tire_radius_m`): another power limit keeps the g-g-v table, which holds the tyres'
+    /// limits only.
+    pub fn with_powertrain(&self, spec: &crate::car::PowertrainSpec, tire_radius_m: f64) -> Self {
+        let gearbox = Gearbox::new(spec, tire_radius_m);
+        AxleModel {
+            motor_top_mps: motor_top_mps(&self.eq, &gearbox),
+            gearbox,
+            ..self.clone()
         }
     }
 
@@ -112,6 +109,26 @@ impl AxleModel {
         let motor = (self.gearbox.drive_force_n(v_mps) - resist) / self.drive_mass_kg;
         (traction, motor)
     }
+}
+
+/// The speed above which the motor cannot cover drag and rolling on a straight, m/s (∞
+/// when it can up to the rpm limit), by bisection.
+fn motor_top_mps(eq: &Equations, gearbox: &Gearbox) -> f64 {
+    let surplus = |v: f64| gearbox.drive_force_n(v) - eq.resist_n(v * v);
+    let cap = gearbox.speed_cap_mps();
+    if surplus(cap) >= 0.0 {
+        return f64::INFINITY;
+    }
+    let (mut lo, mut hi) = (0.0, cap);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if surplus(mid) >= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 impl VehicleModel for AxleModel {

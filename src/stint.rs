@@ -1,0 +1,277 @@
+//! A stint: laps driven one after another by an electric car whose accumulator carries its
+//! state from each lap to the next (issue 18; beyond the thesis, which solves one lap at a
+//! fixed power limit). Pure: the solve of one lap is the caller's closure.
+//!
+//! Each lap is solved at one power limit at the motor: the lower of the motor's own and
+//! what the pack can give at the lap's *end* state of charge (the pack's limit only falls
+//! as it empties, so the car never asks for more than the pack has anywhere in the lap);
+//! the end is guessed from the lap before and the lap solved again where it came out
+//! lower. Then the pack is stepped element by element through the solved lap: the motor's
+//! power over the motor's and the inverter's efficiency out of it, regeneration on the
+//! driven axles back into it (blended: the motor takes `regen_fraction` of the driven
+//! axles' share of the brake force, within its torque and power and the pack's charge
+//! limits, the friction brakes the rest, so the lap's speeds do not change).
+
+use crate::car::CarSpec;
+use crate::error::{Error, Result};
+use crate::lap::Lap;
+use crate::vehicle::accumulator::PackLimit;
+use crate::vehicle::electric::Electric;
+use crate::vehicle::Vehicle;
+
+/// Solves of one lap at most, guessing its end state of charge.
+const MAX_SOLVES_PER_LAP: usize = 6;
+
+/// The pack along one element.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PackRow {
+    /// State of charge at the element's end, 0 to 1.
+    pub soc: f64,
+    /// Terminal voltage over the element, V.
+    pub pack_voltage_v: f64,
+    /// Current, A (positive: out of the pack).
+    pub pack_current_a: f64,
+    /// Power at the terminals, kW (positive: out of the pack, negative: regeneration in).
+    pub battery_power_kw: f64,
+    /// Regeneration into the pack, kW (≥ 0).
+    pub regen_kw: f64,
+}
+
+/// One lap of a stint.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StintLap {
+    /// Lap number, from 1.
+    pub lap: usize,
+    /// Lap time, s.
+    pub time_s: f64,
+    /// Energy out of the pack's terminals, net of regeneration, kWh.
+    pub energy_kwh: f64,
+    /// Regeneration into the pack, kWh.
+    pub regen_kwh: f64,
+    /// State of charge at the lap's end.
+    pub soc_end: f64,
+    /// The power limit at the motor the lap was driven at, kW.
+    pub motor_power_limit_kw: f64,
+}
+
+/// Energy totals of a stint, kWh: where the pack's chemical energy went.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct EnergyBalance {
+    /// Out of the terminals, net of regeneration.
+    pub battery_kwh: f64,
+    /// Into the terminals from regeneration.
+    pub regen_kwh: f64,
+    /// At the motor's shaft while driving.
+    pub motor_kwh: f64,
+    /// Heat in the pack's resistance.
+    pub pack_loss_kwh: f64,
+    /// The chemical energy the pack gave (terminals plus heat).
+    pub chemical_kwh: f64,
+}
+
+/// A stint driven.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stint {
+    /// Every element of every lap, as one run (distances, times and energies from the
+    /// stint's start).
+    pub lap: Lap,
+    /// The pack along every element.
+    pub pack: Vec<PackRow>,
+    /// Lap by lap.
+    pub laps: Vec<StintLap>,
+    /// The totals.
+    pub energy: EnergyBalance,
+    /// State of charge at the start.
+    pub soc_start: f64,
+}
+
+/// How a lap's pack steps went.
+struct Integrated {
+    /// State of charge at the lap's end.
+    soc_end: f64,
+    /// The first element where the lap asked for more than the pack could give (it gave
+    /// what it could there), if any.
+    short_at: Option<usize>,
+}
+
+/// Step the pack through `lap`'s elements from `soc`, adding to `totals` and `rows`.
+/// Where the lap asks for more than the pack can give, the pack gives its most and the
+/// element is reported; `Err` where it is empty, with the element.
+fn integrate(
+    electric: &Electric,
+    lap: &Lap,
+    soc: f64,
+    totals: &mut EnergyBalance,
+    rows: &mut Vec<PackRow>,
+) -> std::result::Result<Integrated, usize> {
+    let pack = electric.pack();
+    let (eta_e, eta_d) = (
+        electric.electric_efficiency(),
+        electric.drivetrain_efficiency(),
+    );
+    let mut soc = soc;
+    let mut t_before = 0.0;
+    let mut short_at = None;
+    for (i, r) in lap.elements.iter().enumerate() {
+        let dt = r.time_s - t_before;
+        t_before = r.time_s;
+        let drive_w = 1000.0 * r.power_kw / eta_e;
+        let regen_force_n = electric.regen_force_n(
+            r.force_n,
+            r.v_ave_mps,
+            r.gear,
+            r.motor_rpm,
+            r.fz_front_n,
+            r.fz_rear_n,
+        );
+        let regen_w = (regen_force_n * r.v_ave_mps * eta_d * eta_e).min(pack.max_charge_w(soc));
+        let mut power_w = drive_w - regen_w;
+        let step = match pack.step(soc, power_w, dt) {
+            Ok(step) => step,
+            Err(PackLimit::Empty) => return Err(i),
+            Err(PackLimit::Overdrawn(most_w)) => {
+                short_at.get_or_insert(i);
+                power_w = most_w;
+                pack.step(soc, power_w, dt).map_err(|_| i)?
+            }
+        };
+        totals.battery_kwh += power_w * dt / 3.6e6;
+        totals.regen_kwh += regen_w * dt / 3.6e6;
+        totals.motor_kwh += r.power_kw * dt / 3600.0;
+        totals.pack_loss_kwh += step.loss_j / 3.6e6;
+        totals.chemical_kwh += pack.energy_j(soc, step.soc) / 3.6e6;
+        soc = step.soc;
+        rows.push(PackRow {
+            soc,
+            pack_voltage_v: step.voltage_v,
+            pack_current_a: step.current_a,
+            battery_power_kw: power_w / 1000.0,
+            regen_kw: regen_w / 1000.0,
+        });
+    }
+    Ok(Integrated {
+        soc_end: soc,
+        short_at,
+    })
+}
+
+/// Drive `laps` laps of a stint with `car` (which has an accumulator): `solve_lap(k,
+/// vehicle, entry)` solves lap `k` (from 0) with `vehicle`, entered at `entry` m/s (none:
+/// the first lap, which starts as the caller's course says), and gives that lap alone.
+/// Refused when the pack runs out, naming the lap and the distance.
+pub fn drive(
+    car: &CarSpec,
+    laps: usize,
+    mut solve_lap: impl FnMut(usize, &Vehicle, Option<f64>) -> Result<Lap>,
+) -> Result<Stint> {
+    let electric = Electric::of(car).ok_or_else(|| Error::Internal {
+        message: "a stint needs a car with an accumulator".into(),
+    })?;
+    let base = Vehicle::new(car);
+    let base_kw = electric.motor_power_limit_kw(electric.pack().initial_soc());
+    let soc_start = electric.pack().initial_soc();
+    let mut soc = soc_start;
+    let mut used = 0.0_f64;
+    let mut entry: Option<f64> = None;
+    let mut totals = EnergyBalance::default();
+    let mut pack_rows: Vec<PackRow> = Vec::new();
+    let mut stint_laps: Vec<StintLap> = Vec::with_capacity(laps);
+    let mut whole: Option<Lap> = None;
+    let mut driven_m = 0.0;
+    for k in 0..laps {
+        // The lap's end state of charge, guessed (from the lap before) and then taken from
+        // the lap driven at the guess's limit. A lower guess lowers the limit, so the lap
+        // uses less and ends higher: the second guess holds (within a few solves where the
+        // pack's limit clips the first).
+        let mut guess = (soc - used).max(0.0);
+        let mut solved = None;
+        let mut short_m = 0.0;
+        let mut from_start = false;
+        for _ in 0..MAX_SOLVES_PER_LAP {
+            let mut cap_kw = electric.motor_power_limit_kw(guess);
+            if cap_kw <= 0.0 && !from_start {
+                // Nothing left by the guessed end: drive at the limit of the lap's start
+                // to find where the pack gives out.
+                from_start = true;
+                cap_kw = electric.motor_power_limit_kw(soc);
+            }
+            if cap_kw <= 0.0 {
+                return Err(empty(k, short_m, driven_m + short_m, guess));
+            }
+            let lap = if cap_kw == base_kw {
+                solve_lap(k, &base, entry)?
+            } else {
+                solve_lap(k, &base.with_max_power_kw(car, cap_kw), entry)?
+            };
+            let mut t = totals;
+            let mut rows = Vec::with_capacity(lap.elements.len());
+            match integrate(&electric, &lap, soc, &mut t, &mut rows) {
+                Ok(done) if done.short_at.is_none() && done.soc_end >= guess - 1e-12 => {
+                    solved = Some((lap, t, rows, done.soc_end, cap_kw));
+                    break;
+                }
+                Ok(done) => {
+                    short_m = done
+                        .short_at
+                        .map_or(short_m, |i| lap.elements[i].distance_m);
+                    guess = done.soc_end.min(guess) - 1e-9;
+                }
+                Err(i) => {
+                    let at = lap.elements[i].distance_m;
+                    return Err(empty(
+                        k,
+                        at,
+                        driven_m + at,
+                        rows.last().map_or(soc, |r| r.soc),
+                    ));
+                }
+            }
+        }
+        let Some((lap, t, rows, end, cap_kw)) = solved else {
+            return Err(Error::Internal {
+                message: format!("lap {}'s power limit did not settle", k + 1),
+            });
+        };
+        stint_laps.push(StintLap {
+            lap: k + 1,
+            time_s: lap.summary.lap_time_s,
+            energy_kwh: t.battery_kwh - totals.battery_kwh,
+            regen_kwh: t.regen_kwh - totals.regen_kwh,
+            soc_end: end,
+            motor_power_limit_kw: cap_kw,
+        });
+        totals = t;
+        used = soc - end;
+        soc = end;
+        entry = lap.elements.last().map(|r| r.v_out_mps);
+        driven_m += lap.summary.distance_m;
+        pack_rows.extend(rows);
+        match whole.as_mut() {
+            None => whole = Some(lap),
+            Some(w) => w.append(&lap),
+        }
+    }
+    let lap = whole.ok_or_else(|| Error::Internal {
+        message: "a stint of no laps".into(),
+    })?;
+    Ok(Stint {
+        lap,
+        pack: pack_rows,
+        laps: stint_laps,
+        energy: totals,
+        soc_start,
+    })
+}
+
+/// The error of a pack that runs out in lap `k` (from 0), `at_m` into it.
+fn empty(k: usize, at_m: f64, driven_m: f64, soc: f64) -> Error {
+    Error::Unfinishable {
+        message: format!(
+            "its accumulator is empty in lap {} at {:.0} m ({:.2} km driven, state of charge {:.1} %)",
+            k + 1,
+            at_m,
+            driven_m / 1000.0,
+            100.0 * soc
+        ),
+    }
+}
