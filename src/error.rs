@@ -101,6 +101,17 @@ pub enum Error {
         /// Where and why.
         message: String,
     },
+    /// An electric car's accumulator runs out: in which lap (from 1), how far into it, m,
+    /// and how far into the run, km.
+    #[error("the car cannot finish: its accumulator is empty in lap {lap} at {at_m:.0} m ({driven_km:.2} km driven)")]
+    AccumulatorEmpty {
+        /// The lap, from 1.
+        lap: usize,
+        /// Distance into the lap, m.
+        at_m: f64,
+        /// Distance into the run, km.
+        driven_km: f64,
+    },
     /// A lap that cannot be driven or computed, with the car and track it was run on.
     #[error("{car} on {track}: {source}", car = car.display(), track = track.display())]
     Lap {

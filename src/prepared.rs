@@ -6,7 +6,7 @@ use crate::car::CarSpec;
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::segment::Segment;
-use crate::solver::{Profile, Workspace};
+use crate::solver::{lift_and_coast, LiftAndCoast, Profile, Workspace};
 use crate::track::Track;
 use crate::vehicle::{Vehicle, VehicleModel};
 use crate::RunOptions;
@@ -80,25 +80,29 @@ impl<'a> Prepared<'a> {
     }
 
     /// The lap of a built `vehicle` with every element's results, entered at `entry_mps`
-    /// where given (a lap of a stint after the first), else started as the options say.
+    /// where given (a lap of a stint after the first), else started as the options say;
+    /// with `coast`, lifting and coasting before every braking point.
     pub fn lap_with(
         &self,
         ws: &mut Workspace,
         vehicle: &Vehicle,
         entry_mps: Option<f64>,
+        coast: Option<LiftAndCoast>,
     ) -> Result<Lap> {
+        let tol = self.opts.solver.tolerance_mps;
         crate::with_vehicle!(vehicle, |v| {
             let profile = match entry_mps {
                 None => self.solve(ws, v)?,
-                Some(entry) => ws.solve_entered(
-                    self.track,
-                    &self.segments,
-                    v,
-                    self.opts.solver.tolerance_mps,
-                    entry,
-                )?,
+                Some(entry) => ws.solve_entered(self.track, &self.segments, v, tol, entry)?,
             };
-            Lap::new(self.track, self.segments.clone(), profile, v).computed()
+            match coast {
+                None => Lap::new(self.track, self.segments.clone(), profile, v).computed(),
+                Some(plan) => {
+                    let mut profile = profile.clone();
+                    lift_and_coast(self.track, v, tol, &mut profile, plan);
+                    Lap::new(self.track, self.segments.clone(), &profile, v).computed()
+                }
+            }
         })
     }
 

@@ -264,14 +264,10 @@ pub fn drive(
 }
 
 /// The error of a pack that runs out in lap `k` (from 0), `at_m` into it.
-fn empty(k: usize, at_m: f64, driven_m: f64, soc: f64) -> Error {
-    Error::Unfinishable {
-        message: format!(
-            "its accumulator is empty in lap {} at {:.0} m ({:.2} km driven, state of charge {:.1} %)",
-            k + 1,
-            at_m,
-            driven_m / 1000.0,
-            100.0 * soc
-        ),
+fn empty(k: usize, at_m: f64, driven_m: f64, _soc: f64) -> Error {
+    Error::AccumulatorEmpty {
+        lap: k + 1,
+        at_m,
+        driven_km: driven_m / 1000.0,
     }
 }

@@ -13,14 +13,16 @@
 
 pub mod courses;
 pub mod rules;
+pub mod strategy;
 
 use crate::car::CarSpec;
 use crate::energy::EnergySource;
 use crate::error::Result;
 use crate::lap::Lap;
 use crate::prepared::Prepared;
-use crate::solver::{SolverOptions, Start, Workspace};
+use crate::solver::{LiftAndCoast, SolverOptions, Start, Workspace};
 use crate::track::Track;
+use crate::vehicle::Vehicle;
 use crate::RunOptions;
 use rules::{EfficiencyScore, Field, Rules};
 use serde::Serialize;
@@ -78,8 +80,9 @@ pub struct Courses {
     pub endurance: Track,
     /// Number of endurance laps.
     pub endurance_laps: usize,
-    /// Two laps as one open run: a lap of an electric car's stint and the lap after it,
-    /// whose first corner the car may brake for before the line.
+    /// A lap and the first [`STINT_LOOKAHEAD_M`] of the next as one open run: a lap of an
+    /// electric car's stint, with the corner after the line that the car may brake for
+    /// before it.
     pub endurance_pair: Track,
     /// One lap as an open run: a stint's last lap.
     pub endurance_single: Track,
@@ -101,7 +104,7 @@ impl Courses {
             acceleration: courses::acceleration(&rules.acceleration, element_length_m)?,
             skidpad: courses::skidpad(&rules.skidpad, element_length_m)?,
             endurance: endurance_lap.laps(laps)?,
-            endurance_pair: endurance_lap.laps(2)?,
+            endurance_pair: lap_and_lookahead(&endurance_lap)?,
             endurance_single: endurance_lap.laps(1)?,
             autocross,
             endurance_lap,
@@ -115,11 +118,13 @@ impl Courses {
 fn in_event(event: Event, track: &Track, e: crate::error::Error) -> crate::error::Error {
     use crate::error::Error;
     match e {
-        Error::Unfinishable { .. } | Error::Internal { .. } => Error::Event {
-            event: event.name(),
-            course: track.name.clone(),
-            source: Box::new(e),
-        },
+        Error::Unfinishable { .. } | Error::AccumulatorEmpty { .. } | Error::Internal { .. } => {
+            Error::Event {
+                event: event.name(),
+                course: track.name.clone(),
+                source: Box::new(e),
+            }
+        }
         other => other,
     }
 }
@@ -133,6 +138,34 @@ fn energy_source(car: &CarSpec) -> Result<EnergySource> {
         line: None,
         message: bad.message,
     })
+}
+
+/// How far into the next lap a stint's lap looks for the braking it must begin before the
+/// line, m: longer than any FSAE braking zone (40 m/s at 0.8 g takes 100 m).
+pub const STINT_LOOKAHEAD_M: f64 = 400.0;
+
+/// `lap` and the first [`STINT_LOOKAHEAD_M`] of the lap after it, as one open run.
+fn lap_and_lookahead(lap: &Track) -> Result<Track> {
+    let mut pair = lap.laps(2)?;
+    let n = lap.elements.len();
+    let extra = lap
+        .elements
+        .partition_point(|e| e.end_distance_m < STINT_LOOKAHEAD_M);
+    pair.elements.truncate((n + extra + 1).min(2 * n));
+    Ok(pair)
+}
+
+/// Metres of `lap` driven coasting before a braking point.
+fn coasted_m(lap: &Lap) -> f64 {
+    let mut before = 0.0;
+    let mut coasted = 0.0;
+    for r in &lap.elements {
+        if r.mode == crate::solver::Mode::Coast {
+            coasted += r.distance_m - before;
+        }
+        before = r.distance_m;
+    }
+    coasted
 }
 
 /// The whole number of laps of `lap` nearest `distance_m`, at least one.
@@ -225,6 +258,8 @@ pub struct EnduranceDetail {
     /// With an accumulator: its state of charge and energy balance.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub accumulator: Option<AccumulatorDetail>,
+    /// Metres coasted before braking points (the lift-and-coast strategy; 0 otherwise).
+    pub coasted_m: f64,
     /// The time over the field's endurance distance, which is what is scored (the laps of
     /// the simulated course rarely add up to the field's distance exactly): the driven
     /// time plus the difference in distance at the flying laps' pace, s.
@@ -322,6 +357,17 @@ impl<'a> Competition<'a> {
 
     /// Drive every event with `car`, and score it.
     pub fn run(&self, ws: &mut Workspace, car: &CarSpec) -> Result<(Outcome, EventLaps)> {
+        self.run_with(ws, car, strategy::Strategy::FullPower)
+    }
+
+    /// Drive every event with `car`, endurance with `strategy` (an energy plan's choice,
+    /// [`Competition::plan_energy`]), and score it.
+    pub fn run_with(
+        &self,
+        ws: &mut Workspace,
+        car: &CarSpec,
+        strategy: strategy::Strategy,
+    ) -> Result<(Outcome, EventLaps)> {
         let source = energy_source(car)?;
         let c = self.courses;
         let mut drive = |event: Event, course: &Prepared, track: &Track| {
@@ -330,7 +376,17 @@ impl<'a> Competition<'a> {
         let acceleration = drive(Event::Acceleration, &self.acceleration, &c.acceleration)?;
         let skidpad = drive(Event::Skidpad, &self.skidpad, &c.skidpad)?;
         let autocross = drive(Event::Autocross, &self.autocross, &c.autocross)?;
-        let (endurance, endurance_pack) = self.drive_endurance(ws, car)?;
+        let (endurance, endurance_pack) = match strategy {
+            strategy::Strategy::FullPower => self.drive_endurance(ws, car, None)?,
+            strategy::Strategy::PowerCap { power_limit_kw } => {
+                let mut capped = car.clone();
+                capped.powertrain.max_power_kw = power_limit_kw;
+                self.drive_endurance(ws, &capped, None)?
+            }
+            strategy::Strategy::LiftAndCoast { price_s_per_kj, .. } => {
+                self.drive_endurance(ws, car, Some(LiftAndCoast { price_s_per_kj }))?
+            }
+        };
         let laps = EventLaps {
             acceleration,
             skidpad,
@@ -349,7 +405,7 @@ impl<'a> Competition<'a> {
         car: &CarSpec,
     ) -> Result<(EnduranceDetail, f64, EfficiencyScore)> {
         let source = energy_source(car)?;
-        let (lap, stint) = self.drive_endurance(ws, car)?;
+        let (lap, stint) = self.drive_endurance(ws, car, None)?;
         let detail = self.endurance_detail(&lap, stint.as_ref());
         let (points, efficiency) = self.endurance_points(&detail, source);
         Ok((detail, points, efficiency))
@@ -357,23 +413,29 @@ impl<'a> Competition<'a> {
 
     /// The endurance run of `car`: all its laps as one run, and for a car with an
     /// accumulator its pack along the run (the laps then driven one by one, each from the
-    /// state the one before left, [`crate::stint`]).
+    /// state the one before left, [`crate::stint`]); with `coast`, lifting and coasting
+    /// before every braking point.
     fn drive_endurance(
         &self,
         ws: &mut Workspace,
         car: &CarSpec,
+        coast: Option<LiftAndCoast>,
     ) -> Result<(Lap, Option<EndurancePack>)> {
         let in_endurance = |e| in_event(Event::Endurance, &self.courses.endurance, e);
         if car.accumulator.is_none() {
-            return Ok((self.endurance.lap(ws, car).map_err(in_endurance)?, None));
+            let lap = match coast {
+                None => self.endurance.lap(ws, car),
+                Some(_) => self.endurance.lap_with(ws, &Vehicle::new(car), None, coast),
+            };
+            return Ok((lap.map_err(in_endurance)?, None));
         }
         let n = self.courses.endurance_laps;
         let lap_elements = self.courses.endurance_lap.elements.len();
         let stint = crate::stint::drive(car, n, |k, vehicle, entry| {
             if k + 1 == n {
-                self.endurance_single.lap_with(ws, vehicle, entry)
+                self.endurance_single.lap_with(ws, vehicle, entry, coast)
             } else {
-                let pair = self.endurance_pair.lap_with(ws, vehicle, entry)?;
+                let pair = self.endurance_pair.lap_with(ws, vehicle, entry, coast)?;
                 Ok(pair.head(lap_elements))
             }
         })
@@ -423,6 +485,7 @@ impl<'a> Competition<'a> {
             distance_m: s.distance_m,
             time_s: s.lap_time_s,
             energy_kwh: pack.map_or(s.energy_kwh, |p| p.energy.battery_kwh),
+            coasted_m: coasted_m(lap),
             accumulator: pack.map(|p| AccumulatorDetail {
                 soc_start: p.soc_start,
                 soc_end: p.laps.last().map_or(p.soc_start, |l| l.soc_end),

@@ -14,6 +14,7 @@
 
 mod backward;
 mod backward_only;
+pub mod coast;
 mod forward;
 mod max_speed;
 mod periodic;
@@ -25,6 +26,7 @@ use crate::error::{Error, Result};
 use crate::segment::Segment;
 use crate::track::{Element, Track};
 use crate::vehicle::VehicleModel;
+pub use coast::{lift_and_coast, LiftAndCoast};
 pub use step::StepStats;
 
 /// Default tolerance on the distance-step remainder, m/s (the thesis used 0.1).
@@ -91,6 +93,8 @@ pub enum Mode {
     Forward,
     /// Braking repair overwriting a faster, earlier solution.
     BackwardOnly,
+    /// Coasting before a braking point (the lift-and-coast energy strategy).
+    Coast,
 }
 
 impl Mode {
@@ -101,6 +105,7 @@ impl Mode {
             Mode::Backward => "backward",
             Mode::Forward => "forward",
             Mode::BackwardOnly => "backward_only",
+            Mode::Coast => "coast",
         }
     }
 }

@@ -6,6 +6,7 @@ use super::{energy_budget, files, report, Setup};
 use crate::app::print_stdout;
 use crate::cli::{self, EventsArgs, Format};
 use lapsim::error::Result;
+use lapsim::events::strategy::Strategy;
 use lapsim::events::Competition;
 use lapsim::output;
 use lapsim::solver::Workspace;
@@ -14,9 +15,23 @@ use lapsim::solver::Workspace;
 pub(super) fn run(args: &EventsArgs, s: &Setup) -> Result<()> {
     let comp = Competition::new(&s.courses, &s.rules, &s.field, args.tolerance)?;
     let mut ws = Workspace::new();
-    let (outcome, laps) = comp.run(&mut ws, &s.car)?;
+    // An electric car with an accumulator drives endurance so that it finishes on it.
+    let pack_plan = match s.car.accumulator {
+        Some(_) => Some(comp.plan_energy(&mut ws, &s.car, None)?),
+        None => None,
+    };
+    let chosen = pack_plan.as_ref().map_or(Strategy::FullPower, |p| p.chosen);
+    let (outcome, laps) = comp.run_with(&mut ws, &s.car, chosen)?;
     let budget = energy_budget::budget(&comp, &mut ws, &s.car, args.energy_budget_kwh)?;
-    let json = report::competition_json(s, &outcome, budget.as_ref());
+    let budget_plan = match args.energy_budget_kwh {
+        Some(kwh) => Some(comp.plan_energy(&mut ws, &s.car, Some(kwh))?),
+        None => None,
+    };
+    let plans = report::Plans {
+        pack: pack_plan.as_ref(),
+        budget: budget_plan.as_ref(),
+    };
+    let json = report::competition_json(s, &outcome, budget.as_ref(), &plans);
     let files = files::event_files(args, s, &laps, &outcome, &json)?;
     let count = files.len();
     let (names, bytes): (Vec<String>, Vec<Vec<u8>>) = files.into_iter().unzip();
@@ -26,7 +41,7 @@ pub(super) fn run(args: &EventsArgs, s: &Setup) -> Result<()> {
     print_stdout(&match args.output.format {
         Format::Json => json,
         Format::Text => {
-            report::competition_text(s, &outcome, budget.as_ref())
+            report::competition_text(s, &outcome, budget.as_ref(), &plans)
                 + &format!("wrote         {} ({} files)\n", out.display(), count)
         }
     })

@@ -13,6 +13,7 @@ mod energy_budget;
 mod files;
 mod report;
 mod sensitivity;
+mod strategy;
 mod vary;
 
 use super::{check_default, note, shipped};

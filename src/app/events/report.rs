@@ -22,23 +22,38 @@ struct Report<'a> {
     outcome: &'a Outcome,
     #[serde(skip_serializing_if = "Option::is_none")]
     energy_budget: Option<&'a Budget>,
+    #[serde(flatten)]
+    plans: &'a Plans<'a>,
 }
 
+pub(super) use super::strategy::Plans;
+
 /// A competition's JSON (`events.json`, and what `--format json` prints).
-pub(super) fn competition_json(s: &Setup, outcome: &Outcome, budget: Option<&Budget>) -> String {
+pub(super) fn competition_json(
+    s: &Setup,
+    outcome: &Outcome,
+    budget: Option<&Budget>,
+    plans: &Plans,
+) -> String {
     let report = Report {
         car: &s.car.name,
         rules: &s.rules.name,
         field: &s.field.name,
         outcome,
         energy_budget: budget,
+        plans,
     };
     serde_json::to_string_pretty(&report).expect("events JSON") + "\n"
 }
 
 /// A competition's text: the events' table, then the notes on skidpad, endurance,
 /// efficiency and, where asked, the energy budget.
-pub(super) fn competition_text(s: &Setup, o: &Outcome, budget: Option<&Budget>) -> String {
+pub(super) fn competition_text(
+    s: &Setup,
+    o: &Outcome,
+    budget: Option<&Budget>,
+    plans: &Plans,
+) -> String {
     let mut t = format!(
         "{} at {} ({})\n\n{:<14}{:>12}{:>13}{:>9}{:>7}\n",
         s.car.name, s.field.name, s.rules.name, "event", "time", "energy", "points", "max"
@@ -126,6 +141,7 @@ pub(super) fn competition_text(s: &Setup, o: &Outcome, budget: Option<&Budget>) 
     if let Some(b) = budget {
         t.push_str(&budget_line(b));
     }
+    t.push_str(&plans.text());
     t
 }
 
