@@ -1,9 +1,10 @@
 //! Lift-and-coast (issue 18; beyond the thesis, whose driver is always at the limit): an
 //! energy strategy applied after the four modes. Before each braking point the driver
 //! lifts and coasts (−drag − rolling, no drive) instead of driving on to brake late, and
-//! brakes where the coast meets the braking curve; a coast that reaches past the braking
-//! zone drives on at full throttle from its lower speed until it meets the profile. Only
-//! lowers speeds, so the profile stays drivable.
+//! brakes where the coast meets the braking curve. Only lowers speeds, so the profile stays drivable. A coast never reaches past its braking
+//! zone: one that would arrive at the corner slower than its apex speed (losing time and
+//! then spending the energy again to drive back up) is shortened until it meets the
+//! braking curve.
 //!
 //! How far to coast: lifting L before a braking point at speed v saves the drive energy
 //! m (a_d + a_c) L and costs, to first order in L, the time
@@ -16,6 +17,10 @@
 use super::{step, Mode, Profile};
 use crate::track::Track;
 use crate::vehicle::VehicleModel;
+
+/// Times a coast that overshoots its corner is halved before the braking point is left
+/// as it is.
+const MAX_HALVINGS: usize = 12;
 
 /// Deceleration beyond coasting that counts as braking, m/s² (as the shift pass has it).
 const BRAKING_MPS2: f64 = 1e-3;
@@ -57,6 +62,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
     let mut stats = step::StepStats::default();
     let mut coasted_m = 0.0;
     let mut a_guess = 0.0;
+    let mut changed: Vec<(usize, f64, Mode)> = Vec::new();
     for p in 1..n {
         if !brakes[p] || brakes[p - 1] {
             continue;
@@ -71,43 +77,53 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
             continue;
         }
         let want_m = price_s_per_j * m * vp * vp * vp * (a_b - a_c) / (a_b + a_d);
-        // Lift where that distance begins, back over driven elements only.
-        let mut j = p;
-        let mut back_m = 0.0;
-        while j > 0 && back_m < want_m && !brakes[j - 1] && profile.mode[j - 1] == Mode::Forward {
-            j -= 1;
-            back_m += track.elements[j].length_m;
-        }
-        if j == p {
-            continue;
-        }
-        // Coast from node j until the coast meets the profile; past the braking zone (on
-        // driven elements again), drive on at full throttle.
-        let mut driving = false;
-        for e in j..n {
-            let el = &track.elements[e];
-            if e >= p && !brakes[e] && profile.mode[e] == Mode::Forward {
-                driving = true;
+        // Lift where that distance begins, back over driven elements only; a coast that
+        // would reach the corner slower than its apex speed (and have to drive again after
+        // it) coasts half as far, and so on.
+        let mut want_m = want_m;
+        for _ in 0..MAX_HALVINGS {
+            let mut j = p;
+            let mut back_m = 0.0;
+            while j > 0 && back_m < want_m && !brakes[j - 1] && profile.mode[j - 1] == Mode::Forward
+            {
+                j -= 1;
+                back_m += track.elements[j].length_m;
             }
-            let kk = el.curvature_1pm;
-            let accel = |x: f64| {
-                if driving {
-                    vehicle.accel_force_n(x, kk) * inv_m
-                } else {
-                    vehicle.coast_force_n(x) * inv_m
-                }
-            };
-            let (reach, a) =
-                step::solve(v[e], el.length_m, a_guess, tolerance_mps, &mut stats, accel);
-            a_guess = a;
-            if reach >= v[e + 1] {
+            if j == p {
                 break;
             }
-            v[e + 1] = reach;
-            if !driving {
+            // Coast from node j until the coast meets the profile.
+            changed.clear();
+            let mut met = false;
+            for e in j..n {
+                let el = &track.elements[e];
+                if e >= p && !brakes[e] && profile.mode[e] == Mode::Forward {
+                    break;
+                }
+                let coast = |x: f64| vehicle.coast_force_n(x) * inv_m;
+                let (reach, a) =
+                    step::solve(v[e], el.length_m, a_guess, tolerance_mps, &mut stats, coast);
+                a_guess = a;
+                if reach >= v[e + 1] {
+                    met = true;
+                    break;
+                }
+                changed.push((e, v[e + 1], profile.mode[e]));
+                v[e + 1] = reach;
                 profile.mode[e] = Mode::Coast;
-                coasted_m += el.length_m;
             }
+            if met {
+                coasted_m += changed
+                    .iter()
+                    .map(|&(e, _, _)| track.elements[e].length_m)
+                    .sum::<f64>();
+                break;
+            }
+            for &(e, old_v, old_mode) in changed.iter().rev() {
+                v[e + 1] = old_v;
+                profile.mode[e] = old_mode;
+            }
+            want_m = 0.5 * back_m;
         }
     }
     profile.stats.step.steps += stats.steps;

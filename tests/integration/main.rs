@@ -63,6 +63,8 @@ mod readme;
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.
 mod sources;
+/// Energy strategies: lift-and-coast's closed form, the strategies on one budget.
+mod strategy;
 /// Overrides, sweeps and sensitivities.
 mod sweep;
 /// The thesis' numbers with the shipped car (MODEL.md §6).

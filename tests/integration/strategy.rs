@@ -1,0 +1,174 @@
+//! Energy strategies (issue 18): lift-and-coast against its closed form, and the two
+//! strategies against each other on one budget.
+
+use crate::common::{my20, repo, shipped};
+use lapsim::car::CarSpec;
+use lapsim::events::strategy::Strategy;
+use lapsim::events::{Competition, Courses};
+use lapsim::input::events_toml::{load_field, load_rules};
+use lapsim::prepared::Prepared;
+use lapsim::solver::{LiftAndCoast, Mode, Start, Workspace};
+use lapsim::vehicle::Vehicle;
+use lapsim::RunOptions;
+
+fn flying() -> RunOptions {
+    RunOptions {
+        solver: lapsim::solver::SolverOptions {
+            tolerance_mps: 1e-6,
+            start: Start::Flying,
+        },
+        ..RunOptions::default()
+    }
+}
+
+#[test]
+fn a_coast_slows_by_drag_alone_and_only_lowers_the_profile() {
+    let car = my20();
+    let track = shipped("fsae_endurance");
+    let prepared = Prepared::new(&track, flying());
+    let mut ws = Workspace::new();
+    let vehicle = Vehicle::new(&car);
+    let full = prepared.lap_with(&mut ws, &vehicle, None, None).unwrap();
+    let plan = LiftAndCoast {
+        price_s_per_kj: 0.005,
+    };
+    let coasted = prepared
+        .lap_with(&mut ws, &vehicle, None, Some(plan))
+        .unwrap();
+    // The single mass coasts on drag alone: (v_out² − v_in²) / 2d = −½ρCdA v_ave² / m.
+    let k = 0.5 * car.aero.air_density_kgpm3 * car.aero.cda_m2 / car.mass_kg;
+    let mut coast_m = 0.0;
+    let mut before_m = 0.0;
+    for (r, f) in coasted.elements.iter().zip(&full.elements) {
+        let d = r.distance_m - before_m;
+        before_m = r.distance_m;
+        assert!(r.v_out_mps <= f.v_out_mps + 1e-9, "element {}", r.element);
+        if r.mode == Mode::Coast {
+            coast_m += d;
+            let a = (r.v_out_mps.powi(2) - r.v_in_mps.powi(2)) / (2.0 * d);
+            let drag = -k * r.v_ave_mps.powi(2);
+            assert!(
+                (a - drag).abs() < 1e-4,
+                "element {}: {a} vs {drag}",
+                r.element
+            );
+        }
+    }
+    assert!(coast_m > 50.0, "{coast_m} m coasted");
+    // Coasting trades time for energy.
+    assert!(coasted.summary.lap_time_s > full.summary.lap_time_s);
+    assert!(coasted.summary.energy_kwh < full.summary.energy_kwh);
+}
+
+#[test]
+fn coasting_longer_before_each_braking_point_saves_more_and_costs_more() {
+    let car = my20();
+    let track = shipped("fsae_endurance");
+    let prepared = Prepared::new(&track, flying());
+    let mut ws = Workspace::new();
+    let vehicle = Vehicle::new(&car);
+    let mut last = prepared
+        .lap_with(&mut ws, &vehicle, None, None)
+        .unwrap()
+        .summary;
+    // Up to coasts that save 40 % of the lap's energy; beyond, coasts are long against
+    // their straights and the first-order price understates what they cost.
+    for price in [0.0005, 0.001, 0.002, 0.004] {
+        let plan = LiftAndCoast {
+            price_s_per_kj: price,
+        };
+        let s = prepared
+            .lap_with(&mut ws, &vehicle, None, Some(plan))
+            .unwrap()
+            .summary;
+        assert!(s.energy_kwh < last.energy_kwh, "{price}: {s:?}");
+        assert!(s.lap_time_s > last.lap_time_s, "{price}: {s:?}");
+        // At the margin the last coast costs `price` s per kJ, the ones before it less (to
+        // first order in the coast's length).
+        let cost_s_per_kj =
+            (s.lap_time_s - last.lap_time_s) / ((last.energy_kwh - s.energy_kwh) * 3600.0);
+        assert!(cost_s_per_kj < 1.5 * price, "{price}: {cost_s_per_kj} s/kJ");
+        last = s;
+    }
+}
+
+fn competition_run(car: &CarSpec, laps: usize, check: impl Fn(&Competition<'_>, &mut Workspace)) {
+    let rules = load_rules(&repo("rules/fsae-2021.toml")).unwrap();
+    let field = load_field(&repo("fields/fsae-michigan-2019.toml")).unwrap();
+    let autocross = shipped("autocross");
+    let courses = Courses::new(
+        &rules,
+        autocross,
+        shipped("fsae_endurance"),
+        Some(laps),
+        0.5,
+    )
+    .unwrap();
+    let comp = Competition::new(&courses, &rules, &field, 1e-3).unwrap();
+    let mut ws = Workspace::new();
+    let _ = car;
+    check(&comp, &mut ws);
+}
+
+#[test]
+fn on_a_budget_20_percent_below_lift_and_coast_loses_less_time_than_a_power_cap() {
+    let car = my20();
+    competition_run(&car, 3, |comp, ws| {
+        let free = comp.plan_energy(ws, &car, None).unwrap();
+        assert!(free.full_power_fits);
+        let budget = 0.8 * free.unconstrained.energy_kwh;
+        let plan = comp.plan_energy(ws, &car, Some(budget)).unwrap();
+        assert!(!plan.full_power_fits);
+        let [cap, coast] = plan.strategies.as_slice() else {
+            panic!("both strategies fit: {plan:?}")
+        };
+        assert!(matches!(cap.strategy, Strategy::PowerCap { .. }));
+        assert!(matches!(coast.strategy, Strategy::LiftAndCoast { .. }));
+        for s in [cap, coast] {
+            assert!(s.energy_kwh <= budget + 1e-12, "{s:?}");
+            // Each gives up no more than it must: within 1 % of the budget.
+            assert!(s.energy_kwh > 0.99 * budget, "{s:?}");
+            assert!(s.time_s > free.unconstrained.time_s);
+        }
+        // Energy spent just before braking is lost in the brakes: not spending it costs
+        // less time than taking power away everywhere.
+        assert!(coast.time_s < cap.time_s, "{coast:?} vs {cap:?}");
+        assert!(matches!(plan.chosen, Strategy::LiftAndCoast { .. }));
+        let margin = plan.margin_s.unwrap();
+        assert!((margin - (cap.time_s - coast.time_s)).abs() < 1e-9);
+        // The chosen strategy drives the events' endurance.
+        let (outcome, _) = comp.run_with(ws, &car, plan.chosen).unwrap();
+        assert!((outcome.endurance.time_s - coast.time_s).abs() < 1e-9);
+        assert!(outcome.endurance.coasted_m > 0.0);
+    });
+}
+
+#[test]
+fn an_electric_car_that_runs_out_at_full_power_finishes_with_a_strategy() {
+    let mut car: CarSpec =
+        lapsim::input::car_toml::load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    // A quarter charged: about 1.5 kWh for 5 laps of 1.14 km at 0.4 kWh each.
+    car.accumulator.as_mut().unwrap().initial_soc = Some(0.25);
+    competition_run(&car, 5, |comp, ws| {
+        let err = comp.run(ws, &car).unwrap_err().to_string();
+        assert!(err.contains("accumulator is empty in lap"), "{err}");
+        let plan = comp.plan_energy(ws, &car, None).unwrap();
+        assert!(!plan.full_power_fits);
+        assert!(!plan.strategies.is_empty());
+        for s in &plan.strategies {
+            let soc = s.soc_end.unwrap();
+            assert!((0.0..0.25).contains(&soc), "{s:?}");
+            assert!(s.energy_kwh < plan.unconstrained.energy_kwh);
+        }
+        let (outcome, laps) = comp.run_with(ws, &car, plan.chosen).unwrap();
+        let pack = laps.endurance_pack.unwrap();
+        assert_eq!(pack.rows.len(), laps.endurance.elements.len());
+        // The state of charge only falls where the pack gives power.
+        for w in pack.rows.windows(2) {
+            if w[1].battery_power_kw > 0.0 {
+                assert!(w[1].soc < w[0].soc);
+            }
+        }
+        assert!(outcome.endurance.accumulator.unwrap().soc_end >= 0.0);
+    });
+}
