@@ -264,6 +264,32 @@ fn main() {
             black_box(competition.run(&mut ws, &car).unwrap());
         },
     );
+    // The electric car over endurance: its accumulator stepped lap by lap (a pack of a
+    // thousand times the capacity, which does not run out), and the energy plan that makes
+    // the real one finish (it runs out at full power).
+    let ev_endurance = load_car(Path::new("cars/ev_endurance.toml")).unwrap();
+    let mut ev_full = ev_endurance.clone();
+    if let Some(a) = ev_full.accumulator.as_mut() {
+        a.cell_capacity_ah *= 1e3;
+    }
+    case(
+        "accumulator: endurance stint, ev_endurance",
+        format!("{} laps", courses.endurance_laps),
+        &mut || {
+            black_box(competition.endurance_only(&mut ws, &ev_full).unwrap());
+        },
+    );
+    case(
+        "accumulator: energy plan (two strategies)",
+        format!("{} laps", courses.endurance_laps),
+        &mut || {
+            black_box(
+                competition
+                    .plan_energy(&mut ws, &ev_endurance, None)
+                    .unwrap(),
+            );
+        },
+    );
     let (map_w, map_h, map) = course_map();
     let map_image = lapsim::track::raster::Image {
         width: map_w,

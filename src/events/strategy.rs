@@ -26,11 +26,11 @@ use serde::Serialize;
 /// The lowest power cap searched, kW.
 const MIN_POWER_KW: f64 = 1.0;
 /// Power caps told apart, kW.
-const POWER_RESOLUTION_KW: f64 = 0.01;
+const POWER_RESOLUTION_KW: f64 = 0.1;
 /// Lift-and-coast prices searched, s per kJ: from none to coasting nearly everywhere.
 const MAX_PRICE_S_PER_KJ: f64 = 1.0e3;
 /// Relative resolution of the lift-and-coast price.
-const PRICE_RESOLUTION: f64 = 1e-3;
+const PRICE_RESOLUTION: f64 = 1e-2;
 
 /// How endurance is driven.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
