@@ -628,9 +628,11 @@ impl Competition<'_> {
     ) -> Result<Budget> {
         let car_power_kw = car.powertrain.max_power_kw;
         let mut limited = car.clone();
-        let mut at = |kw: f64| {
+        // A run fits when it finishes (an accumulator that runs out does not) within budget.
+        let mut at = |kw: f64, ws: &mut Workspace| {
             limited.powertrain.max_power_kw = kw;
-            self.endurance_only(ws, &limited)
+            self.endurance_scored(ws, &limited, None)
+                .map(|r| r.filter(|(d, _, _)| d.energy_kwh <= budget_kwh))
         };
         let budget = |kw: f64, (endurance, endurance_points, efficiency)| Budget {
             budget_kwh,
@@ -640,28 +642,24 @@ impl Competition<'_> {
             endurance_points,
             efficiency,
         };
-        let full = at(car_power_kw)?;
-        if full.0.energy_kwh <= budget_kwh {
+        if let Some(full) = at(car_power_kw, ws)? {
             return Ok(budget(car_power_kw, full));
         }
         let (mut lo, mut hi) = (MIN_POWER_KW.min(car_power_kw), car_power_kw);
-        let mut fits = at(lo)?;
-        if fits.0.energy_kwh > budget_kwh {
+        let Some(mut fits) = at(lo, ws)? else {
             return Err(crate::error::Error::Usage {
                 flag: "energy-budget-kwh",
                 message: format!(
-                    "{budget_kwh} kWh is not enough: even at {lo} kW the {} laps of endurance take {:.3} kWh",
-                    self.courses.endurance_laps, fits.0.energy_kwh
+                    "{budget_kwh} kWh is not enough: even at {lo} kW the {} laps of endurance do not fit",
+                    self.courses.endurance_laps
                 ),
             });
-        }
+        };
         while hi - lo > POWER_RESOLUTION_KW {
             let mid = 0.5 * (lo + hi);
-            let r = at(mid)?;
-            if r.0.energy_kwh <= budget_kwh {
-                (lo, fits) = (mid, r);
-            } else {
-                hi = mid;
+            match at(mid, ws)? {
+                Some(r) => (lo, fits) = (mid, r),
+                None => hi = mid,
             }
         }
         Ok(budget(lo, fits))

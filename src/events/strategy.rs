@@ -116,7 +116,7 @@ type Endurance = (EnduranceDetail, f64, EfficiencyScore);
 impl Competition<'_> {
     /// Endurance of `car` driven with `coast`: scored, or `None` when the accumulator runs
     /// out (any other failure is an error).
-    fn endurance_scored(
+    pub(super) fn endurance_scored(
         &self,
         ws: &mut Workspace,
         car: &CarSpec,
