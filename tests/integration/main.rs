@@ -6,6 +6,9 @@ mod common;
 #[path = "../common/course_map.rs"]
 mod map_fixture;
 
+/// The accumulator (issue 18): the pack's closed forms, regeneration, the accumulator-side
+/// cap, energy conservation over a stint, running out, sagging, absent, bad keys.
+mod accumulator;
 /// The axle model's closed forms: cornering with load transfer, RWD launch, fixed-bias
 /// braking, a gear shift's lost time (MODEL.md §8).
 mod axle_closed_forms;
