@@ -413,6 +413,69 @@ fn regeneration_returns_the_braking_zones_kinetic_energy_less_resistance_times_t
     }
 }
 
+/// Blended regeneration takes from the friction brakes, not from the lap: with a pack that
+/// never limits, the lap's speeds are the same to the bit with and without it, and the
+/// pack's net energy falls by exactly what it took back.
+#[test]
+fn blended_regeneration_leaves_the_lap_as_it_was_and_only_returns_energy() {
+    let track = braking_run();
+    let mut car = load_car(&repo("cars/ev_rwd.toml")).unwrap();
+    car.accumulator = Some(roomy());
+    let without = stint_on(&car, &track, 1).unwrap();
+    unlimited_regen(&mut car, 1.0);
+    let with = stint_on(&car, &track, 1).unwrap();
+    assert_eq!(without.energy.regen_kwh, 0.0);
+    assert!(with.energy.regen_kwh > 0.0);
+    for (a, b) in without.lap.elements.iter().zip(&with.lap.elements) {
+        assert_eq!(
+            (a.v_in_mps, a.v_out_mps),
+            (b.v_in_mps, b.v_out_mps),
+            "{}",
+            a.element
+        );
+    }
+    let fell = without.energy.battery_kwh - with.energy.battery_kwh;
+    assert!(
+        rel(fell, with.energy.regen_kwh) < 1e-9,
+        "{fell} kWh against {:?}",
+        with.energy
+    );
+    // What the motor drew is the same; the pack's own heat is not more.
+    assert!(rel(with.energy.motor_kwh, without.energy.motor_kwh) < 1e-12);
+}
+
+/// The shipped endurance car regenerates within its limits: at most its 40 kW at the
+/// shaft (so 40 kW × η_m η_i at the terminals) and its 18 A charge current, at which it is
+/// held in hard braking (18 A is about 10 kW: the tighter of the two); its terminals
+/// never above 4.2 V a cell while charging, never below 2.8 V a cell under load.
+#[test]
+fn the_shipped_car_regenerates_within_its_motor_and_charge_limits() {
+    let mut car = load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    car.accumulator.as_mut().unwrap().initial_soc = Some(0.9);
+    let a = car.accumulator.clone().unwrap();
+    let shaft_kw = car.powertrain.regen_power_kw.unwrap();
+    let charge_a = a.charge_current_limit_a.unwrap();
+    let stint = stint_on(&car, &oval_lap(), 2).unwrap();
+    let eta_e = eta_electric(&car);
+    let mut most_in_a: f64 = 0.0;
+    for p in &stint.pack {
+        assert!(p.regen_kw <= shaft_kw * eta_e * (1.0 + 1e-9), "{p:?}");
+        assert!(p.pack_current_a >= -charge_a * (1.0 + 1e-9), "{p:?}");
+        if p.pack_current_a < 0.0 {
+            assert!(p.pack_voltage_v <= a.max_cell_voltage_v.unwrap() * a.cells_series + 1e-6);
+        } else {
+            assert!(p.pack_voltage_v >= a.min_cell_voltage_v.unwrap() * a.cells_series - 1e-6);
+        }
+        most_in_a = most_in_a.max(-p.pack_current_a);
+    }
+    // The limit's power is taken at the element's start and its current at its middle,
+    // where the charge (and E) is a little higher: a little under 18 A.
+    assert!(
+        rel(most_in_a, charge_a) < 1e-5,
+        "most charge current {most_in_a} A"
+    );
+}
+
 /// The accumulator-side cap (FSAE EV 2.2): `max_power_kw` measured at the accumulator
 /// gives the wheels P η_i η_m η_d; measured at the motor, P η_d. On a drag-free straight
 /// from rest the car is torque-limited to v_c = P_w / F then at constant wheel power,
@@ -841,7 +904,7 @@ fn bad_accumulator_keys_are_refused_naming_the_key() {
     let dir = temp_dir("acc_bad_keys");
     let base = std::fs::read_to_string(repo("cars/ev_rwd.toml")).unwrap();
     let good = "cells_series = 144\ncells_parallel = 3\ncell_capacity_ah = 4.0\ncell_resistance_ohm = 0.02\nocv_v = [[0.0, 3.0], [0.5, 3.7], [1.0, 4.18]]\nmin_cell_voltage_v = 2.8\n";
-    let cases: [(&str, &str, &str, &[&str]); 5] = [
+    let cases: [(&str, &str, &str, &[&str]); 7] = [
         ("ok", "", "", &[]),
         (
             "cells",
@@ -866,6 +929,18 @@ fn bad_accumulator_keys_are_refused_naming_the_key() {
             "min_cell_voltage_v = 2.8",
             "min_cell_voltage_v = 4.3",
             &["accumulator.min_cell_voltage_v", "4.18"],
+        ),
+        (
+            "parallel",
+            "cells_parallel = 3",
+            "cells_parallel = 0",
+            &["accumulator.cells_parallel", "> 0"],
+        ),
+        (
+            "unknown",
+            "cells_series = 144",
+            "cells_series = 144\ncapacity_kwh = 6.2",
+            &["unknown field `capacity_kwh`"],
         ),
     ];
     for (name, from, to, needles) in cases {
