@@ -4,17 +4,19 @@
 //! conservation over a stint added up from the lap's speeds (not from the stint's own
 //! bookkeeping), and what a pack that runs out, sags, is absent or is written wrong does.
 //!
-//! Every car here is a shipped car with an `[accumulator]` section made in the test; the
-//! tracks are short generated ones (an oval of 214 m, a straight into a hairpin).
+//! Every car is a shipped one whose `[accumulator]` and electric keys the test sets; the
+//! tracks are short generated ones (the 214 m oval, a straight into a hairpin), so the
+//! whole file runs in well under a second.
 
 use crate::common::{lapsim, my20, rel, repo, shipped, temp_dir};
 use lapsim::car::{AccumulatorSpec, CarSpec, Driven, PowerLimitAt};
 use lapsim::events::{Competition, Courses};
 use lapsim::input::events_toml::{load_field, load_rules};
 use lapsim::input::load_car;
+use lapsim::lap::Lap;
 use lapsim::prepared::Prepared;
 use lapsim::solver::{SolverOptions, Start, Workspace};
-use lapsim::stint::Stint;
+use lapsim::stint::{EnergyBalance, PackRow, Stint};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use lapsim::track::Track;
 use lapsim::vehicle::accumulator::{Pack, PackLimit};
@@ -116,12 +118,10 @@ fn oval_lap() -> Track {
     shipped("oval").laps(1).unwrap()
 }
 
-/// The time each element of a stint takes, s.
-fn element_times(stint: &Stint) -> Vec<f64> {
+/// The time each element of a run takes, s.
+fn element_times(lap: &Lap) -> Vec<f64> {
     let mut before = 0.0;
-    stint
-        .lap
-        .elements
+    lap.elements
         .iter()
         .map(|r| {
             let dt = r.time_s - before;
@@ -345,7 +345,7 @@ fn regen_measured_and_expected(
 ) -> (f64, f64, f64) {
     let res = Resist::of(car);
     let eta = car.powertrain.efficiency * eta_electric(car);
-    let dts = element_times(stint);
+    let dts = element_times(&stint.lap);
     let rows = &stint.lap.elements;
     let measured: f64 = stint
         .pack
@@ -545,24 +545,61 @@ fn the_accumulator_side_cap_gives_the_wheels_its_power_times_every_efficiency() 
 // ---------------------------------------------------------------------------------------
 // 2. Energy conservation.
 
-/// Over a stint of four oval laps, the pack's net terminal energy is what the tyres'
-/// work needed through the drivetrain and the electric drive, less what regeneration
-/// gave back:
+/// An endurance driven with a pack: its rows, the pack along them, the totals.
+struct Run<'a> {
+    lap: &'a Lap,
+    pack: &'a [PackRow],
+    energy: EnergyBalance,
+    soc_start: f64,
+    soc_end: f64,
+    /// The laps' own energies, added, kWh.
+    laps_kwh: f64,
+}
+
+impl<'a> Run<'a> {
+    fn of_stint(stint: &'a Stint) -> Run<'a> {
+        Run {
+            lap: &stint.lap,
+            pack: &stint.pack,
+            energy: stint.energy,
+            soc_start: stint.soc_start,
+            soc_end: stint.laps.last().unwrap().soc_end,
+            laps_kwh: stint.laps.iter().map(|l| l.energy_kwh).sum(),
+        }
+    }
+}
+
+/// Over laps of `circuit` driven as `run`, the pack's net terminal energy is what the
+/// tyres' work needed through the drivetrain and the electric drive, less what
+/// regeneration gave back:
 ///     E_batt = Σ_drive W / (η_d η_e) − Σ_brake f s |W| η_d η_e,
 /// W an element's work from its speeds (kinetic energy, rotating parts while speeding up,
 /// drag and rolling), f the regen fraction and s the driven axles' share of the brake
-/// force; the rest of |W| went to the friction brakes. And the pack's chemical energy,
-/// capacity × ∫ E dsoc over the SOC it fell, is its terminal energy plus the I² R heat of
-/// its rows.
-fn energy_is_conserved(label: &str, car: &CarSpec, share: f64, fraction: f64) {
-    let lap = oval_lap();
-    let stint = stint_on(car, &lap, 4).unwrap();
+/// force; the rest of |W| went to the friction brakes. (The speed is continuous from
+/// element to element, lap joins included, so no kinetic energy appears between them.)
+/// And the pack's chemical energy, capacity × ∫ E dsoc over the SOC it fell, is its
+/// terminal energy plus the I² R heat of its rows.
+fn check_balance(label: &str, car: &CarSpec, circuit: &Track, run: Run, share: f64, fraction: f64) {
     let res = Resist::of(car);
     let (eta_d, eta_e) = (car.powertrain.efficiency, eta_electric(car));
-    let n = lap.elements.len();
+    let n = circuit.elements.len();
+    let rows = &run.lap.elements;
+    assert_eq!(rows.len(), run.pack.len(), "{label}");
+    assert_eq!(rows.len() % n, 0, "{label}: whole laps");
+    assert!(
+        run.pack.iter().all(|p| (0.0..=1.0).contains(&p.soc)),
+        "{label}: SOC out of [0, 1]"
+    );
+    for w in rows.windows(2) {
+        assert_eq!(
+            w[1].v_in_mps, w[0].v_out_mps,
+            "{label}: a jump at element {}",
+            w[1].element
+        );
+    }
     let (mut drive_j, mut motor_j, mut regen_j, mut friction_j) = (0.0, 0.0, 0.0, 0.0);
-    for (k, r) in stint.lap.elements.iter().enumerate() {
-        let w = res.work_j(r.v_in_mps, r.v_out_mps, lap.elements[k % n].length_m);
+    for (k, r) in rows.iter().enumerate() {
+        let w = res.work_j(r.v_in_mps, r.v_out_mps, circuit.elements[k % n].length_m);
         if w > 0.0 {
             motor_j += w / eta_d;
             drive_j += w / (eta_d * eta_e);
@@ -571,7 +608,7 @@ fn energy_is_conserved(label: &str, car: &CarSpec, share: f64, fraction: f64) {
             friction_j += (1.0 - fraction * share) * -w;
         }
     }
-    let e = &stint.energy;
+    let e = &run.energy;
     let kwh = 3.6e6;
     assert!(friction_j > 0.0 && regen_j > 0.0, "{label}");
     assert!(
@@ -586,15 +623,13 @@ fn energy_is_conserved(label: &str, car: &CarSpec, share: f64, fraction: f64) {
     // The pack's side, from its rows alone: V I dt at the terminals, I² R dt in the cells.
     let a = car.accumulator.as_ref().unwrap();
     let r_ohm = a.cell_resistance_ohm * a.cells_series / a.cells_parallel;
-    let dts = element_times(&stint);
     let (mut terminal_j, mut heat_j) = (0.0, 0.0);
-    for (p, dt) in stint.pack.iter().zip(&dts) {
+    for (p, dt) in run.pack.iter().zip(element_times(run.lap)) {
         terminal_j += p.pack_voltage_v * p.pack_current_a * dt;
         heat_j += p.pack_current_a * p.pack_current_a * r_ohm * dt;
     }
-    let soc_end = stint.laps.last().unwrap().soc_end;
-    assert_eq!(stint.pack.last().unwrap().soc, soc_end);
-    let chemical = chemical_j(a, soc_end, stint.soc_start);
+    assert_eq!(run.pack.last().unwrap().soc, run.soc_end);
+    let chemical = chemical_j(a, run.soc_end, run.soc_start);
     assert!(
         rel(terminal_j, e.battery_kwh * kwh) < 1e-6,
         "{label}: Σ V I dt {terminal_j} J"
@@ -608,9 +643,15 @@ fn energy_is_conserved(label: &str, car: &CarSpec, share: f64, fraction: f64) {
         rel(e.chemical_kwh * kwh, chemical) < 1e-3,
         "{label}: chemical"
     );
-    // The laps' energies add up to the stint's.
-    let laps_kwh: f64 = stint.laps.iter().map(|l| l.energy_kwh).sum();
-    assert!(rel(laps_kwh, e.battery_kwh) < 1e-9, "{label}");
+    // The laps' energies add up to the run's.
+    assert!(rel(run.laps_kwh, e.battery_kwh) < 1e-9, "{label}");
+}
+
+/// [`check_balance`] over a stint of four oval laps.
+fn energy_is_conserved(label: &str, car: &CarSpec, share: f64, fraction: f64) {
+    let circuit = oval_lap();
+    let stint = stint_on(car, &circuit, 4).unwrap();
+    check_balance(label, car, &circuit, Run::of_stint(&stint), share, fraction);
 }
 
 #[test]
@@ -643,6 +684,40 @@ fn energy_is_conserved_over_a_stint_of_the_axle_model() {
     assert_eq!(lapsim::vehicle::Vehicle::name_for(&car), "axle");
     assert!(car.powertrain.rotating_inertia_kgm2.unwrap() > 0.0);
     energy_is_conserved("axle model", &car, 0.35, 1.0);
+}
+
+/// The same balance through `lapsim events` (Competition::run): its endurance, driven
+/// lap by lap with each lap's next corner in view, and the pack it reports.
+#[test]
+fn energy_is_conserved_over_the_events_endurance() {
+    let mut car = load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    car.powertrain.regen_fraction = Some(0.8);
+    car.powertrain.regen_power_kw = Some(1.0e5);
+    car.powertrain.regen_torque_nm = Some(1.0e5);
+    let a = car.accumulator.as_mut().unwrap();
+    a.charge_current_limit_a = None;
+    a.max_cell_voltage_v = Some(20.0);
+    a.initial_soc = Some(0.9);
+    a.discharge_current_limit_a = None;
+    a.min_cell_voltage_v = Some(2.5);
+    car.validate().unwrap();
+    let (rules, field, courses) = small_competition();
+    let comp = Competition::new(&courses, &rules, &field, 1e-3).unwrap();
+    let (o, laps) = comp.run(&mut Workspace::new(), &car).unwrap();
+    let pack = laps.endurance_pack.as_ref().unwrap();
+    let soc_end = pack.laps.last().unwrap().soc_end;
+    let detail = o.endurance.accumulator.as_ref().unwrap();
+    assert_eq!((detail.soc_start, detail.soc_end), (0.9, soc_end));
+    assert_eq!(o.endurance.energy_kwh, pack.energy.battery_kwh);
+    let run = Run {
+        lap: &laps.endurance,
+        pack: &pack.rows,
+        energy: pack.energy,
+        soc_start: pack.soc_start,
+        soc_end,
+        laps_kwh: o.endurance.laps.iter().map(|l| l.energy_kwh).sum(),
+    };
+    check_balance("events", &car, &courses.endurance_lap, run, 0.35, 0.8);
 }
 
 /// With regeneration the charge inside a lap dips below its end value (it falls before a
