@@ -3,10 +3,10 @@
 //! fixed power limit). Pure: the solve of one lap is the caller's closure.
 //!
 //! Each lap is solved at one power limit at the motor: the lower of the motor's own and
-//! what the pack can give at the lap's *end* state of charge (the pack's limit only falls
-//! as it empties, so the car never asks for more than the pack has anywhere in the lap);
-//! the end is guessed from the lap before and the lap solved again where it came out
-//! lower. Then the pack is stepped element by element through the solved lap: the motor's
+//! what the pack can give at the lap's *lowest* state of charge (its end, or a dip before
+//! regeneration puts charge back; the pack's limit only falls as it empties, so the car
+//! never asks for more than the pack has anywhere in the lap); the lowest is guessed from
+//! the lap before and the lap solved again where it came out lower. Then the pack is stepped element by element through the solved lap: the motor's
 //! power over the motor's and the inverter's efficiency out of it, regeneration on the
 //! driven axles back into it (blended: the motor takes `regen_fraction` of the driven
 //! axles' share of the brake force, within its torque and power and the pack's charge
@@ -89,6 +89,9 @@ pub struct Stint {
 struct Integrated {
     /// State of charge at the lap's end.
     soc_end: f64,
+    /// The lowest state of charge in the lap (below the end where regeneration put
+    /// charge back after it).
+    soc_min: f64,
     /// The first element where the lap asked for more than the pack could give (it gave
     /// what it could there), if any.
     short_at: Option<usize>,
@@ -112,6 +115,7 @@ fn integrate(
     let mut soc = soc;
     let mut t_before = 0.0;
     let mut short_at = None;
+    let mut soc_min = soc;
     for (i, r) in lap.elements.iter().enumerate() {
         let dt = r.time_s - t_before;
         t_before = r.time_s;
@@ -141,6 +145,7 @@ fn integrate(
         totals.pack_loss_kwh += step.loss_j / 3.6e6;
         totals.chemical_kwh += pack.energy_j(soc, step.soc) / 3.6e6;
         soc = step.soc;
+        soc_min = soc_min.min(soc);
         rows.push(PackRow {
             soc,
             pack_voltage_v: step.voltage_v,
@@ -151,6 +156,7 @@ fn integrate(
     }
     Ok(Integrated {
         soc_end: soc,
+        soc_min,
         short_at,
     })
 }
@@ -206,15 +212,15 @@ pub fn drive(
             let mut t = totals;
             let mut rows = Vec::with_capacity(lap.elements.len());
             match integrate(&electric, &lap, soc, &mut t, &mut rows) {
-                Ok(done) if done.short_at.is_none() && done.soc_end >= guess - 1e-12 => {
-                    solved = Some((lap, t, rows, done.soc_end, cap_kw));
+                Ok(done) if done.short_at.is_none() && done.soc_min >= guess - 1e-12 => {
+                    solved = Some((lap, t, rows, done.soc_end, done.soc_min, cap_kw));
                     break;
                 }
                 Ok(done) => {
                     short_m = done
                         .short_at
                         .map_or(short_m, |i| lap.elements[i].distance_m);
-                    guess = done.soc_end.min(guess) - 1e-9;
+                    guess = done.soc_min.min(guess) - 1e-9;
                 }
                 Err(i) => {
                     let at = lap.elements[i].distance_m;
@@ -227,7 +233,7 @@ pub fn drive(
                 }
             }
         }
-        let Some((lap, t, rows, end, cap_kw)) = solved else {
+        let Some((lap, t, rows, end, lowest, cap_kw)) = solved else {
             return Err(Error::Internal {
                 message: format!("lap {}'s power limit did not settle", k + 1),
             });
@@ -241,7 +247,7 @@ pub fn drive(
             motor_power_limit_kw: cap_kw,
         });
         totals = t;
-        used = soc - end;
+        used = soc - lowest;
         soc = end;
         entry = lap.elements.last().map(|r| r.v_out_mps);
         driven_m += lap.summary.distance_m;

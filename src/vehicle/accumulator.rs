@@ -137,6 +137,10 @@ impl Pack {
         } else {
             self.discharge_limit_a
         };
+        if i.is_infinite() {
+            // No resistance and no current limit: no limit on power either.
+            return f64::INFINITY;
+        }
         e * i - r * i * i
     }
 
@@ -154,6 +158,9 @@ impl Pack {
         } else {
             self.charge_limit_a
         };
+        if i.is_infinite() {
+            return f64::INFINITY;
+        }
         (e + r * i) * i
     }
 

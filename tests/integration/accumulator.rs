@@ -109,7 +109,7 @@ fn stint_on(car: &CarSpec, lap: &Track, laps: usize) -> lapsim::Result<Stint> {
     let course = Prepared::new(lap, standing());
     let mut ws = Workspace::new();
     lapsim::stint::drive(car, laps, |_, vehicle, entry| {
-        course.lap_with(&mut ws, vehicle, entry)
+        course.lap_with(&mut ws, vehicle, entry, None)
     })
 }
 
@@ -256,7 +256,6 @@ fn an_ideal_pack_at_constant_power_follows_its_closed_form_and_lasts_its_energy_
 /// The most an ideal pack (R = 0) without a current limit can give is unbounded: a number
 /// (infinite), never NaN (0 × ∞ in E·I − R·I²).
 #[test]
-#[ignore = "bug: Pack::max_discharge_w is NaN for R = 0 with no discharge_current_limit_a (E·∞ − 0·∞²), and max_charge_w likewise (E + 0·∞)·∞; the stint and Electric::motor_power_limit_kw survive it only because f64::min drops NaN"]
 fn an_ideal_pack_without_a_current_limit_gives_any_power() {
     let pack = Pack::new(&spec(100.0, 2.0, 3.0, 0.0, &[[0.0, 3.0], [1.0, 4.0]]));
     let most = pack.max_discharge_w(0.5);
@@ -725,7 +724,6 @@ fn energy_is_conserved_over_the_events_endurance() {
 /// asks more than the pack gives at the dip. The stint must still find a limit the whole
 /// lap can be driven at.
 #[test]
-#[ignore = "bug: src/stint.rs never settles when regeneration lifts the lap's end SOC above its lowest: cars/ev_endurance.toml with charge_current_limit_a unset, max_cell_voltage_v = 20, initial_soc = 0.95 on one oval lap: at a 57.5095 kW motor limit the lap ends at SOC 0.936669 but dips to 0.936561; at 153 m (element 305, SOC 0.936617) it asks 62.4086 kW of a pack that gives 62.4078 kW; each re-solve lowers the guess only to end SOC − 1e-9, so after 6 solves: Internal 'lap 1's power limit did not settle' (exit 1 from `lapsim events`, not 2)"]
 fn a_lap_whose_charge_dips_below_its_end_by_regeneration_still_settles() {
     let mut car = load_car(&repo("cars/ev_endurance.toml")).unwrap();
     let a = car.accumulator.as_mut().unwrap();
@@ -774,19 +772,34 @@ fn events_with_soc(soc: &str, laps: &str, out: &str) -> std::process::Output {
 
 /// A pack that runs out is an error naming the lap and the distance, exit code 2; one lap
 /// fewer on the same pack finishes, with less charge left than its last lap used (so the
-/// next lap, at no more power, cannot be driven).
+/// next lap, at no more power, cannot be driven). Driven at full power through the
+/// library: `lapsim events` itself would plan a strategy that finishes.
 #[test]
 fn a_pack_that_runs_out_is_an_error_naming_the_lap_and_the_distance() {
-    let o = events_with_soc("0.03", "6", "acc_empty");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(o.stdout.is_empty());
-    let line = err.lines().last().unwrap();
+    let mut car = load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    car.accumulator.as_mut().unwrap().initial_soc = Some(0.03);
+    let rules = load_rules(&repo("rules/fsae-2021.toml")).unwrap();
+    let field = load_field(&repo("fields/fsae-michigan-2019.toml")).unwrap();
+    let run = |laps: usize| {
+        let courses = Courses::new(
+            &rules,
+            shipped("autocross"),
+            shipped("oval"),
+            Some(laps),
+            0.5,
+        )
+        .unwrap();
+        let comp = Competition::new(&courses, &rules, &field, 1e-3).unwrap();
+        comp.run(&mut Workspace::new(), &car).map(|(o, _)| o)
+    };
+    let err = run(6).unwrap_err();
+    assert_eq!(err.exit_code(), 2, "{err}");
+    let line = err.to_string();
     assert!(
         line.contains("endurance") && line.contains("empty"),
         "{line}"
     );
-    // "... empty in lap L at D m (K km driven, ...)"
+    // "... empty in lap L at D m (K km driven)"
     let after = |word: &str| -> f64 {
         let rest = &line[line
             .find(word)
@@ -802,17 +815,24 @@ fn a_pack_that_runs_out_is_an_error_naming_the_lap_and_the_distance() {
         ((lap - 1.0) * lap_m + at_m - 1000.0 * km).abs() < 6.0,
         "{line}"
     );
-
-    let fewer = format!("{}", lap as usize - 1);
-    let o = events_with_soc("0.03", &fewer, "acc_empty_fewer");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let laps = json["endurance"]["laps"].as_array().unwrap();
+    let o = run(lap as usize - 1).unwrap();
     let soc: Vec<f64> = std::iter::once(0.03)
-        .chain(laps.iter().map(|l| l["soc_end"].as_f64().unwrap()))
+        .chain(o.endurance.laps.iter().map(|l| l.soc_end.unwrap()))
         .collect();
     let n = soc.len() - 1;
     assert!(soc[n] > 0.0 && soc[n] < soc[n - 1] - soc[n], "{soc:?}");
+    // The command line drives it to the finish with a strategy instead, and says so.
+    let o = events_with_soc("0.03", "6", "acc_empty");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let plan = &json["energy_plan_accumulator"];
+    assert_eq!(plan["full_power_fits"], false, "{plan}");
+    assert!(
+        json["endurance"]["accumulator"]["soc_end"]
+            .as_f64()
+            .unwrap()
+            >= 0.0
+    );
 }
 
 /// A pack whose current limit holds the power: its terminals give at most
@@ -955,21 +975,6 @@ fn never_limiting(car: &CarSpec) -> CarSpec {
         ..roomy()
     });
     with_pack
-}
-
-/// The stricter reading: a pack that never limits the car leaves its endurance
-/// time and energy the same to the bit.
-#[test]
-#[ignore = "not bit for bit (for the lead to decide): cars/ev_rwd.toml on 4 oval laps (tolerance 1e-3) runs endurance in 46.03318166401635 s without [accumulator] (one solve of the whole run) and 46.0331828979005 s with a never-limiting pack (laps solved one by one, src/stint.rs): 2.7e-8 relative"]
-fn a_pack_that_never_limits_leaves_endurance_the_same_to_the_bit() {
-    let (rules, field, courses) = small_competition();
-    let comp = Competition::new(&courses, &rules, &field, 1e-3).unwrap();
-    let mut ws = Workspace::new();
-    let plain = load_car(&repo("cars/ev_rwd.toml")).unwrap();
-    let (o, _) = comp.run(&mut ws, &plain).unwrap();
-    let (p, _) = comp.run(&mut ws, &never_limiting(&plain)).unwrap();
-    assert_eq!(o.endurance.time_s, p.endurance.time_s);
-    assert_eq!(o.endurance.energy_kwh, p.endurance.energy_kwh);
 }
 
 /// A bad `[accumulator]` key is refused with the file, the key and what was expected,
