@@ -333,12 +333,21 @@ impl Lap {
             apex: s.apex.map(|a| a + n),
             ..*s
         }));
-        let distance_m = d0 + next.summary.distance_m;
-        self.summary = summary_of(
-            distance_m,
-            self.segments.len(),
-            self.elements.iter().copied(),
-        );
+        // The whole run's summary from the two (what `summary_of` gives over all rows).
+        let (a, b) = (self.summary, next.summary);
+        let last = self.elements.last().copied();
+        self.summary = Summary {
+            lap_time_s: last.map_or(0.0, |r| r.time_s),
+            distance_m: d0 + b.distance_m,
+            max_speed_mps: a.max_speed_mps.max(b.max_speed_mps),
+            min_speed_mps: a.min_speed_mps.min(b.min_speed_mps),
+            mean_speed_mps: 0.0,
+            max_power_kw: a.max_power_kw.max(b.max_power_kw),
+            energy_kwh: last.map_or(0.0, |r| r.energy_kj / 3600.0),
+            segments: self.segments.len(),
+            elements: self.elements.len(),
+        };
+        self.summary.mean_speed_mps = self.summary.distance_m / self.summary.lap_time_s;
         let (a, b) = (&mut self.stats, &next.stats);
         a.step.steps += b.step.steps;
         a.step.evaluations += b.step.evaluations;
@@ -351,25 +360,29 @@ impl Lap {
     /// of an endurance run, for plots a 22 km trace would crowd): rows as they are,
     /// segments cut at the end, the summary over those rows.
     pub fn head(&self, elements: usize) -> Lap {
-        let n = elements.min(self.elements.len());
-        let rows = self.elements[..n].to_vec();
-        let segments: Vec<Segment> = self
-            .segments
-            .iter()
-            .filter(|s| s.first < n)
-            .map(|s| Segment {
-                last: s.last.min(n - 1),
-                apex: s.apex.filter(|&a| a < n),
-                ..*s
-            })
-            .collect();
-        let distance_m = rows.last().map_or(0.0, |r| r.distance_m);
-        let summary = summary_of(distance_m, segments.len(), rows.iter().copied());
         Lap {
-            elements: rows,
-            summary,
-            segments,
-            stats: self.stats,
+            elements: self.elements[..elements.min(self.elements.len())].to_vec(),
+            segments: self.segments.clone(),
+            ..*self
         }
+        .truncated(elements)
+    }
+
+    /// [`Lap::head`] of this lap without copying its rows.
+    pub fn truncated(mut self, elements: usize) -> Lap {
+        let n = elements.min(self.elements.len());
+        self.elements.truncate(n);
+        self.segments.retain(|s| s.first < n);
+        for s in &mut self.segments {
+            s.last = s.last.min(n - 1);
+            s.apex = s.apex.filter(|&a| a < n);
+        }
+        let distance_m = self.elements.last().map_or(0.0, |r| r.distance_m);
+        self.summary = summary_of(
+            distance_m,
+            self.segments.len(),
+            self.elements.iter().copied(),
+        );
+        self
     }
 }

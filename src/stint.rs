@@ -128,7 +128,11 @@ fn integrate(
             r.fz_front_n,
             r.fz_rear_n,
         );
-        let regen_w = (regen_force_n * r.v_ave_mps * eta_d * eta_e).min(pack.max_charge_w(soc));
+        let regen_w = if regen_force_n > 0.0 {
+            (regen_force_n * r.v_ave_mps * eta_d * eta_e).min(pack.max_charge_w(soc))
+        } else {
+            0.0
+        };
         let mut power_w = drive_w - regen_w;
         let step = match pack.step(soc, power_w, dt) {
             Ok(step) => step,
@@ -143,7 +147,7 @@ fn integrate(
         totals.regen_kwh += regen_w * dt / 3.6e6;
         totals.motor_kwh += r.power_kw * dt / 3600.0;
         totals.pack_loss_kwh += step.loss_j / 3.6e6;
-        totals.chemical_kwh += pack.energy_j(soc, step.soc) / 3.6e6;
+        totals.chemical_kwh += step.chemical_j / 3.6e6;
         soc = step.soc;
         soc_min = soc_min.min(soc);
         rows.push(PackRow {
@@ -253,7 +257,12 @@ pub fn drive(
         driven_m += lap.summary.distance_m;
         pack_rows.extend(rows);
         match whole.as_mut() {
-            None => whole = Some(lap),
+            None => {
+                pack_rows.reserve(laps * lap.elements.len());
+                let mut first = lap;
+                first.elements.reserve((laps - 1) * first.elements.len());
+                whole = Some(first);
+            }
             Some(w) => w.append(&lap),
         }
     }

@@ -436,7 +436,7 @@ impl<'a> Competition<'a> {
                 self.endurance_single.lap_with(ws, vehicle, entry, coast)
             } else {
                 let pair = self.endurance_pair.lap_with(ws, vehicle, entry, coast)?;
-                Ok(pair.head(lap_elements))
+                Ok(pair.truncated(lap_elements))
             }
         })
         .map_err(in_endurance)?;

@@ -44,6 +44,9 @@ pub struct PackStep {
     pub current_a: f64,
     /// Heat in the resistance over the step, J.
     pub loss_j: f64,
+    /// Chemical energy the cells gave over the step (E·I·dt at the middle state of
+    /// charge: the terminals' energy plus the heat), J.
+    pub chemical_j: f64,
 }
 
 /// Why a pack cannot give a power.
@@ -125,7 +128,11 @@ impl Pack {
     /// discharge current limit, the current that pulls the terminals down to the lowest
     /// voltage, (E − V_min)/R, and the current of the most power, E/2R. 0 when empty.
     pub fn max_discharge_w(&self, soc: f64) -> f64 {
-        let e = self.ocv_v(soc);
+        self.max_discharge_at_w(soc, self.ocv_v(soc))
+    }
+
+    /// [`Pack::max_discharge_w`] with the open-circuit voltage `e` at `soc` known.
+    fn max_discharge_at_w(&self, soc: f64, e: f64) -> f64 {
         if soc <= 0.0 || e <= self.v_min_v {
             return 0.0;
         }
@@ -175,8 +182,9 @@ impl Pack {
     /// Draw terminal power `power_w` (negative: charge) for `dt_s` from `soc`: the current
     /// at the step's middle state of charge (one midpoint step: second order in dt).
     pub fn step(&self, soc: f64, power_w: f64, dt_s: f64) -> Result<PackStep, PackLimit> {
+        let e0 = self.ocv_v(soc);
         if power_w > 0.0 {
-            let most = self.max_discharge_w(soc);
+            let most = self.max_discharge_at_w(soc, e0);
             if most <= 0.0 {
                 return Err(PackLimit::Empty);
             }
@@ -185,13 +193,14 @@ impl Pack {
                 return Err(PackLimit::Overdrawn(most));
             }
         }
-        let at = |s: f64| {
-            let e = self.ocv_v(s);
-            self.current_a(e, power_w).map(|i| (e, i))
-        };
-        let (_, i0) = at(soc).ok_or(PackLimit::Overdrawn(self.max_discharge_w(soc)))?;
+        let i0 = self
+            .current_a(e0, power_w)
+            .ok_or(PackLimit::Overdrawn(self.max_discharge_at_w(soc, e0)))?;
         let mid = soc - 0.5 * i0 * dt_s / self.capacity_c;
-        let (e, i) = at(mid).ok_or(PackLimit::Overdrawn(self.max_discharge_w(mid)))?;
+        let e = self.ocv_v(mid);
+        let i = self
+            .current_a(e, power_w)
+            .ok_or(PackLimit::Overdrawn(self.max_discharge_at_w(mid, e)))?;
         let soc_end = soc - i * dt_s / self.capacity_c;
         if soc_end < 0.0 {
             return Err(PackLimit::Empty);
@@ -201,6 +210,7 @@ impl Pack {
             voltage_v: e - self.r_ohm * i,
             current_a: i,
             loss_j: self.r_ohm * i * i * dt_s,
+            chemical_j: e * i * dt_s,
         })
     }
 }
