@@ -17,7 +17,9 @@
 //! range and accessors), [`prepared`] (a course segmented once, solved for many cars),
 //! [`sweep`] (the grid of car variants for "what is a kilogram worth"), [`sensitivity`]
 //! (central differences per parameter), [`compare`] (a simulated lap against a logged one,
-//! and fitting grip and power to it) and [`check`] (lap-time regression verdicts for CI).
+//! and fitting grip and power to it), [`check`] (lap-time regression verdicts for CI) and
+//! [`stint`] (an electric car's laps one after another, its accumulator's state carried
+//! from lap to lap; [`events::strategy`] drives endurance to an energy budget).
 //!
 //! # Example
 //! ```
