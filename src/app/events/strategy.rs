@@ -40,9 +40,9 @@ fn how(s: &Strategy) -> String {
             price_s_per_kj,
             coasted_m,
         } => format!(
-            "lift-and-coast at {:.1} s/kWh, {:.0} m coasted",
+            "lift-and-coast ({:.0} m; {:.1} s per wheel kWh)",
+            coasted_m,
             price_s_per_kj * 3600.0,
-            coasted_m
         ),
     }
 }
