@@ -147,6 +147,26 @@ impl Competition<'_> {
             s.as_ref()
                 .is_some_and(|(d, _, _)| budget_kwh.is_none_or(|b| d.energy_kwh <= b))
         };
+        // Full power first: an accumulator empty before anything helps is its own error.
+        let full = self.endurance_scored(ws, car, None)?;
+        let mut slowest = car.clone();
+        slowest.powertrain.max_power_kw = MIN_POWER_KW.min(car.powertrain.max_power_kw);
+        let coasting = Some(LiftAndCoast {
+            price_s_per_kj: MAX_PRICE_S_PER_KJ,
+        });
+        if full.is_none()
+            && self.endurance_scored(ws, car, coasting)?.is_none()
+            && self.endurance_scored(ws, &slowest, None)?.is_none()
+        {
+            // Neither the most coasting nor the lowest power finishes: say where full
+            // power runs out.
+            return Err(self
+                .drive_endurance(ws, car, None)
+                .err()
+                .unwrap_or_else(|| Error::Internal {
+                    message: "endurance ran out and then finished".into(),
+                }));
+        }
         // The unconstrained run: the accumulator held at its start (a thousand times the
         // capacity keeps its state of charge, so its voltage, where it began).
         let mut held = car.clone();
@@ -159,7 +179,6 @@ impl Competition<'_> {
                 message: "an accumulator of a thousand times the capacity ran out".into(),
             })?;
         let unconstrained = run_of(Strategy::FullPower, &reference, None);
-        let full = self.endurance_scored(ws, car, None)?;
         if fits(&full) {
             return Ok(EnergyPlan {
                 budget_kwh,
@@ -181,14 +200,22 @@ impl Competition<'_> {
             .iter()
             .min_by(|a, b| a.time_s.total_cmp(&b.time_s))
             .cloned()
-            .ok_or_else(|| Error::Usage {
-                flag: "energy-budget-kwh",
-                message: match budget_kwh {
-                    Some(b) => format!(
+            .ok_or_else(|| match budget_kwh {
+                Some(b) => Error::Usage {
+                    flag: "energy-budget-kwh",
+                    message: format!(
                         "{b} kWh is not enough: neither a power cap down to {MIN_POWER_KW} kW nor coasting finishes endurance within it"
                     ),
-                    None => "the accumulator cannot finish endurance: neither a power cap nor coasting saves enough".into(),
                 },
+                None => super::in_event(
+                    super::Event::Endurance,
+                    &self.courses.endurance,
+                    Error::Unfinishable {
+                        message: format!(
+                            "its accumulator runs out: neither a power cap down to {MIN_POWER_KW} kW nor coasting saves enough"
+                        ),
+                    },
+                ),
             })?;
         let margin_s = match strategies.as_slice() {
             [a, b] => Some((a.time_s - b.time_s).abs()),

@@ -172,3 +172,23 @@ fn an_electric_car_that_runs_out_at_full_power_finishes_with_a_strategy() {
         assert!(outcome.endurance.accumulator.unwrap().soc_end >= 0.0);
     });
 }
+
+#[test]
+fn where_coasting_cannot_save_enough_the_power_cap_still_finishes() {
+    let mut car: CarSpec =
+        lapsim::input::car_toml::load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    // 0.16 of 6.2 kWh for 5 laps: about half of what full power would use. Coasting
+    // before every braking point saves at most about a third of the energy; only less
+    // power everywhere gets there.
+    car.accumulator.as_mut().unwrap().initial_soc = Some(0.16);
+    competition_run(&car, 5, |comp, ws| {
+        let plan = comp.plan_energy(ws, &car, None).unwrap();
+        let [cap] = plan.strategies.as_slice() else {
+            panic!("only the power cap fits: {plan:?}")
+        };
+        assert!(matches!(cap.strategy, Strategy::PowerCap { .. }));
+        assert_eq!(plan.chosen, cap.strategy);
+        assert!(plan.margin_s.is_none());
+        assert!(cap.soc_end.unwrap() >= 0.0);
+    });
+}
