@@ -231,6 +231,23 @@ impl Competition<'_> {
         })
     }
 
+    /// Every event driven and scored as a team would run it: a car with an accumulator
+    /// drives endurance the fastest way that finishes on it ([`Competition::plan_energy`]),
+    /// any other car at full power. With the plan, where one was made.
+    pub fn run_planned(
+        &self,
+        ws: &mut Workspace,
+        car: &CarSpec,
+    ) -> Result<(super::Outcome, super::EventLaps, Option<EnergyPlan>)> {
+        let plan = match car.accumulator {
+            Some(_) => Some(self.plan_energy(ws, car, None)?),
+            None => None,
+        };
+        let chosen = plan.as_ref().map_or(Strategy::FullPower, |p| p.chosen);
+        let (outcome, laps) = self.run_with(ws, car, chosen)?;
+        Ok((outcome, laps, plan))
+    }
+
     /// The highest power cap that fits, by bisection (less power never uses more).
     fn power_cap(
         &self,

@@ -6,7 +6,6 @@ use super::{energy_budget, files, report, Setup};
 use crate::app::print_stdout;
 use crate::cli::{self, EventsArgs, Format};
 use lapsim::error::Result;
-use lapsim::events::strategy::Strategy;
 use lapsim::events::Competition;
 use lapsim::output;
 use lapsim::solver::Workspace;
@@ -16,12 +15,7 @@ pub(super) fn run(args: &EventsArgs, s: &Setup) -> Result<()> {
     let comp = Competition::new(&s.courses, &s.rules, &s.field, args.tolerance)?;
     let mut ws = Workspace::new();
     // An electric car with an accumulator drives endurance so that it finishes on it.
-    let pack_plan = match s.car.accumulator {
-        Some(_) => Some(comp.plan_energy(&mut ws, &s.car, None)?),
-        None => None,
-    };
-    let chosen = pack_plan.as_ref().map_or(Strategy::FullPower, |p| p.chosen);
-    let (outcome, laps) = comp.run_with(&mut ws, &s.car, chosen)?;
+    let (outcome, laps, pack_plan) = comp.run_planned(&mut ws, &s.car)?;
     let budget = energy_budget::budget(&comp, &mut ws, &s.car, args.energy_budget_kwh)?;
     let budget_plan = match args.energy_budget_kwh {
         Some(kwh) => Some(comp.plan_energy(&mut ws, &s.car, Some(kwh))?),

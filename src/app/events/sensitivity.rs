@@ -50,7 +50,7 @@ pub(super) fn run(args: &EventsArgs, s: &Setup) -> Result<()> {
     let mut ws = Workspace::new();
     // The points of each event, in Event::ALL order (the total is their sum).
     let mut points = |car: &CarSpec| -> Result<Vec<f64>> {
-        let (o, _) = comp.run(&mut ws, car)?;
+        let (o, _, _) = comp.run_planned(&mut ws, car)?;
         Ok(o.events.iter().map(|e| e.points).collect())
     };
     let base = points(&s.car)?;

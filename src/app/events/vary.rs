@@ -38,20 +38,21 @@ pub(super) fn run(args: &EventsArgs, s: &Setup) -> Result<()> {
                 .map(|o| (o.param.key.to_string(), report::json_value(&o.value)))
                 .collect();
             let outcome = lapsim::input::car_toml::with_settings(&s.car, &case);
-            let result = match outcome.and_then(|car| comp.run(ws, &car)) {
-                Ok((o, _)) => CaseResult {
-                    values,
-                    events: Some(o.events),
-                    total_points: Some(o.total_points),
-                    error: None,
-                },
-                Err(e) => CaseResult {
-                    values,
-                    events: None,
-                    total_points: None,
-                    error: Some(e.to_string()),
-                },
-            };
+            let result =
+                match outcome.and_then(|car| comp.run_planned(ws, &car).map(|(o, l, _)| (o, l))) {
+                    Ok((o, _)) => CaseResult {
+                        values,
+                        events: Some(o.events),
+                        total_points: Some(o.total_points),
+                        error: None,
+                    },
+                    Err(e) => CaseResult {
+                        values,
+                        events: None,
+                        total_points: None,
+                        error: Some(e.to_string()),
+                    },
+                };
             (case, result)
         })
         .collect();
