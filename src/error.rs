@@ -112,6 +112,19 @@ pub enum Error {
         /// Distance into the run, km.
         driven_km: f64,
     },
+    /// An electric car's accumulator reaches its temperature limit (its thermal model):
+    /// in which lap (from 1), how far into it, m, how far into the run, km, and the limit.
+    #[error("the car cannot finish: its accumulator reaches its {max_c} °C limit in lap {lap} at {at_m:.0} m ({driven_km:.2} km driven)")]
+    AccumulatorHot {
+        /// The lap, from 1.
+        lap: usize,
+        /// Distance into the lap, m.
+        at_m: f64,
+        /// Distance into the run, km.
+        driven_km: f64,
+        /// The limit, °C.
+        max_c: f64,
+    },
     /// A lap that cannot be driven or computed, with the car and track it was run on.
     #[error("{car} on {track}: {source}", car = car.display(), track = track.display())]
     Lap {

@@ -6,7 +6,10 @@
 //! what the pack can give at the lap's *lowest* state of charge (its end, or a dip before
 //! regeneration puts charge back; the pack's limit only falls as it empties, so the car
 //! never asks for more than the pack has anywhere in the lap); the lowest is guessed from
-//! the lap before and the lap solved again where it came out lower. Then the pack is stepped element by element through the solved lap: the motor's
+//! the lap before and the lap solved again where it came out lower. With the pack's
+//! thermal model the same holds for its highest temperature in the lap (its power derated
+//! from there), guessed from the lap before's rise and tried again lower where the lap
+//! stayed cooler (the limit rises again as the pack cools). Then the pack is stepped element by element through the solved lap: the motor's
 //! power over the motor's and the inverter's efficiency out of it, regeneration on the
 //! driven axles back into it (blended: the motor takes `regen_fraction` of the driven
 //! axles' share of the brake force, within its torque and power and the pack's charge
@@ -20,7 +23,14 @@ use crate::vehicle::electric::Electric;
 use crate::vehicle::Vehicle;
 
 /// Solves of one lap at most, guessing its end state of charge.
-const MAX_SOLVES_PER_LAP: usize = 6;
+const MAX_SOLVES_PER_LAP: usize = 8;
+
+/// A lap's guessed highest temperature more than this above what it reached is tried
+/// again, K (the limit may rise when the pack cooled).
+const REFINE_C: f64 = 0.2;
+
+/// Such tries at most per lap.
+const MAX_REFINEMENTS: usize = 2;
 
 /// The pack along one element.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -35,6 +45,9 @@ pub struct PackRow {
     pub battery_power_kw: f64,
     /// Regeneration into the pack, kW (≥ 0).
     pub regen_kw: f64,
+    /// The pack's temperature at the element's end, °C (with a thermal model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pack_temperature_c: Option<f64>,
 }
 
 /// One lap of a stint.
@@ -52,6 +65,9 @@ pub struct StintLap {
     pub soc_end: f64,
     /// The power limit at the motor the lap was driven at, kW.
     pub motor_power_limit_kw: f64,
+    /// The pack's temperature at the lap's end, °C (with a thermal model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub temperature_end_c: Option<f64>,
 }
 
 /// Energy totals of a stint, kWh: where the pack's chemical energy went.
@@ -92,6 +108,9 @@ struct Integrated {
     /// The lowest state of charge in the lap (below the end where regeneration put
     /// charge back after it).
     soc_min: f64,
+    /// The temperature at the lap's end and its highest in the lap, °C.
+    temperature_end_c: Option<f64>,
+    temperature_max_c: Option<f64>,
     /// The first element where the lap asked for more than the pack could give (it gave
     /// what it could there), if any.
     short_at: Option<usize>,
@@ -104,6 +123,7 @@ fn integrate(
     electric: &Electric,
     lap: &Lap,
     soc: f64,
+    temperature_c: Option<f64>,
     totals: &mut EnergyBalance,
     rows: &mut Vec<PackRow>,
 ) -> std::result::Result<Integrated, usize> {
@@ -116,6 +136,8 @@ fn integrate(
     let mut t_before = 0.0;
     let mut short_at = None;
     let mut soc_min = soc;
+    let mut temperature_c = temperature_c;
+    let mut temperature_max_c = temperature_c;
     for (i, r) in lap.elements.iter().enumerate() {
         let dt = r.time_s - t_before;
         t_before = r.time_s;
@@ -134,15 +156,18 @@ fn integrate(
             0.0
         };
         let mut power_w = drive_w - regen_w;
-        let step = match pack.step(soc, power_w, dt) {
+        let derate = pack.derate(temperature_c);
+        let step = match pack.step_derated(soc, power_w, dt, derate) {
             Ok(step) => step,
             Err(PackLimit::Empty) => return Err(i),
             Err(PackLimit::Overdrawn(most_w)) => {
                 short_at.get_or_insert(i);
                 power_w = most_w;
-                pack.step(soc, power_w, dt).map_err(|_| i)?
+                pack.step_derated(soc, power_w, dt, derate).map_err(|_| i)?
             }
         };
+        temperature_c = pack.heated_c(temperature_c, step.loss_j, dt);
+        temperature_max_c = hotter(temperature_max_c, temperature_c);
         totals.battery_kwh += power_w * dt / 3.6e6;
         totals.regen_kwh += regen_w * dt / 3.6e6;
         totals.motor_kwh += r.power_kw * dt / 3600.0;
@@ -156,11 +181,14 @@ fn integrate(
             pack_current_a: step.current_a,
             battery_power_kw: power_w / 1000.0,
             regen_kw: regen_w / 1000.0,
+            pack_temperature_c: temperature_c,
         });
     }
     Ok(Integrated {
         soc_end: soc,
         soc_min,
+        temperature_end_c: temperature_c,
+        temperature_max_c,
         short_at,
     })
 }
@@ -182,6 +210,8 @@ pub fn drive(
     let soc_start = electric.pack().initial_soc();
     let mut soc = soc_start;
     let mut used = 0.0_f64;
+    let mut temperature_c = electric.pack().initial_temperature_c();
+    let mut rise_c = 0.0_f64;
     let mut entry: Option<f64> = None;
     let mut totals = EnergyBalance::default();
     let mut pack_rows: Vec<PackRow> = Vec::new();
@@ -194,18 +224,24 @@ pub fn drive(
         // uses less and ends higher: the second guess holds (within a few solves where the
         // pack's limit clips the first).
         let mut guess = (soc - used).max(0.0);
+        // And its highest temperature, guessed from the rise of the lap before.
+        let mut hottest_c = temperature_c.map(|c| c + rise_c);
         let mut solved = None;
         let mut short_m = 0.0;
         let mut from_start = false;
+        let mut refinements = 0;
         for _ in 0..MAX_SOLVES_PER_LAP {
-            let mut cap_kw = electric.motor_power_limit_kw(guess);
+            let mut cap_kw = electric.motor_power_limit_at_kw(guess, hottest_c);
             if cap_kw <= 0.0 && !from_start {
                 // Nothing left by the guessed end: drive at the limit of the lap's start
                 // to find where the pack gives out.
                 from_start = true;
-                cap_kw = electric.motor_power_limit_kw(soc);
+                cap_kw = electric.motor_power_limit_at_kw(soc, temperature_c);
             }
             if cap_kw <= 0.0 {
+                if electric.pack().derate(hottest_c) <= 0.0 {
+                    return Err(hot(k, short_m, driven_m + short_m, electric.pack()));
+                }
                 return Err(empty(k, short_m, driven_m + short_m, guess));
             }
             let lap = if cap_kw == base_kw {
@@ -215,16 +251,34 @@ pub fn drive(
             };
             let mut t = totals;
             let mut rows = Vec::with_capacity(lap.elements.len());
-            match integrate(&electric, &lap, soc, &mut t, &mut rows) {
-                Ok(done) if done.short_at.is_none() && done.soc_min >= guess - 1e-12 => {
-                    solved = Some((lap, t, rows, done.soc_end, done.soc_min, cap_kw));
-                    break;
+            match integrate(&electric, &lap, soc, temperature_c, &mut t, &mut rows) {
+                Ok(done)
+                    if done.short_at.is_none()
+                        && done.soc_min >= guess - 1e-12
+                        && done.temperature_max_c <= hottest_c.map(|c| c + 1e-9) =>
+                {
+                    // Drivable. A temperature guessed well above what the lap reached (it
+                    // cooled at the lower limit) is tried again at what it reached.
+                    let cooler = match (done.temperature_max_c, hottest_c) {
+                        (Some(top), Some(guessed)) if top < guessed - REFINE_C => Some(top),
+                        _ => None,
+                    };
+                    solved = Some((lap, t, rows, done, cap_kw));
+                    match cooler {
+                        Some(top) if refinements < MAX_REFINEMENTS => {
+                            refinements += 1;
+                            hottest_c = Some(top + 1e-6);
+                        }
+                        _ => break,
+                    }
                 }
+                Ok(_) if refinements > 0 => break,
                 Ok(done) => {
                     short_m = done
                         .short_at
                         .map_or(short_m, |i| lap.elements[i].distance_m);
                     guess = done.soc_min.min(guess) - 1e-9;
+                    hottest_c = hotter(hottest_c, done.temperature_max_c).map(|c| c + 1e-6);
                 }
                 Err(i) => {
                     let at = lap.elements[i].distance_m;
@@ -237,7 +291,7 @@ pub fn drive(
                 }
             }
         }
-        let Some((lap, t, rows, end, lowest, cap_kw)) = solved else {
+        let Some((lap, t, rows, done, cap_kw)) = solved else {
             return Err(Error::Internal {
                 message: format!("lap {}'s power limit did not settle", k + 1),
             });
@@ -247,12 +301,17 @@ pub fn drive(
             time_s: lap.summary.lap_time_s,
             energy_kwh: t.battery_kwh - totals.battery_kwh,
             regen_kwh: t.regen_kwh - totals.regen_kwh,
-            soc_end: end,
+            soc_end: done.soc_end,
             motor_power_limit_kw: cap_kw,
+            temperature_end_c: done.temperature_end_c,
         });
         totals = t;
-        used = soc - lowest;
-        soc = end;
+        used = soc - done.soc_min;
+        soc = done.soc_end;
+        if let (Some(start), Some(top)) = (temperature_c, done.temperature_max_c) {
+            rise_c = top - start;
+        }
+        temperature_c = done.temperature_end_c;
         entry = lap.elements.last().map(|r| r.v_out_mps);
         driven_m += lap.summary.distance_m;
         pack_rows.extend(rows);
@@ -276,6 +335,24 @@ pub fn drive(
         energy: totals,
         soc_start,
     })
+}
+
+/// The higher of two temperatures (none without a thermal model).
+fn hotter(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    }
+}
+
+/// The error of a pack too hot to give any power in lap `k` (from 0), `at_m` into it.
+fn hot(k: usize, at_m: f64, driven_m: f64, pack: &crate::vehicle::accumulator::Pack) -> Error {
+    Error::AccumulatorHot {
+        lap: k + 1,
+        at_m,
+        driven_km: driven_m / 1000.0,
+        max_c: pack.thermal().map_or(f64::NAN, |t| t.max_c),
+    }
 }
 
 /// The error of a pack that runs out in lap `k` (from 0), `at_m` into it.

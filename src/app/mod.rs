@@ -75,13 +75,14 @@ pub fn load_track_at(case: &CaseArgs, element_length_m: f64) -> Result<Track> {
 /// complete the lap" names what to look at.
 pub fn on_lap(case: &CaseArgs) -> impl Fn(Error) -> Error + '_ {
     move |e| match e {
-        Error::Unfinishable { .. } | Error::AccumulatorEmpty { .. } | Error::Internal { .. } => {
-            Error::Lap {
-                car: case.car.clone(),
-                track: case.track.track.clone(),
-                source: Box::new(e),
-            }
-        }
+        Error::Unfinishable { .. }
+        | Error::AccumulatorEmpty { .. }
+        | Error::AccumulatorHot { .. }
+        | Error::Internal { .. } => Error::Lap {
+            car: case.car.clone(),
+            track: case.track.track.clone(),
+            source: Box::new(e),
+        },
         other => other,
     }
 }

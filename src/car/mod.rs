@@ -95,6 +95,25 @@ pub struct AccumulatorSpec {
     /// Where `powertrain.max_power_kw` is measured (default: the accumulator).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub power_limit_at: Option<PowerLimitAt>,
+    /// Thermal model (off unless given): the pack's lumped heat capacity, J/K.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heat_capacity_j_per_k: Option<f64>,
+    /// Thermal: resistance from the pack to the air, K/W (default: none, no cooling).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_resistance_k_per_w: Option<f64>,
+    /// Thermal: the air's temperature, °C (default 25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient_temperature_c: Option<f64>,
+    /// Thermal: the pack's temperature at the start, °C (default: the air's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_temperature_c: Option<f64>,
+    /// Thermal: where the pack's power begins to be derated, °C (default 50).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derate_temperature_c: Option<f64>,
+    /// Thermal: where the pack gives no more power, °C (default 60, the FSAE rules' cell
+    /// limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_temperature_c: Option<f64>,
 }
 
 /// `[chassis]`: where the mass is and how the load moves (MODEL.md §8). Every key

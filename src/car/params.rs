@@ -298,6 +298,12 @@ static NO_ACCUMULATOR: AccumulatorSpec = AccumulatorSpec {
     max_cell_voltage_v: None,
     initial_soc: None,
     power_limit_at: None,
+    heat_capacity_j_per_k: None,
+    thermal_resistance_k_per_w: None,
+    ambient_temperature_c: None,
+    initial_temperature_c: None,
+    derate_temperature_c: None,
+    max_temperature_c: None,
 };
 /// The accumulator, if the car has one.
 fn pack(c: &CarSpec) -> Option<&AccumulatorSpec> {
@@ -994,6 +1000,51 @@ pub static PARAMS: &[Param] = &[
     pack_opt!("accumulator.initial_soc", "", FRACTION, initial_soc, |_| {
         Some(1.0)
     }),
+    pack_opt!(
+        "accumulator.heat_capacity_j_per_k",
+        "J/K",
+        Range::AboveAtMost(0.0, 1.0e9),
+        heat_capacity_j_per_k,
+        |_| None
+    ),
+    pack_opt!(
+        "accumulator.thermal_resistance_k_per_w",
+        "K/W",
+        Range::AboveAtMost(0.0, 1.0e6),
+        thermal_resistance_k_per_w,
+        |_| None
+    ),
+    pack_opt!(
+        "accumulator.ambient_temperature_c",
+        "°C",
+        Range::Between(-50.0, 100.0),
+        ambient_temperature_c,
+        |a| { a.heat_capacity_j_per_k.map(|_| 25.0) }
+    ),
+    pack_opt!(
+        "accumulator.initial_temperature_c",
+        "°C",
+        Range::Between(-50.0, 200.0),
+        initial_temperature_c,
+        |a| {
+            a.heat_capacity_j_per_k
+                .map(|_| a.ambient_temperature_c.unwrap_or(25.0))
+        }
+    ),
+    pack_opt!(
+        "accumulator.derate_temperature_c",
+        "°C",
+        Range::Between(-50.0, 200.0),
+        derate_temperature_c,
+        |a| { a.heat_capacity_j_per_k.map(|_| 50.0) }
+    ),
+    pack_opt!(
+        "accumulator.max_temperature_c",
+        "°C",
+        Range::Between(-50.0, 200.0),
+        max_temperature_c,
+        |a| { a.heat_capacity_j_per_k.map(|_| 60.0) }
+    ),
     Param {
         key: "accumulator.power_limit_at",
         kind: Kind::Choice {

@@ -72,6 +72,14 @@ fn accumulator(car: &CarSpec) -> Result<(), InvalidKey> {
             ));
         }
     }
+    let derate = a.derate_temperature_c.unwrap_or(50.0);
+    let max = a.max_temperature_c.unwrap_or(60.0);
+    if a.heat_capacity_j_per_k.is_some() && max <= derate {
+        return Err(bad(
+            "max_temperature_c",
+            format!("must be above derate_temperature_c, {derate} °C (got {max})"),
+        ));
+    }
     if let Some(v) = a.max_cell_voltage_v {
         if v <= bottom_v {
             return Err(bad(

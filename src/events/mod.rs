@@ -118,13 +118,14 @@ impl Courses {
 fn in_event(event: Event, track: &Track, e: crate::error::Error) -> crate::error::Error {
     use crate::error::Error;
     match e {
-        Error::Unfinishable { .. } | Error::AccumulatorEmpty { .. } | Error::Internal { .. } => {
-            Error::Event {
-                event: event.name(),
-                course: track.name.clone(),
-                source: Box::new(e),
-            }
-        }
+        Error::Unfinishable { .. }
+        | Error::AccumulatorEmpty { .. }
+        | Error::AccumulatorHot { .. }
+        | Error::Internal { .. } => Error::Event {
+            event: event.name(),
+            course: track.name.clone(),
+            source: Box::new(e),
+        },
         other => other,
     }
 }

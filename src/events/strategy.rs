@@ -329,7 +329,7 @@ impl Competition<'_> {
 /// Whether `e` is an accumulator running out (in an event or not).
 fn runs_out(e: &Error) -> bool {
     match e {
-        Error::AccumulatorEmpty { .. } => true,
+        Error::AccumulatorEmpty { .. } | Error::AccumulatorHot { .. } => true,
         Error::Event { source, .. } | Error::Lap { source, .. } => runs_out(source),
         _ => false,
     }

@@ -31,6 +31,27 @@ pub struct Pack {
     charge_limit_a: f64,
     /// State of charge at the start of a run.
     initial_soc: f64,
+    /// The lumped thermal model, where the car file gives one.
+    thermal: Option<Thermal>,
+}
+
+/// The pack as one body of heat capacity C behind a thermal resistance R_th to the air:
+/// C dT/dt = I²R − (T − T_air) / R_th. Its power is derated linearly from 1 at
+/// `derate_c` to 0 at `max_c` (what a BMS does to keep the cells below their limit).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thermal {
+    /// Heat capacity, J/K.
+    pub heat_capacity_j_per_k: f64,
+    /// To the air, K/W (∞: no cooling).
+    pub resistance_k_per_w: f64,
+    /// The air, °C.
+    pub ambient_c: f64,
+    /// At the start, °C.
+    pub initial_c: f64,
+    /// Derating begins, °C.
+    pub derate_c: f64,
+    /// No power left, °C.
+    pub max_c: f64,
 }
 
 /// The pack's state after a step.
@@ -74,6 +95,17 @@ impl Pack {
             discharge_limit_a: spec.discharge_current_limit_a.unwrap_or(f64::INFINITY),
             charge_limit_a: spec.charge_current_limit_a.unwrap_or(f64::INFINITY),
             initial_soc: spec.initial_soc.unwrap_or(1.0),
+            thermal: spec.heat_capacity_j_per_k.map(|c| {
+                let ambient_c = spec.ambient_temperature_c.unwrap_or(25.0);
+                Thermal {
+                    heat_capacity_j_per_k: c,
+                    resistance_k_per_w: spec.thermal_resistance_k_per_w.unwrap_or(f64::INFINITY),
+                    ambient_c,
+                    initial_c: spec.initial_temperature_c.unwrap_or(ambient_c),
+                    derate_c: spec.derate_temperature_c.unwrap_or(50.0),
+                    max_c: spec.max_temperature_c.unwrap_or(60.0),
+                }
+            }),
             ocv,
         }
     }
@@ -81,6 +113,34 @@ impl Pack {
     /// State of charge at the start of a run.
     pub fn initial_soc(&self) -> f64 {
         self.initial_soc
+    }
+
+    /// The thermal model, if the pack has one.
+    pub fn thermal(&self) -> Option<&Thermal> {
+        self.thermal.as_ref()
+    }
+
+    /// The pack's temperature at the start of a run, °C (`None` without a thermal model).
+    pub fn initial_temperature_c(&self) -> Option<f64> {
+        self.thermal.map(|t| t.initial_c)
+    }
+
+    /// The share of its power the pack may give at `temperature_c` (1 without a thermal
+    /// model or below the derating; 0 at the limit).
+    pub fn derate(&self, temperature_c: Option<f64>) -> f64 {
+        match (self.thermal, temperature_c) {
+            (Some(t), Some(c)) => ((t.max_c - c) / (t.max_c - t.derate_c)).clamp(0.0, 1.0),
+            _ => 1.0,
+        }
+    }
+
+    /// The temperature after `dt_s` at `temperature_c` with `loss_j` of heat from the
+    /// resistance over it, °C (explicit Euler: a step is milliseconds, the pack's time
+    /// constant minutes).
+    pub fn heated_c(&self, temperature_c: Option<f64>, loss_j: f64, dt_s: f64) -> Option<f64> {
+        let (t, c) = (self.thermal?, temperature_c?);
+        let cooling_w = (c - t.ambient_c) / t.resistance_k_per_w;
+        Some(c + (loss_j - cooling_w * dt_s) / t.heat_capacity_j_per_k)
     }
 
     /// Pack resistance, Ω.
@@ -182,9 +242,21 @@ impl Pack {
     /// Draw terminal power `power_w` (negative: charge) for `dt_s` from `soc`: the current
     /// at the step's middle state of charge (one midpoint step: second order in dt).
     pub fn step(&self, soc: f64, power_w: f64, dt_s: f64) -> Result<PackStep, PackLimit> {
+        self.step_derated(soc, power_w, dt_s, 1.0)
+    }
+
+    /// [`Pack::step`] with the pack's most power scaled by `derate` (its temperature's,
+    /// [`Pack::derate`]).
+    pub fn step_derated(
+        &self,
+        soc: f64,
+        power_w: f64,
+        dt_s: f64,
+        derate: f64,
+    ) -> Result<PackStep, PackLimit> {
         let e0 = self.ocv_v(soc);
         if power_w > 0.0 {
-            let most = self.max_discharge_at_w(soc, e0);
+            let most = derate * self.max_discharge_at_w(soc, e0);
             if most <= 0.0 {
                 return Err(PackLimit::Empty);
             }
@@ -232,6 +304,12 @@ mod tests {
             max_cell_voltage_v: Some(4.2),
             initial_soc: None,
             power_limit_at: None,
+            heat_capacity_j_per_k: None,
+            thermal_resistance_k_per_w: None,
+            ambient_temperature_c: None,
+            initial_temperature_c: None,
+            derate_temperature_c: None,
+            max_temperature_c: None,
         }
     }
 
@@ -267,5 +345,34 @@ mod tests {
         let i = (350.0 - (350.0f64.powi(2) - 40_000.0).sqrt()) / 2.0;
         assert!((step.current_a - i).abs() < 1e-4, "{}", step.current_a);
         assert!((step.voltage_v * step.current_a - 10_000.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_lumped_pack_heats_to_its_steady_state_and_derates_linearly() {
+        let mut a = spec(0.02);
+        a.heat_capacity_j_per_k = Some(20_000.0);
+        a.thermal_resistance_k_per_w = Some(0.02);
+        a.ambient_temperature_c = Some(20.0);
+        a.derate_temperature_c = Some(50.0);
+        a.max_temperature_c = Some(60.0);
+        let p = Pack::new(&a);
+        // 50 A through 1 Ω: 2.5 kW of heat. C dT/dt = Q − (T − T_air)/R_th: T approaches
+        // T_air + Q R_th = 70 °C with time constant R_th C = 400 s.
+        let (q_w, dt) = (2500.0, 0.05);
+        let mut t = p.initial_temperature_c();
+        assert_eq!(t, Some(20.0));
+        for _ in 0..(400.0 / dt) as usize {
+            t = p.heated_c(t, q_w * dt, dt);
+        }
+        let exact = 20.0 + 50.0 * (1.0 - (-1.0f64).exp());
+        assert!((t.unwrap() - exact).abs() < 0.01, "{t:?} vs {exact}");
+        // Derated from 1 at 50 °C to 0 at 60 °C, linearly.
+        assert_eq!(p.derate(Some(45.0)), 1.0);
+        assert!((p.derate(Some(57.5)) - 0.25).abs() < 1e-12);
+        assert_eq!(p.derate(Some(61.0)), 0.0);
+        // No thermal model: no derating, no temperature.
+        let cold = Pack::new(&spec(0.02));
+        assert_eq!(cold.derate(Some(100.0)), 1.0);
+        assert_eq!(cold.heated_c(None, 1e6, 1.0), None);
     }
 }

@@ -69,7 +69,14 @@ impl Electric {
     /// `max_power_kw` where it is measured (at the accumulator: times the efficiencies),
     /// and what the pack can give times the efficiencies.
     pub fn motor_power_limit_kw(&self, soc: f64) -> f64 {
-        let pack_kw = self.pack.max_discharge_w(soc) / 1000.0 * self.eta_electric;
+        self.motor_power_limit_at_kw(soc, self.pack.initial_temperature_c())
+    }
+
+    /// [`Electric::motor_power_limit_kw`] with the pack at `temperature_c` (its thermal
+    /// model's derating of what it can give).
+    pub fn motor_power_limit_at_kw(&self, soc: f64, temperature_c: Option<f64>) -> f64 {
+        let pack_kw = self.pack.max_discharge_w(soc) * self.pack.derate(temperature_c) / 1000.0
+            * self.eta_electric;
         let rule_kw = match self.at {
             PowerLimitAt::Accumulator => self.max_power_kw * self.eta_electric,
             PowerLimitAt::Motor => self.max_power_kw,

@@ -37,6 +37,12 @@ fn spec(series: f64, parallel: f64, ah: f64, r_cell: f64, ocv: &[[f64; 2]]) -> A
         max_cell_voltage_v: None,
         initial_soc: None,
         power_limit_at: None,
+        heat_capacity_j_per_k: None,
+        thermal_resistance_k_per_w: None,
+        ambient_temperature_c: None,
+        initial_temperature_c: None,
+        derate_temperature_c: None,
+        max_temperature_c: None,
     }
 }
 

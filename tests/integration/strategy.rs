@@ -192,3 +192,40 @@ fn where_coasting_cannot_save_enough_the_power_cap_still_finishes() {
         assert!(cap.soc_end.unwrap() >= 0.0);
     });
 }
+
+#[test]
+fn a_pack_that_heats_up_is_derated_lap_by_lap_and_one_at_its_limit_cannot_start() {
+    let mut car: CarSpec =
+        lapsim::input::car_toml::load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    let a = car.accumulator.as_mut().unwrap();
+    a.heat_capacity_j_per_k = Some(30_000.0);
+    a.thermal_resistance_k_per_w = Some(0.05);
+    a.initial_temperature_c = Some(45.0);
+    competition_run(&car, 4, |comp, ws| {
+        let (o, laps) = comp.run(ws, &car).unwrap();
+        let pack = laps.endurance_pack.unwrap();
+        let limits: Vec<f64> = pack.laps.iter().map(|l| l.motor_power_limit_kw).collect();
+        let hot: Vec<f64> = pack
+            .laps
+            .iter()
+            .map(|l| l.temperature_end_c.unwrap())
+            .collect();
+        // I²R heats it faster than 20 W/K cools it: past 50 °C the limit falls (and rises
+        // again in a lap after one that let it cool).
+        assert!(hot[0] > 45.0 && hot.iter().all(|&t| t < 60.0), "{hot:?}");
+        assert!(limits[1..].iter().all(|&l| l < limits[0]), "{limits:?}");
+        assert!(limits.iter().any(|&l| l < 0.9 * limits[0]), "{limits:?}");
+        // Every element within the derating of its temperature: never more than the
+        // pack gives at the temperature it has.
+        assert!(pack
+            .rows
+            .iter()
+            .all(|r| r.pack_temperature_c.unwrap() < 60.0));
+        assert!(o.endurance.time_s > 0.0);
+    });
+    car.accumulator.as_mut().unwrap().initial_temperature_c = Some(60.0);
+    competition_run(&car, 2, |comp, ws| {
+        let err = comp.endurance_only(ws, &car).unwrap_err().to_string();
+        assert!(err.contains("60 °C limit in lap 1"), "{err}");
+    });
+}
