@@ -1,4 +1,7 @@
-//! `lapsim run`: one lap, its summary, CSV, JSON and plots.
+//! `lapsim run`: one lap, its summary, CSV, JSON and plots. A car with an accumulator
+//! drives its lap as a stint of one lap ([`lapsim::stint::drive`]): at the pack's power
+//! limit, with its state of charge and energy along the lap in `velocity.csv` and the
+//! summary.
 
 use super::{load, on_lap, print_stdout, start_name};
 use crate::cli::{Format, RunArgs};
@@ -32,6 +35,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     };
     let refined = refine(args, &car, l.track, l.opts)?;
     let (lap, track, opts) = (refined.lap, refined.track, refined.opts);
+    let pack = refined.stint.as_ref().map(|s| s.pack.as_slice());
     let l = super::Loaded { track, opts, ..l };
     let info = RunInfo {
         car: car.name.clone(),
@@ -51,10 +55,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
             output::summary::FuelUse::of(source, lap.summary.energy_kwh, &factors)
         }),
         vehicle_model: lapsim::vehicle::Vehicle::name_for(&car),
+        accumulator: refined.stint.as_ref().map(output::summary::PackUse::of),
     };
     let json = output::summary::json_text(&lap, &info);
     let mut files = vec![
-        ("velocity.csv", output::csv::velocity_csv(&lap)),
+        ("velocity.csv", output::csv::velocity_csv_with(&lap, pack)),
         ("summary.json", json.clone().into_bytes()),
     ];
     if !args.output.no_plots {
@@ -94,6 +99,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
 /// halved elements (and a step tolerance to match) whose estimated error is below it.
 struct Refined {
     lap: lapsim::lap::Lap,
+    /// A car with an accumulator: the lap as a stint of one, with the pack along it.
+    stint: Option<lapsim::stint::Stint>,
     track: lapsim::track::Track,
     opts: lapsim::RunOptions,
     element_length_m: f64,
@@ -106,26 +113,46 @@ const FINEST_ELEMENT_M: f64 = match lapsim::ELEMENT_LENGTH_RANGE_M {
     _ => 0.01,
 };
 
+/// A solved lap, its estimated error (s) and, with an accumulator, its stint.
+type Solved = (lapsim::lap::Lap, f64, Option<lapsim::stint::Stint>);
+
 fn refine(
     args: &RunArgs,
     car: &lapsim::car::CarSpec,
     track: lapsim::track::Track,
     opts: lapsim::RunOptions,
 ) -> Result<Refined> {
-    let solve = |track: &lapsim::track::Track,
-                 opts: &lapsim::RunOptions|
-     -> Result<(lapsim::lap::Lap, f64)> {
-        let vehicle = lapsim::vehicle::Vehicle::new(car);
+    let solve = |track: &lapsim::track::Track, opts: &lapsim::RunOptions| -> Result<Solved> {
+        let mut vehicle = lapsim::vehicle::Vehicle::new(car);
+        let stint = match car.accumulator {
+            None => None,
+            Some(_) => {
+                let prepared = lapsim::prepared::Prepared::new(track, *opts);
+                let mut ws = lapsim::solver::Workspace::new();
+                let stint = lapsim::stint::drive(car, 1, |_, vehicle, entry| {
+                    prepared.lap_with(&mut ws, vehicle, entry)
+                })
+                .map_err(on_lap(&args.case))?;
+                // The error is estimated for the car at the limit the lap was driven at.
+                if let Some(l) = stint.laps.first() {
+                    vehicle = vehicle.with_max_power_kw(car, l.motor_power_limit_kw);
+                }
+                Some(stint)
+            }
+        };
         lapsim::with_vehicle!(&vehicle, |v| {
-            let lap = lapsim::simulate_with(v, track, opts).map_err(on_lap(&args.case))?;
+            let lap = match &stint {
+                Some(s) => s.lap.clone(),
+                None => lapsim::simulate_with(v, track, opts).map_err(on_lap(&args.case))?,
+            };
             let error_s =
                 lapsim::lap_time_error_s(v, track, opts, &lap).map_err(on_lap(&args.case))?;
-            Ok((lap, error_s))
+            Ok((lap, error_s, stint))
         })
     };
     let mut element_length_m = args.case.track.element_length;
     let (mut track, mut opts) = (track, opts);
-    let (mut lap, mut error_s) = solve(&track, &opts)?;
+    let (mut lap, mut error_s, mut stint) = solve(&track, &opts)?;
     if let Some(goal_s) = args.lap_tolerance {
         // A speed error below δv everywhere moves the lap by less than δv / v_mean of it:
         // a tenth of the goal goes to the steps, the rest to the elements.
@@ -155,11 +182,12 @@ fn refine(
                 track = super::load_track_at(&args.case, element_length_m)?;
             }
             opts.solver.tolerance_mps = opts.solver.tolerance_mps.min(tolerance_mps);
-            (lap, error_s) = solve(&track, &opts)?;
+            (lap, error_s, stint) = solve(&track, &opts)?;
         }
     }
     Ok(Refined {
         lap,
+        stint,
         track,
         opts,
         element_length_m,

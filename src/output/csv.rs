@@ -2,13 +2,14 @@
 //! processed centre line. Pure: values in, bytes out.
 
 use crate::lap::Lap;
+use crate::stint::PackRow;
 use crate::track::Track;
 
 /// Columns of `track.csv` (`lapsim track`), in order.
 pub const TRACK_COLUMNS: [&str; 4] = ["x_m", "y_m", "distance_m", "radius_m"];
 
 /// Column names, in order. Scripts depend on them: never reorder, only append.
-pub const VELOCITY_COLUMNS: [&str; 21] = [
+pub const VELOCITY_COLUMNS: [&str; 26] = [
     "element",
     "segment",
     "mode",
@@ -30,7 +31,25 @@ pub const VELOCITY_COLUMNS: [&str; 21] = [
     "limit",
     "fz_front_n",
     "fz_rear_n",
+    "soc",
+    "pack_voltage_v",
+    "pack_current_a",
+    "battery_power_kw",
+    "regen_kw",
 ];
+
+/// The accumulator's columns at the end of a velocity CSV row (issue 18), each with its
+/// decimals: the state of charge to 1e-8 (an element moves it by about 1e-4), so that
+/// the current integrated over the rows' times gives it back.
+fn pack_fields(p: &PackRow) -> [(f64, usize); 5] {
+    [
+        (p.soc, 8),
+        (p.pack_voltage_v, 4),
+        (p.pack_current_a, 4),
+        (p.battery_power_kw, 4),
+        (p.regen_kw, 4),
+    ]
+}
 
 /// Append a number with `decimals` places to `out`; `inf` for infinity (a straight's
 /// radius).
@@ -89,13 +108,20 @@ fn operating_fields(r: &crate::lap::ElementResult) -> OperatingFields {
     }
 }
 
-/// The velocity CSV of a lap. Every field is a number or a mode or limit name, so none
-/// needs quoting: the rows are written directly.
+/// The velocity CSV of a lap without an accumulator: its last five cells empty.
 pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
-    let mut out = Vec::with_capacity((lap.elements.len() + 1) * 160);
+    velocity_csv_with(lap, None)
+}
+
+/// The velocity CSV of a lap, with the accumulator along it in the last five columns where
+/// the car has one (`pack`: a row per element, [`crate::stint::Stint::pack`]); without,
+/// those cells are empty. Every field is a number or a mode or limit name, so none needs
+/// quoting: the rows are written directly.
+pub fn velocity_csv_with(lap: &Lap, pack: Option<&[PackRow]>) -> Vec<u8> {
+    let mut out = Vec::with_capacity((lap.elements.len() + 1) * 200);
     out.extend_from_slice(VELOCITY_COLUMNS.join(",").as_bytes());
     out.push(b'\n');
-    for r in &lap.elements {
+    for (i, r) in lap.elements.iter().enumerate() {
         push_digits(&mut out, r.element as u64, 0);
         out.push(b',');
         push_digits(&mut out, r.segment as u64, 0);
@@ -120,6 +146,15 @@ pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
         for (v, decimals) in loads {
             out.push(b',');
             push_num(&mut out, v, decimals);
+        }
+        match pack.and_then(|p| p.get(i)) {
+            Some(p) => {
+                for (v, decimals) in pack_fields(p) {
+                    out.push(b',');
+                    push_num(&mut out, v, decimals);
+                }
+            }
+            None => out.extend_from_slice(b",,,,,"),
         }
         out.push(b'\n');
     }
@@ -208,7 +243,7 @@ mod tests {
 
     /// The velocity CSV as the csv crate writes it with the standard formatter (the
     /// implementation before the direct one): an independent writer to compare with.
-    fn reference_csv(lap: &Lap) -> Vec<u8> {
+    fn reference_csv(lap: &Lap, pack: Option<&[PackRow]>) -> Vec<u8> {
         fn num(buf: &mut String, v: f64, decimals: usize) -> &str {
             use std::fmt::Write;
             buf.clear();
@@ -223,7 +258,7 @@ mod tests {
         let mut buf = String::with_capacity(32);
         // Writing to a Vec cannot fail.
         w.write_record(VELOCITY_COLUMNS).expect("in-memory CSV");
-        for r in &lap.elements {
+        for (i, r) in lap.elements.iter().enumerate() {
             w.write_field(r.element.to_string()).expect("in-memory CSV");
             w.write_field(r.segment.to_string()).expect("in-memory CSV");
             w.write_field(r.mode.name()).expect("in-memory CSV");
@@ -245,6 +280,19 @@ mod tests {
                 w.write_field(num(&mut buf, v, decimals))
                     .expect("in-memory CSV");
             }
+            match pack.map(|p| &p[i]) {
+                Some(p) => {
+                    for (v, decimals) in pack_fields(p) {
+                        w.write_field(num(&mut buf, v, decimals))
+                            .expect("in-memory CSV");
+                    }
+                }
+                None => {
+                    for _ in 0..5 {
+                        w.write_field("").expect("in-memory CSV");
+                    }
+                }
+            }
             w.write_record(None::<&[u8]>).expect("in-memory CSV");
         }
         w.into_inner().expect("in-memory CSV")
@@ -261,8 +309,38 @@ mod tests {
             let track =
                 Track::from_points(&spec.name, &spec.points(0.5).unwrap(), spec.closed).unwrap();
             let lap = crate::simulate(&car, &track, &crate::RunOptions::default()).unwrap();
-            assert!(velocity_csv(&lap) == reference_csv(&lap), "{}", track.name);
+            assert!(
+                velocity_csv(&lap) == reference_csv(&lap, None),
+                "{}",
+                track.name
+            );
         }
+    }
+
+    /// The same with an accumulator's columns filled: an electric car's one-lap stint.
+    #[test]
+    fn the_velocity_csv_with_a_pack_is_what_the_csv_crate_writes_to_the_byte() {
+        let car: crate::car::CarSpec =
+            toml::from_str(include_str!("../../cars/ev_endurance.toml")).unwrap();
+        let spec: crate::track::generate::TrackSpec =
+            toml::from_str(include_str!("../../tracks/autocross.toml")).unwrap();
+        let track =
+            Track::from_points(&spec.name, &spec.points(0.5).unwrap(), spec.closed).unwrap();
+        let prepared = crate::prepared::Prepared::new(&track, crate::RunOptions::default());
+        let mut ws = crate::solver::Workspace::new();
+        let stint = crate::stint::drive(&car, 1, |_, vehicle, entry| {
+            prepared.lap_with(&mut ws, vehicle, entry)
+        })
+        .unwrap();
+        let pack = Some(stint.pack.as_slice());
+        let csv = velocity_csv_with(&stint.lap, pack);
+        assert!(csv == reference_csv(&stint.lap, pack));
+        // Not an empty cell in it.
+        let text = String::from_utf8(csv).unwrap();
+        assert!(text
+            .lines()
+            .skip(1)
+            .all(|l| !l.contains(",,") && !l.ends_with(',')));
     }
 
     /// The fast path writes what the standard formatter writes, on values of every

@@ -33,6 +33,40 @@ pub struct RunInfo {
     /// The vehicle model that solved it: `single_mass` or `axle`
     /// ([`crate::vehicle::Vehicle::name`]).
     pub vehicle_model: &'static str,
+    /// An electric car's accumulator over the lap (`None` without one).
+    pub accumulator: Option<PackUse>,
+}
+
+/// An electric car's accumulator over a run of one lap (a one-lap stint,
+/// [`crate::stint::drive`]): its state of charge and where the energy went.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PackUse {
+    /// State of charge at the start, 0 to 1.
+    pub soc_start: f64,
+    /// State of charge at the end, 0 to 1.
+    pub soc_end: f64,
+    /// The power limit at the motor the lap was driven at (the pack's where it is lower
+    /// than the car's), kW.
+    pub motor_power_limit_kw: f64,
+    /// Out of the terminals net of regeneration, regeneration in, at the motor, lost in
+    /// the pack, chemical: kWh.
+    pub energy: crate::stint::EnergyBalance,
+}
+
+impl PackUse {
+    /// The accumulator over a stint's laps (one for `lapsim run`).
+    pub fn of(stint: &crate::stint::Stint) -> PackUse {
+        PackUse {
+            soc_start: stint.soc_start,
+            soc_end: stint.laps.last().map_or(stint.soc_start, |l| l.soc_end),
+            motor_power_limit_kw: stint
+                .laps
+                .iter()
+                .map(|l| l.motor_power_limit_kw)
+                .fold(f64::NAN, f64::min),
+            energy: stint.energy,
+        }
+    }
 }
 
 /// The fuel an engine car burns over a lap, and its CO2.
@@ -103,6 +137,10 @@ pub struct SummaryJson<'a> {
     /// An engine car's CO2 over the lap, kg (absent for an electric car).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub co2_kg: Option<f64>,
+    /// A car with an accumulator: its state of charge and energy balance (absent
+    /// without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accumulator: Option<PackUse>,
 }
 
 /// The summary object of a run.
@@ -124,6 +162,7 @@ pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         fuel: info.fuel.map(|f| crate::energy::fuel_name(f.fuel)),
         fuel_l: info.fuel.map(|f| f.fuel_l),
         co2_kg: info.fuel.map(|f| f.co2_kg),
+        accumulator: info.accumulator,
     }
 }
 
@@ -196,6 +235,19 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
             l = f.fuel_l,
             fuel = crate::energy::fuel_name(f.fuel),
             co2 = f.co2_kg,
+        ));
+    }
+    if let Some(a) = info.accumulator {
+        let e = &a.energy;
+        text.push_str(&format!(
+            "accumulator   {b:9.4} kWh out of the pack, net of {r:.4} kWh regeneration; {l:.4} kWh lost in its resistance\n\
+             charge        {s0:9.1} % to {s1:.1} % state of charge (power limit {kw:.2} kW at the motor)\n",
+            b = e.battery_kwh,
+            r = e.regen_kwh,
+            l = e.pack_loss_kwh,
+            s0 = 100.0 * a.soc_start,
+            s1 = 100.0 * a.soc_end,
+            kw = a.motor_power_limit_kw,
         ));
     }
     if let Some(g) = info.lap_time_geometry_s {

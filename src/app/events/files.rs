@@ -1,6 +1,8 @@
 //! The plain run's output folder: `events.json`, each driven event's velocity CSV and
 //! plots in a folder of its own (with captions that say what time is scored and what of
-//! the run a plot shows), and the endurance laps' CSV.
+//! the run a plot shows), and the endurance laps' CSV; for a car with an accumulator the
+//! endurance CSVs carry the pack and `endurance/endurance_energy.png` shows it over the
+//! whole run.
 
 use super::Setup;
 use crate::cli::EventsArgs;
@@ -37,9 +39,13 @@ pub(super) fn event_files(
     );
     for (event, lap, track) in runs {
         let dir = event.name();
+        let pack = match event {
+            Event::Endurance => laps.endurance_pack.as_ref().map(|p| p.rows.as_slice()),
+            _ => None,
+        };
         files.push((
             format!("{dir}/velocity.csv"),
-            output::csv::velocity_csv(lap),
+            output::csv::velocity_csv_with(lap, pack),
         ));
         if args.output.no_plots {
             continue;
@@ -53,12 +59,68 @@ pub(super) fn event_files(
             files.push((format!("{dir}/{name}"), bytes));
         }
     }
-    let mut laps_csv = String::from("lap,time_s,energy_kwh\n");
-    for l in &outcome.endurance.laps {
-        laps_csv.push_str(&format!("{},{:.6},{:.6}\n", l.lap, l.time_s, l.energy_kwh));
+    if let (Some(pack), false) = (&laps.endurance_pack, args.output.no_plots) {
+        files.push((
+            "endurance/endurance_energy.png".into(),
+            energy_plot(s, &laps.endurance, pack, outcome)?,
+        ));
     }
-    files.push(("endurance/laps.csv".into(), laps_csv.into_bytes()));
+    files.push(("endurance/laps.csv".into(), laps_csv(outcome)));
     Ok(files)
+}
+
+/// `endurance/laps.csv`: `lap,time_s,energy_kwh`, and for a car with an accumulator
+/// `soc_end,regen_kwh,motor_power_limit_kw` after them.
+fn laps_csv(outcome: &Outcome) -> Vec<u8> {
+    let pack = outcome.endurance.accumulator.is_some();
+    let mut csv = String::from(if pack {
+        "lap,time_s,energy_kwh,soc_end,regen_kwh,motor_power_limit_kw\n"
+    } else {
+        "lap,time_s,energy_kwh\n"
+    });
+    for l in &outcome.endurance.laps {
+        csv.push_str(&format!("{},{:.6},{:.6}", l.lap, l.time_s, l.energy_kwh));
+        if let (true, Some(soc), Some(regen), Some(kw)) =
+            (pack, l.soc_end, l.regen_kwh, l.motor_power_limit_kw)
+        {
+            csv.push_str(&format!(",{soc:.8},{regen:.6},{kw:.4}"));
+        }
+        csv.push('\n');
+    }
+    csv.into_bytes()
+}
+
+/// `endurance_energy.png`: the pack over the whole endurance, captioned with its laps,
+/// distance, state of charge and energy.
+fn energy_plot(
+    s: &Setup,
+    run: &lapsim::lap::Lap,
+    pack: &lapsim::events::EndurancePack,
+    o: &Outcome,
+) -> Result<Vec<u8>> {
+    let lap_m = s.courses.endurance_lap.length_m();
+    let d = &o.endurance;
+    let lap_ends_m: Vec<f64> = (1..=d.laps.len()).map(|k| k as f64 * lap_m).collect();
+    let lap_energy: Vec<(f64, f64)> = d.laps.iter().map(|l| (l.energy_kwh, l.time_s)).collect();
+    let soc_end = pack.laps.last().map_or(pack.soc_start, |l| l.soc_end);
+    let title = format!("{} — {}", s.car.name, s.courses.endurance_lap.name);
+    let timing = format!(
+        "{} laps, {:.2} km: charge {:.1} % to {:.1} %, {:.3} kWh out, {:.3} kWh regenerated",
+        d.laps.len(),
+        d.distance_m / 1000.0,
+        100.0 * pack.soc_start,
+        100.0 * soc_end,
+        pack.energy.battery_kwh,
+        pack.energy.regen_kwh
+    );
+    let energy_run = output::plot::EnergyRun {
+        lap: run,
+        pack: &pack.rows,
+        soc_start: pack.soc_start,
+        lap_ends_m: &lap_ends_m,
+        lap_energy: &lap_energy,
+    };
+    output::plot::endurance_energy_png(&energy_run, &title, &timing)
 }
 
 /// The title of an event's plots (car and course) and what they say about time: the

@@ -7,12 +7,14 @@
 //! live here.
 
 mod delta;
+mod energy;
 mod gg;
 mod import;
 mod track_map;
 mod velocity;
 
 pub use delta::delta_png;
+pub use energy::{endurance_energy_png, EnergyRun};
 pub use gg::{gg_png, ggv_png};
 pub use import::{points_overlay_png, smoothing_png};
 pub use track_map::{segments_png, track_speed_png};
