@@ -22,6 +22,26 @@ struct Report<'a> {
     outcome: &'a Outcome,
     #[serde(skip_serializing_if = "Option::is_none")]
     energy_budget: Option<&'a Budget>,
+    /// A car with an accumulator: the power limit at the motor the rules allow, kW (each
+    /// endurance lap's `motor_power_limit_kw` is lower where the pack's voltage sag set it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rules_motor_power_limit_kw: Option<f64>,
+}
+
+/// The power limit at the motor the rules allow a car with an accumulator, kW: its
+/// `max_power_kw` where it is measured, at the accumulator times the inverter's and the
+/// motor's efficiency (`None` without an accumulator).
+fn rules_motor_power_limit_kw(car: &lapsim::car::CarSpec) -> Option<f64> {
+    let pack = car.accumulator.as_ref()?;
+    let p = &car.powertrain;
+    Some(match pack.power_limit_at.unwrap_or_default() {
+        lapsim::car::PowerLimitAt::Accumulator => {
+            p.max_power_kw
+                * p.motor_efficiency.unwrap_or(1.0)
+                * p.inverter_efficiency.unwrap_or(1.0)
+        }
+        lapsim::car::PowerLimitAt::Motor => p.max_power_kw,
+    })
 }
 
 /// A competition's JSON (`events.json`, and what `--format json` prints).
@@ -32,6 +52,7 @@ pub(super) fn competition_json(s: &Setup, outcome: &Outcome, budget: Option<&Bud
         field: &s.field.name,
         outcome,
         energy_budget: budget,
+        rules_motor_power_limit_kw: rules_motor_power_limit_kw(&s.car),
     };
     serde_json::to_string_pretty(&report).expect("events JSON") + "\n"
 }
@@ -123,8 +144,81 @@ pub(super) fn competition_text(s: &Setup, o: &Outcome, budget: Option<&Budget>) 
         f.factor_max,
         if f.eligible { "" } else { ": not eligible" }
     ));
+    let pack = d
+        .accumulator
+        .as_ref()
+        .zip(rules_motor_power_limit_kw(&s.car));
+    if let Some((a, rules_kw)) = pack {
+        t.push_str(&accumulator_lines(d, a, rules_kw));
+    }
     if let Some(b) = budget {
         t.push_str(&budget_line(b));
+    }
+    if let Some((_, rules_kw)) = pack {
+        t.push_str(&lap_table(d, rules_kw));
+    }
+    t
+}
+
+/// A limit below the rules' by more than this is the pack's, kW.
+const SAG_KW: f64 = 1e-6;
+
+/// An electric car's accumulator over endurance: the state of charge from start to
+/// finish, the energy balance, and where the pack's limit fell below the rules'
+/// `rules_kw` (at the motor).
+fn accumulator_lines(
+    d: &lapsim::events::EnduranceDetail,
+    a: &lapsim::events::AccumulatorDetail,
+    rules_kw: f64,
+) -> String {
+    let e = &a.energy;
+    let mut t = format!(
+        "accumulator   charge {:.1} % to {:.1} %; {:.3} kWh out of the pack net of {:.3} kWh regeneration, {:.3} kWh lost in its resistance ({:.3} kWh chemical)\n",
+        100.0 * a.soc_start,
+        100.0 * a.soc_end,
+        e.battery_kwh,
+        e.regen_kwh,
+        e.pack_loss_kwh,
+        e.chemical_kwh
+    );
+    let limits: Vec<(usize, f64)> = d
+        .laps
+        .iter()
+        .filter_map(|l| Some((l.lap, l.motor_power_limit_kw?)))
+        .collect();
+    let sagged: Vec<&(usize, f64)> = limits.iter().filter(|l| l.1 < rules_kw - SAG_KW).collect();
+    t.push_str(&match (sagged.first(), limits.last()) {
+        (Some(&&(from, kw)), Some(&(last, last_kw))) => format!(
+            "power limit   the pack's below the rules' {rules_kw:.2} kW at the motor from lap {from}: {kw:.2} kW, falling to {last_kw:.2} kW in lap {last} as its voltage sags\n"
+        ),
+        _ => format!("power limit   the rules' {rules_kw:.2} kW at the motor in every lap\n"),
+    });
+    t
+}
+
+/// Endurance lap by lap for a car with an accumulator: time, energy out of the pack,
+/// regeneration, state of charge at the lap's end and the power limit at the motor it
+/// was driven at, marked `sag` where that is the pack's, below the rules' `rules_kw`.
+fn lap_table(d: &lapsim::events::EnduranceDetail, rules_kw: f64) -> String {
+    let mut t = format!(
+        "\n{:<6}{:>11}{:>12}{:>12}{:>9}{:>14}\n",
+        "lap", "time", "energy", "regen", "charge", "power limit"
+    );
+    for l in &d.laps {
+        let (Some(soc), Some(regen), Some(kw)) = (l.soc_end, l.regen_kwh, l.motor_power_limit_kw)
+        else {
+            continue;
+        };
+        t.push_str(&format!(
+            "{:<6}{:>11}{:>12}{:>12}{:>9}{:>14}{}\n",
+            l.lap,
+            format!("{:.3} s", l.time_s),
+            format!("{:.3} kWh", l.energy_kwh),
+            format!("{regen:.3} kWh"),
+            format!("{:.1} %", 100.0 * soc),
+            format!("{kw:.2} kW"),
+            if kw < rules_kw - SAG_KW { "  sag" } else { "" }
+        ));
     }
     t
 }
