@@ -33,6 +33,9 @@ mod convergence;
 mod course_map;
 /// An independent global forward/backward envelope agrees with the segment solver.
 mod envelope;
+/// The electric car's outputs: velocity.csv's pack columns, the run summary, the endurance
+/// report and `endurance_energy.png`.
+mod ev_outputs;
 /// `lapsim events`: scoring against published results, event times, budgets, the CLI.
 mod events;
 /// Inputs the fuzzers found (crashes, hangs, memory), now clear errors.

@@ -90,7 +90,7 @@ fn every_element_reports_gear_rpm_limit_and_axle_loads_that_sum_to_weight_and_do
 }
 
 #[test]
-fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_ones() {
+fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_and_pack_ones() {
     let first: [&str; 16] = [
         "element",
         "segment",
@@ -109,7 +109,20 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_ones() {
         "power_kw",
         "energy_kj",
     ];
-    let appended = ["gear", "motor_rpm", "limit", "fz_front_n", "fz_rear_n"];
+    // The operating columns (issue 16), then the accumulator's (issue 18), empty for a
+    // car without one.
+    let appended = [
+        "gear",
+        "motor_rpm",
+        "limit",
+        "fz_front_n",
+        "fz_rear_n",
+        "soc",
+        "pack_voltage_v",
+        "pack_current_a",
+        "battery_power_kw",
+        "regen_kw",
+    ];
     let expected: Vec<&str> = first.iter().chain(&appended).copied().collect();
     assert_eq!(VELOCITY_COLUMNS.to_vec(), expected);
 
@@ -131,7 +144,11 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_ones() {
         / car.powertrain.gear_ratio.unwrap();
     let mut limits = std::collections::BTreeSet::new();
     for row in &rows {
-        assert_eq!(row.len(), 21);
+        assert_eq!(row.len(), 26);
+        assert!(
+            row[21..].iter().all(String::is_empty),
+            "my20 has no accumulator"
+        );
         assert!(num(&row[16]) >= 1.0, "gear {}", row[16]);
         assert!(LIMITS.contains(&row[18].as_str()), "{}", row[18]);
         limits.insert(row[18].clone());
