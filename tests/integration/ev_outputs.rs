@@ -348,6 +348,25 @@ fn events_of_an_electric_car_carry_its_pack_through_endurance_and_plot_it() {
     let count = |c: [u8; 3]| img.pixels().filter(|p| p.0 == c).count();
     assert!(count([200, 90, 20]) > 2000, "state of charge line");
     assert!(count([40, 160, 60]) > 200, "regeneration");
+    // The one lap end inside the run (two laps of equal length): a line down both panels
+    // in the middle of the plot.
+    let (w, h) = img.dimensions();
+    let lap_end_columns: Vec<u32> = (0..w)
+        .filter(|&x| {
+            (0..h)
+                .filter(|&y| img.get_pixel(x, y).0 == [120, 120, 120])
+                .count()
+                > 300
+        })
+        .collect();
+    assert!(
+        !lap_end_columns.is_empty()
+            && lap_end_columns.windows(2).all(|c| c[1] == c[0] + 1)
+            && lap_end_columns
+                .iter()
+                .all(|&x| (0.4..0.6).contains(&(x as f64 / w as f64))),
+        "lap end lines at {lap_end_columns:?}"
+    );
     let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
     assert!(manifest.contains("endurance/endurance_energy.png"));
 }
