@@ -18,30 +18,14 @@ struct Report<'a> {
     car: &'a str,
     rules: &'a str,
     field: &'a str,
-    #[serde(flatten)]
-    outcome: &'a Outcome,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    energy_budget: Option<&'a Budget>,
     /// A car with an accumulator: the power limit at the motor the rules allow, kW (each
     /// endurance lap's `motor_power_limit_kw` is lower where the pack's voltage sag set it).
     #[serde(skip_serializing_if = "Option::is_none")]
     rules_motor_power_limit_kw: Option<f64>,
-}
-
-/// The power limit at the motor the rules allow a car with an accumulator, kW: its
-/// `max_power_kw` where it is measured, at the accumulator times the inverter's and the
-/// motor's efficiency (`None` without an accumulator).
-fn rules_motor_power_limit_kw(car: &lapsim::car::CarSpec) -> Option<f64> {
-    let pack = car.accumulator.as_ref()?;
-    let p = &car.powertrain;
-    Some(match pack.power_limit_at.unwrap_or_default() {
-        lapsim::car::PowerLimitAt::Accumulator => {
-            p.max_power_kw
-                * p.motor_efficiency.unwrap_or(1.0)
-                * p.inverter_efficiency.unwrap_or(1.0)
-        }
-        lapsim::car::PowerLimitAt::Motor => p.max_power_kw,
-    })
+    #[serde(flatten)]
+    outcome: &'a Outcome,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy_budget: Option<&'a Budget>,
 }
 
 /// A competition's JSON (`events.json`, and what `--format json` prints).
@@ -50,9 +34,9 @@ pub(super) fn competition_json(s: &Setup, outcome: &Outcome, budget: Option<&Bud
         car: &s.car.name,
         rules: &s.rules.name,
         field: &s.field.name,
+        rules_motor_power_limit_kw: rules_motor_power_limit_kw(&s.car),
         outcome,
         energy_budget: budget,
-        rules_motor_power_limit_kw: rules_motor_power_limit_kw(&s.car),
     };
     serde_json::to_string_pretty(&report).expect("events JSON") + "\n"
 }
@@ -144,20 +128,34 @@ pub(super) fn competition_text(s: &Setup, o: &Outcome, budget: Option<&Budget>) 
         f.factor_max,
         if f.eligible { "" } else { ": not eligible" }
     ));
-    let pack = d
+    if let Some((a, rules_kw)) = d
         .accumulator
         .as_ref()
-        .zip(rules_motor_power_limit_kw(&s.car));
-    if let Some((a, rules_kw)) = pack {
+        .zip(rules_motor_power_limit_kw(&s.car))
+    {
         t.push_str(&accumulator_lines(d, a, rules_kw));
+        t.push_str(&lap_table(d, rules_kw));
     }
     if let Some(b) = budget {
         t.push_str(&budget_line(b));
     }
-    if let Some((_, rules_kw)) = pack {
-        t.push_str(&lap_table(d, rules_kw));
-    }
     t
+}
+
+/// The power limit at the motor the rules allow a car with an accumulator, kW: its
+/// `max_power_kw` where it is measured, at the accumulator times the inverter's and the
+/// motor's efficiency (`None` without an accumulator).
+fn rules_motor_power_limit_kw(car: &lapsim::car::CarSpec) -> Option<f64> {
+    let pack = car.accumulator.as_ref()?;
+    let p = &car.powertrain;
+    Some(match pack.power_limit_at.unwrap_or_default() {
+        lapsim::car::PowerLimitAt::Accumulator => {
+            p.max_power_kw
+                * p.motor_efficiency.unwrap_or(1.0)
+                * p.inverter_efficiency.unwrap_or(1.0)
+        }
+        lapsim::car::PowerLimitAt::Motor => p.max_power_kw,
+    })
 }
 
 /// A limit below the rules' by more than this is the pack's, kW.
