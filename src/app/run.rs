@@ -130,7 +130,7 @@ fn refine(
                 let prepared = lapsim::prepared::Prepared::new(track, *opts);
                 let mut ws = lapsim::solver::Workspace::new();
                 let stint = lapsim::stint::drive(car, 1, |_, vehicle, entry| {
-                    prepared.lap_with(&mut ws, vehicle, entry)
+                    prepared.lap_with(&mut ws, vehicle, entry, None)
                 })
                 .map_err(on_lap(&args.case))?;
                 // The error is estimated for the car at the limit the lap was driven at.

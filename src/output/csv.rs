@@ -329,7 +329,7 @@ mod tests {
         let prepared = crate::prepared::Prepared::new(&track, crate::RunOptions::default());
         let mut ws = crate::solver::Workspace::new();
         let stint = crate::stint::drive(&car, 1, |_, vehicle, entry| {
-            prepared.lap_with(&mut ws, vehicle, entry)
+            prepared.lap_with(&mut ws, vehicle, entry, None)
         })
         .unwrap();
         let pack = Some(stint.pack.as_slice());
