@@ -147,37 +147,17 @@ impl Competition<'_> {
             s.as_ref()
                 .is_some_and(|(d, _, _)| budget_kwh.is_none_or(|b| d.energy_kwh <= b))
         };
-        // Full power first: an accumulator empty before anything helps is its own error.
         let full = self.endurance_scored(ws, car, None)?;
-        let mut slowest = car.clone();
-        slowest.powertrain.max_power_kw = MIN_POWER_KW.min(car.powertrain.max_power_kw);
-        let coasting = Some(LiftAndCoast {
-            price_s_per_kj: MAX_PRICE_S_PER_KJ,
-        });
-        if full.is_none()
-            && self.endurance_scored(ws, car, coasting)?.is_none()
-            && self.endurance_scored(ws, &slowest, None)?.is_none()
-        {
-            // Neither the most coasting nor the lowest power finishes: say where full
-            // power runs out.
-            return Err(self
-                .drive_endurance(ws, car, None)
-                .err()
-                .unwrap_or_else(|| Error::Internal {
-                    message: "endurance ran out and then finished".into(),
-                }));
-        }
         // The unconstrained run: the accumulator held at its start (a thousand times the
-        // capacity keeps its state of charge, so its voltage, where it began).
+        // capacity keeps its state of charge, so its voltage, where it began). Only a pack
+        // that gives nothing at its start fails it: full power's error says where.
         let mut held = car.clone();
         if let Some(a) = held.accumulator.as_mut() {
             a.cell_capacity_ah *= 1e3;
         }
-        let reference = self
-            .endurance_scored(ws, &held, None)?
-            .ok_or_else(|| Error::Internal {
-                message: "an accumulator of a thousand times the capacity ran out".into(),
-            })?;
+        let Some(reference) = self.endurance_scored(ws, &held, None)? else {
+            return Err(self.full_power_error(ws, car));
+        };
         let unconstrained = run_of(Strategy::FullPower, &reference, None);
         if fits(&full) {
             return Ok(EnergyPlan {
@@ -207,15 +187,8 @@ impl Competition<'_> {
                         "{b} kWh is not enough: neither a power cap down to {MIN_POWER_KW} kW nor coasting finishes endurance within it"
                     ),
                 },
-                None => super::in_event(
-                    super::Event::Endurance,
-                    &self.courses.endurance,
-                    Error::Unfinishable {
-                        message: format!(
-                            "its accumulator runs out: neither a power cap down to {MIN_POWER_KW} kW nor coasting saves enough"
-                        ),
-                    },
-                ),
+                // Nothing gets it to the finish: where full power runs out.
+                None => self.full_power_error(ws, car),
             })?;
         let margin_s = match strategies.as_slice() {
             [a, b] => Some((a.time_s - b.time_s).abs()),
@@ -246,6 +219,15 @@ impl Competition<'_> {
         let chosen = plan.as_ref().map_or(Strategy::FullPower, |p| p.chosen);
         let (outcome, laps) = self.run_with(ws, car, chosen)?;
         Ok((outcome, laps, plan))
+    }
+
+    /// The error of `car`'s full-power endurance (one that does not finish).
+    fn full_power_error(&self, ws: &mut Workspace, car: &CarSpec) -> Error {
+        self.drive_endurance(ws, car, None)
+            .err()
+            .unwrap_or_else(|| Error::Internal {
+                message: "an endurance that ran out finished when driven again".into(),
+            })
     }
 
     /// The highest power cap that fits, by bisection (less power never uses more).
@@ -295,16 +277,16 @@ impl Competition<'_> {
             self.endurance_scored(ws, car, Some(plan))
         };
         // Double up to a price that fits.
-        let mut hi = 1e-3;
+        let mut hi = 2e-3;
         let mut best = at(hi, ws)?;
         while !fits(&best) {
-            hi *= 4.0;
+            hi *= 2.0;
             if hi > MAX_PRICE_S_PER_KJ {
                 return Ok(None);
             }
             best = at(hi, ws)?;
         }
-        let mut lo = hi / 4.0;
+        let mut lo = hi / 2.0;
         while hi / lo > 1.0 + PRICE_RESOLUTION && lo > 1e-6 {
             let mid = (lo * hi).sqrt();
             let r = at(mid, ws)?;
