@@ -28,6 +28,8 @@ struct Summary<'a> {
     position_noise_m: Option<f64>,
     /// The estimator's bandwidth, m (auto only).
     smoothing_bandwidth_m: Option<f64>,
+    /// The logged channel the curvature came from (auto, a log with one).
+    curvature_from: Option<String>,
     /// How much the default car's lap time could move from the geometry, s (auto only).
     lap_time_geometry_s: Option<f64>,
     notes: &'a [String],
@@ -60,6 +62,11 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
         smoothing: loaded.processing.smoothing.to_string(),
         position_noise_m: loaded.built.fit.as_ref().map(|f| f.noise_m),
         smoothing_bandwidth_m: loaded.built.fit.as_ref().map(|f| f.bandwidth_m),
+        curvature_from: loaded
+            .built
+            .fit
+            .as_ref()
+            .and_then(|f| f.curvature_from.clone()),
         lap_time_geometry_s: geometry_error(&loaded),
         notes: &loaded.built.notes,
     };
@@ -89,12 +96,13 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
                 at,
                 match &loaded.built.fit {
                     Some(f) => format!(
-                        "auto: position noise {:.2} m ({}), bandwidth {:.1} m, {} pass{}",
+                        "auto: position noise {:.2} m ({}), bandwidth {:.1} m, {} pass{}{}",
                         f.noise_m,
                         if f.noise_from_source { "from the source" } else { "estimated" },
                         f.bandwidth_m,
                         f.passes,
-                        if f.passes == 1 { "" } else { "es" }
+                        if f.passes == 1 { "" } else { "es" },
+                        f.curvature_from.as_ref().map_or(String::new(), |c| format!("; curvature from {c}"))
                     ),
                     None => summary.smoothing.clone(),
                 },

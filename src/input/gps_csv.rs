@@ -9,7 +9,7 @@ use super::ImportOptions;
 use crate::error::{Error, Result};
 use crate::logged::SpeedLog;
 use crate::track::gps::{self, LapSplit, LatLon, GATE_HALF_WIDTH_M};
-use crate::track::source::{Geometry, TrackSource};
+use crate::track::source::{ChannelKind, CurvatureChannel, Geometry, TrackSource};
 use nalgebra::Point2;
 use std::path::{Path, PathBuf};
 
@@ -116,6 +116,135 @@ struct Columns {
     time: Option<(usize, TimeFormat)>,
     /// Column, factor to m/s, why that unit.
     speed: Option<(usize, f64, &'static str)>,
+    /// A curvature channel (yaw rate or lateral acceleration).
+    channel: Option<ChannelColumn>,
+}
+
+/// A yaw-rate or lateral-acceleration column and its unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ChannelColumn {
+    column: usize,
+    kind: ChannelKind,
+    /// Factor to SI (rad/s, m/s²).
+    factor: f64,
+    /// The unit's name, and whether the header gave it.
+    unit: &'static str,
+    unit_given: bool,
+}
+
+/// Standard gravity, m/s² (lateral acceleration logged in g).
+const G_MPS2: f64 = 9.806_65;
+
+/// The curvature channel of a lower-case header: a yaw rate (`yaw rate`, `yaw_rate`,
+/// `yaw velocity`, `gyro z`, `gps_gyro`, `angular_rate_z`, `turn rate`) first, else a
+/// lateral acceleration (`lateral acc`, `g force lat`, `gps latacc`, `g_lat`, `accel_y`,
+/// `ay`). Units from the name (`deg/s`, `rad/s`, `[g]`, `m/s^2`, ...); without one a yaw
+/// rate is taken as deg/s and an acceleration as g, and the other unit is tried against
+/// the GPS path.
+fn channel_column(lower: &[String]) -> Option<ChannelColumn> {
+    let words = |h: &str| -> Vec<String> {
+        h.split(|c: char| !c.is_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let has = |w: &[String], x: &str| w.iter().any(|v| v == x);
+    let yaw = |h: &str| -> Option<u8> {
+        let w = words(h);
+        if has(&w, "angle") || has(&w, "heading") {
+            return None;
+        }
+        if has(&w, "yaw") || w.iter().any(|v| v.starts_with("yawrate")) {
+            Some(0)
+        } else if (has(&w, "gyro") && (has(&w, "z") || w.len() == 1 || has(&w, "gps")))
+            || w.iter().any(|v| v == "gyroz" || v == "gyro_z")
+        {
+            Some(1)
+        } else if has(&w, "angular") && has(&w, "z") {
+            Some(2)
+        } else if has(&w, "turn") && has(&w, "rate") {
+            Some(3)
+        } else {
+            None
+        }
+    };
+    let lateral = |h: &str| -> Option<u8> {
+        let w = words(h);
+        if ["latacc", "lateral", "glat", "latg", "lat_acc"]
+            .iter()
+            .any(|x| has(&w, x))
+        {
+            Some(0)
+        } else if has(&w, "lat")
+            && ["acc", "accel", "g", "force", "acceleration"]
+                .iter()
+                .any(|x| has(&w, x))
+        {
+            Some(1)
+        } else if (has(&w, "ay") || has(&w, "a_y"))
+            || (["acc", "accel", "acceleration"].iter().any(|x| has(&w, x)) && has(&w, "y"))
+        {
+            Some(2)
+        } else {
+            None
+        }
+    };
+    let best = |f: &dyn Fn(&str) -> Option<u8>| -> Option<usize> {
+        (0..lower.len())
+            .filter_map(|i| f(&lower[i]).map(|r| (r, i)))
+            .min()
+            .map(|(_, i)| i)
+    };
+    let unit_of = |h: &str| -> Option<(f64, &'static str)> {
+        let w = words(h);
+        if h.contains("deg/s")
+            || h.contains("°/s")
+            || has(&w, "degps")
+            || has(&w, "dps")
+            || h.contains("deg_s")
+        {
+            Some((std::f64::consts::PI / 180.0, "deg/s"))
+        } else if h.contains("rad/s") || has(&w, "radps") || h.contains("rad_s") {
+            Some((1.0, "rad/s"))
+        } else if h.contains("m/s^2")
+            || h.contains("m/s2")
+            || h.contains("m/s²")
+            || has(&w, "mps2")
+            || has(&w, "ms2")
+            || h.contains("m/s/s")
+        {
+            Some((1.0, "m/s²"))
+        } else if has(&w, "g") && !h.contains("deg") {
+            Some((G_MPS2, "g"))
+        } else {
+            None
+        }
+    };
+    if let Some(i) = best(&yaw) {
+        let (factor, unit, given) = match unit_of(&lower[i]) {
+            Some((f, u)) if u.contains("/s") && !u.contains('²') => (f, u, true),
+            _ => (std::f64::consts::PI / 180.0, "deg/s", false),
+        };
+        return Some(ChannelColumn {
+            column: i,
+            kind: ChannelKind::YawRate,
+            factor,
+            unit,
+            unit_given: given,
+        });
+    }
+    let i = best(&lateral)?;
+    let (factor, unit, given) = match unit_of(&lower[i]) {
+        Some((f, u)) if u == "g" || u == "m/s²" => (f, u, true),
+        _ => (G_MPS2, "g", false),
+    };
+    Some(ChannelColumn {
+        column: i,
+        kind: ChannelKind::Lateral,
+        factor,
+        unit,
+        unit_given: given,
+    })
 }
 
 /// One row with a fix.
@@ -125,6 +254,8 @@ struct Sample {
     fix: LatLon,
     time_s: Option<f64>,
     speed_mps: Option<f64>,
+    /// The curvature channel, SI.
+    channel: Option<f64>,
 }
 
 /// Read a GPS log: fixes projected to metres, rows without a fix, glitches and standstill
@@ -224,11 +355,19 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
                 .filter(|v| v.is_finite())
                 .map(|v| v * factor)
         });
+        let channel = cols.channel.and_then(|c| {
+            row.cells
+                .get(c.column)
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .map(|v| v * c.factor)
+        });
         samples.push(Sample {
             line,
             fix,
             time_s,
             speed_mps,
+            channel,
         });
     }
     if let Some((line, what)) = &first_no_fix {
@@ -272,6 +411,49 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
                 ));
             }
             speed
+        }
+        None => None,
+    };
+    // A curvature channel needs a logged speed and a time (the distance is ∫ v dt).
+    let channel: Option<(ChannelColumn, String, Vec<f64>)> = match cols.channel {
+        Some(c) => {
+            let what = match c.kind {
+                ChannelKind::YawRate => "yaw rate",
+                ChannelKind::Lateral => "lateral acceleration",
+            };
+            let values: Option<Vec<f64>> = samples.iter().map(|s| s.channel).collect();
+            let speed_name = cols.speed.map(|(sc, _, _)| table.column_name(sc));
+            match (values, speed_mps.is_some(), time_s.is_some()) {
+                (Some(v), true, true) => Some((
+                    c,
+                    format!(
+                        "{what} {} ({}, {}) over speed {}",
+                        table.column_name(c.column),
+                        c.unit,
+                        if c.unit_given {
+                            "from its name"
+                        } else {
+                            "assumed"
+                        },
+                        speed_name.unwrap_or_default()
+                    ),
+                    v,
+                )),
+                (None, _, _) => {
+                    notes.push(format!(
+                        "{what} column {} is not a number in every fix: not used",
+                        table.column_name(c.column)
+                    ));
+                    None
+                }
+                _ => {
+                    notes.push(format!(
+                        "{what} column {} not used: curvature from it needs a logged speed and a time",
+                        table.column_name(c.column)
+                    ));
+                    None
+                }
+            }
         }
         None => None,
     };
@@ -343,6 +525,13 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
         name,
         path: path.into(),
         lines: keep.iter().map(|&i| samples[i].line).collect(),
+        channel: channel.map(|(c, from, v)| LoggedChannel {
+            kind: c.kind,
+            from,
+            unit_given: c.unit_given,
+            alternative: alternative(c),
+            value: keep.iter().map(|&i| v[i]).collect(),
+        }),
         speed_mps: speed_mps.map(|v| keep.iter().map(|&i| v[i]).collect()),
         time_s: time_s.map(|t| keep.iter().map(|&i| t[i]).collect()),
         points_m: moving_pts,
@@ -382,10 +571,38 @@ pub struct GpsLog {
     pub speed_mps: Option<Vec<f64>>,
     /// Time of each sample, s.
     pub time_s: Option<Vec<f64>>,
+    /// A curvature channel (yaw rate or lateral acceleration) at each sample, where the
+    /// log has one beside a logged speed and a time.
+    pub channel: Option<LoggedChannel>,
     /// The laps.
     pub split: LapSplit,
     /// What was assumed and dropped so far.
     pub notes: Vec<String>,
+}
+
+/// A curvature channel of a GPS log, at each moving sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoggedChannel {
+    /// Yaw rate or lateral acceleration.
+    pub kind: ChannelKind,
+    /// What it is read from, for the notes.
+    pub from: String,
+    /// Whether the unit was in the column's name.
+    pub unit_given: bool,
+    /// The other plausible unit (factor from the assumed SI value, name).
+    pub alternative: Option<(f64, &'static str)>,
+    /// The channel, SI (rad/s or m/s²).
+    pub value: Vec<f64>,
+}
+
+/// The other unit an unnamed channel could be in: rad/s for a yaw rate assumed in deg/s,
+/// m/s² for an acceleration assumed in g.
+fn alternative(c: ChannelColumn) -> Option<(f64, &'static str)> {
+    match (c.unit_given, c.kind) {
+        (true, _) => None,
+        (false, ChannelKind::YawRate) => Some((180.0 / std::f64::consts::PI, "rad/s")),
+        (false, ChannelKind::Lateral) => Some((1.0 / G_MPS2, "m/s²")),
+    }
 }
 
 impl GpsLog {
@@ -400,6 +617,7 @@ impl GpsLog {
             lines,
             speed_mps,
             time_s,
+            channel,
             split,
             mut notes,
         } = self;
@@ -408,6 +626,8 @@ impl GpsLog {
             message,
         };
         let mut others: Vec<Vec<Point2<f64>>> = Vec::new();
+        // (lap number, first sample, one past the last) of the other complete laps.
+        let mut other_spans: Vec<(usize, usize, usize)> = Vec::new();
         let (range, closed) = if split.laps.is_empty() {
             if opts.lap.is_some() || opts.closed == Some(true) {
                 return Err(fail(format!(
@@ -479,6 +699,11 @@ impl GpsLog {
                     .filter(|&&i| i != chosen)
                     .map(|&i| points_m[split.laps[i].start..split.laps[i].end].to_vec())
                     .collect();
+                other_spans = complete
+                    .iter()
+                    .filter(|&&i| i != chosen)
+                    .map(|&i| (i + 1, split.laps[i].start, split.laps[i].end))
+                    .collect();
             }
             (lap.start..lap.end, Some(opts.closed.unwrap_or(true)))
         };
@@ -488,6 +713,11 @@ impl GpsLog {
             .iter()
             .position(|l| l.start == range.start)
             .map_or(1, |i| i + 1);
+        let speed_v = if channel.is_some() {
+            speed_mps.clone()
+        } else {
+            None
+        };
         let log = speed_mps.map(|v| {
             let mut distance_m = Vec::with_capacity(range.len());
             let mut d = 0.0;
@@ -504,21 +734,66 @@ impl GpsLog {
             SpeedLog::new(
                 path.display().to_string(),
                 distance_m,
-                v[range].to_vec(),
+                v[range.clone()].to_vec(),
                 time,
             )
         });
-        let geometry = if others.is_empty() || closed == Some(false) {
-            Geometry::Points(lap_pts)
-        } else {
-            notes.push(format!(
-                "{} laps fitted together as measurements of one line (lap {} gives the start and direction)",
-                others.len() + 1,
-                lap_number
-            ));
-            let mut laps = vec![lap_pts];
-            laps.extend(others);
-            Geometry::Laps(laps)
+        let geometry = match (channel, &time_s, &speed_v) {
+            (Some(ch), Some(t), Some(v)) => {
+                // Each pass with the next lap's first fix (a circuit's lap runs to it).
+                let mut spans = vec![(lap_number, range.start, range.end)];
+                if closed == Some(true) {
+                    spans.extend(other_spans.iter().copied());
+                }
+                let end = |e: usize| {
+                    if closed == Some(true) && e < points_m.len() {
+                        e + 1
+                    } else {
+                        e
+                    }
+                };
+                if spans.len() > 1 {
+                    notes.push(format!(
+                        "{} laps fitted together as measurements of one line (lap {} gives the start and direction)",
+                        spans.len(),
+                        lap_number
+                    ));
+                }
+                let laps = spans
+                    .iter()
+                    .map(|&(_, a, b)| points_m[a..end(b)].to_vec())
+                    .collect();
+                let pick = |x: &[f64]| -> Vec<Vec<f64>> {
+                    spans
+                        .iter()
+                        .map(|&(_, a, b)| x[a..end(b)].to_vec())
+                        .collect()
+                };
+                Geometry::Logged {
+                    laps,
+                    channel: CurvatureChannel {
+                        kind: ch.kind,
+                        from: ch.from.clone(),
+                        unit_given: ch.unit_given,
+                        alternative: ch.alternative,
+                        value: pick(&ch.value),
+                        speed_mps: pick(v),
+                        time_s: pick(t),
+                        lap_number: spans.iter().map(|s| s.0).collect(),
+                    },
+                }
+            }
+            _ if others.is_empty() || closed == Some(false) => Geometry::Points(lap_pts),
+            _ => {
+                notes.push(format!(
+                    "{} laps fitted together as measurements of one line (lap {} gives the start and direction)",
+                    others.len() + 1,
+                    lap_number
+                ));
+                let mut laps = vec![lap_pts];
+                laps.extend(others);
+                Geometry::Laps(laps)
+            }
         };
         Ok(TrackSource {
             name,
@@ -573,11 +848,13 @@ fn columns(table: &Table, opts: &ImportOptions) -> Result<Columns> {
         .iter()
         .find_map(|&(n, f)| lower.iter().position(|h| h == n).map(|i| (i, f)));
     let speed = speed_column(&lower);
+    let channel = channel_column(&lower).filter(|c| c.column != lat && c.column != lon);
     Ok(Columns {
         lat,
         lon,
         time,
         speed,
+        channel,
     })
 }
 

@@ -389,6 +389,12 @@ pub fn reversed(mut source: TrackSource) -> TrackSource {
                 p.rotate_right(1);
             }
         }
+        source::Geometry::Logged { laps, channel } => {
+            for p in laps.iter_mut() {
+                p.reverse();
+            }
+            channel.reversed();
+        }
         source::Geometry::Curvature {
             distance_m,
             curvature_1pm,

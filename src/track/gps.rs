@@ -6,6 +6,7 @@
 //! x = R_e (λ − λ₀) cos φ₀, y = R_e (φ − φ₀), not the thesis' eq. 2.2–2.3 (which has π/360
 //! and no cos φ₀, so its east–west distances are wrong by a factor of 2 cos φ₀).
 
+use super::source::{ChannelKind, CurvatureChannel};
 use nalgebra::{Point2, Vector2};
 
 /// Mean Earth radius, m.
@@ -404,6 +405,492 @@ pub fn split_laps(points: &[Point2<f64>], half_width_m: f64) -> LapSplit {
         gate_distance_m,
         laps,
     }
+}
+
+/// Slowest speed at which a logged channel's curvature is used, m/s: below it the division
+/// by v (or v²) turns the channel's noise into any curvature.
+pub const CHANNEL_MIN_SPEED_MPS: f64 = 2.0;
+
+/// Tightest curvature believed from a channel, 1/m (R 2 m): a sample beyond is clipped.
+pub const CHANNEL_MAX_CURVATURE_1PM: f64 = 0.5;
+
+/// Narrowest kernel along the line for a channel's curvature, m.
+pub const CHANNEL_MIN_BANDWIDTH_M: f64 = 0.1;
+
+/// The kernel in combined sample spacings (all passes together).
+pub const CHANNEL_SPACING_FACTOR: f64 = 0.1;
+
+/// Windows of at least this length compare the channel's turning with the GPS path's, m.
+const CHECK_WINDOW_M: f64 = 20.0;
+
+/// Rounds of aligning every pass on all of them folded together.
+const ALIGN_ROUNDS: usize = 2;
+
+/// Kernel of the profiles the passes are aligned by, m.
+const ALIGN_KERNEL_M: f64 = 1.0;
+
+/// Grid of the channel's profile, m (at most).
+const CHANNEL_GRID_M: f64 = 0.25;
+
+/// A track's curvature from a logged channel: a profile along the distance the logged
+/// speed gives, with what was checked and chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelProfile {
+    /// Grid distances from the start, m (from 0, evenly spaced).
+    pub distance_m: Vec<f64>,
+    /// Curvature at each, 1/m (left positive).
+    pub curvature_1pm: Vec<f64>,
+    /// The same at √2 times the kernel (the wide end of its plausible range).
+    pub wider_1pm: Vec<f64>,
+    /// Length of the line, m.
+    pub length_m: f64,
+    /// Kernel width along the line (its standard deviation), m.
+    pub bandwidth_m: f64,
+    /// Passes fitted together.
+    pub passes: usize,
+    /// Samples used.
+    pub samples: usize,
+    /// What was checked and changed, one line each.
+    pub notes: Vec<String>,
+}
+
+/// One pass of a channel: distance of each sample from the pass's first (∫ v dt), its
+/// curvature, its weight (inverse variance, up to a factor) and its speed.
+struct ChannelPass {
+    d: Vec<f64>,
+    k: Vec<f64>,
+    w: Vec<f64>,
+    v: Vec<f64>,
+}
+
+/// The turning of a polyline from its first point to each point, rad (the signed angle
+/// between consecutive segments, summed; a zero-length segment turns nothing).
+fn turning(points: &[Point2<f64>]) -> Vec<f64> {
+    let n = points.len();
+    let mut out = vec![0.0; n];
+    let mut last: Option<Vector2<f64>> = None;
+    for i in 1..n {
+        out[i] = out[i - 1];
+        let seg = points[i] - points[i - 1];
+        if seg.norm() < 1e-9 {
+            continue;
+        }
+        if let Some(a) = last {
+            let turn = (a.x * seg.y - a.y * seg.x).atan2(a.dot(&seg));
+            out[i - 1] += turn;
+            out[i] += turn;
+        }
+        last = Some(seg);
+    }
+    out
+}
+
+/// Weighted samples `(u, value, weight)` averaged onto a grid of `count` points `step_m`
+/// apart by a Gaussian kernel of standard deviation `h_m` (wrapped around `count ×
+/// step_m` when `periodic`); grid points with no sample near get the nearest one's value.
+fn kernel_profile(
+    samples: &[(f64, f64, f64)],
+    h_m: f64,
+    step_m: f64,
+    count: usize,
+    periodic: bool,
+) -> Vec<f64> {
+    let mut num = vec![0.0; count];
+    let mut den = vec![0.0; count];
+    let reach = (3.0 * h_m / step_m).ceil() as isize;
+    for &(u, value, weight) in samples {
+        if weight <= 0.0 {
+            continue;
+        }
+        let c = (u / step_m).round() as isize;
+        for j in c - reach..=c + reach {
+            let jj = if periodic {
+                j.rem_euclid(count as isize) as usize
+            } else if j < 0 || j >= count as isize {
+                continue;
+            } else {
+                j as usize
+            };
+            let x = (j as f64 * step_m - u) / h_m;
+            let k = weight * (-0.5 * x * x).exp();
+            num[jj] += k * value;
+            den[jj] += k;
+        }
+    }
+    let max_den = den.iter().copied().fold(0.0, f64::max);
+    let have: Vec<bool> = den.iter().map(|&d| d > 1e-9 * max_den && d > 0.0).collect();
+    let mut out: Vec<f64> = (0..count)
+        .map(|j| if have[j] { num[j] / den[j] } else { f64::NAN })
+        .collect();
+    // Fill the gaps from the nearest grid point with samples.
+    let mut dist = vec![usize::MAX; count];
+    let mut val = vec![0.0; count];
+    let mut last: Option<(usize, f64)> = None;
+    for j in 0..count {
+        if have[j] {
+            last = Some((j, out[j]));
+        } else if let Some((i, v)) = last {
+            dist[j] = j - i;
+            val[j] = v;
+        }
+    }
+    last = None;
+    for j in (0..count).rev() {
+        if have[j] {
+            last = Some((j, out[j]));
+        } else if let Some((i, v)) = last {
+            if i - j < dist[j] {
+                dist[j] = i - j;
+                val[j] = v;
+            }
+        }
+    }
+    for j in 0..count {
+        if !have[j] {
+            out[j] = if dist[j] == usize::MAX { 0.0 } else { val[j] };
+        }
+    }
+    out
+}
+
+/// The shift δ (m, within ±`reach_m`) that best lays profile `b` on profile `a` (both
+/// on the grid `step_m`): `b[u + δ] ≈ a[u]`, by normalised cross-correlation over their
+/// overlap, refined between grid points.
+fn best_shift(a: &[f64], b: &[f64], step_m: f64, reach_m: f64) -> f64 {
+    let reach = (reach_m / step_m).ceil() as isize;
+    let score = |s: isize| -> f64 {
+        let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+        for (i, &x) in a.iter().enumerate() {
+            let j = i as isize + s;
+            if j < 0 || j >= b.len() as isize {
+                continue;
+            }
+            let y = b[j as usize];
+            ab += x * y;
+            aa += x * x;
+            bb += y * y;
+        }
+        if aa > 0.0 && bb > 0.0 {
+            ab / (aa * bb).sqrt()
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let scores: Vec<f64> = (-reach..=reach).map(score).collect();
+
+    let (mut best, mut best_v) = (0usize, f64::NEG_INFINITY);
+    for (i, &v) in scores.iter().enumerate() {
+        if v > best_v {
+            (best, best_v) = (i, v);
+        }
+    }
+    let mut shift = best as f64 - reach as f64;
+    if best > 0 && best + 1 < scores.len() {
+        let (l, c, r) = (scores[best - 1], scores[best], scores[best + 1]);
+        let den = l - 2.0 * c + r;
+        if l.is_finite() && r.is_finite() && den < 0.0 {
+            shift += (0.5 * (l - r) / den).clamp(-0.5, 0.5);
+        }
+    }
+    shift * step_m
+}
+
+/// The track's curvature from a logged channel (issue 13, item 3; OpenLAP's logged-data
+/// mode): κ = r / v from a yaw rate or a_y / v² from a lateral acceleration, at the
+/// distance ∫ v dt along each pass, every pass aligned on the first by the curvature
+/// itself and averaged by a light kernel (samples weighted by their inverse variance,
+/// v² or v⁴: nothing below [`CHANNEL_MIN_SPEED_MPS`]). The GPS path checks it: its
+/// turning over windows of 20 m against the channel's gives the sign convention (flipped
+/// where they turn opposite ways), and the unit where the name had none; its length the
+/// speed's. A circuit's heading is closed to whole turns (the gap spread as a sensor
+/// bias would spread it, ∝ 1/v² or 1/v). `Err` says why the channel is not used (the
+/// positions are then).
+pub fn channel_profile(
+    laps: &[Vec<Point2<f64>>],
+    ch: &CurvatureChannel,
+    closed: bool,
+) -> std::result::Result<ChannelProfile, String> {
+    let name = match ch.kind {
+        ChannelKind::YawRate => "yaw rate",
+        ChannelKind::Lateral => "lateral acceleration",
+    };
+    let n_pass = laps
+        .len()
+        .min(ch.value.len())
+        .min(ch.speed_mps.len())
+        .min(ch.time_s.len());
+    let mut passes: Vec<ChannelPass> = Vec::with_capacity(n_pass);
+    for (k, lap) in laps.iter().enumerate().take(n_pass) {
+        let (val, v, t) = (&ch.value[k], &ch.speed_mps[k], &ch.time_s[k]);
+        let n = lap.len();
+        if val.len() != n || v.len() != n || t.len() != n || n < 4 {
+            return Err(format!(
+                "the {name} channel does not have a value at every fix"
+            ));
+        }
+        let mut d = vec![0.0; n];
+        for i in 1..n {
+            let dt = t[i] - t[i - 1];
+            if dt.is_nan() || dt <= 0.0 {
+                return Err("time does not increase from fix to fix".into());
+            }
+            d[i] = d[i - 1] + 0.5 * (v[i] + v[i - 1]) * dt;
+        }
+        let (mut kk, mut w) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            if v[i] >= CHANNEL_MIN_SPEED_MPS && val[i].is_finite() {
+                let (kappa, weight) = match ch.kind {
+                    ChannelKind::YawRate => (val[i] / v[i], v[i] * v[i]),
+                    ChannelKind::Lateral => (val[i] / (v[i] * v[i]), v[i].powi(4)),
+                };
+                kk[i] = kappa.clamp(-CHANNEL_MAX_CURVATURE_1PM, CHANNEL_MAX_CURVATURE_1PM);
+                w[i] = weight;
+            }
+        }
+        passes.push(ChannelPass {
+            d,
+            k: kk,
+            w,
+            v: v.clone(),
+        });
+    }
+    if passes.is_empty() {
+        return Err(format!("the {name} channel has no pass"));
+    }
+    let mut notes = Vec::new();
+
+    // The GPS path's turning against the channel's, window by window.
+    let line_refs: Vec<&[Point2<f64>]> = laps[..n_pass].iter().map(|l| l.as_slice()).collect();
+    let noise_m = super::estimate::noise_from_points(&line_refs).unwrap_or(0.0);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    let mut gps_length_m = 0.0;
+    for (k, pass) in passes.iter().enumerate() {
+        let calm = super::estimate::calmed(&laps[k], noise_m);
+        if k == 0 {
+            gps_length_m = path_length_m(&calm);
+        }
+        let tg = turning(&calm);
+        let n = pass.d.len();
+        let mut tc = vec![0.0; n];
+        for i in 1..n {
+            tc[i] = tc[i - 1] + 0.5 * (pass.k[i] + pass.k[i - 1]) * (pass.d[i] - pass.d[i - 1]);
+        }
+        let mut a = 0;
+        for b in 1..n {
+            if pass.d[b] - pass.d[a] >= CHECK_WINDOW_M || b == n - 1 {
+                let (x, y) = (tc[b] - tc[a], tg[b] - tg[a]);
+                sxy += x * y;
+                sxx += x * x;
+                syy += y * y;
+                a = b;
+            }
+        }
+    }
+    if sxx < 1e-6 || syy < 1e-6 {
+        return Err(format!(
+            "the {name} channel or the GPS path shows no turning to compare"
+        ));
+    }
+    let slope = sxy / sxx;
+    let correlation = sxy / (sxx * syy).sqrt();
+    if correlation.abs() < 0.5 {
+        return Err(format!(
+            "the {name} channel's turning does not follow the GPS path's (correlation {correlation:.2})"
+        ));
+    }
+    let mut factor = 1.0;
+    if !ch.unit_given {
+        if let Some((f, unit)) = ch.alternative {
+            if (slope.abs() / f).ln().abs() < slope.abs().ln().abs() {
+                factor = f;
+                notes.push(format!(
+                    "the {name} channel's unit taken as {unit}: with it the channel turns as the GPS path does"
+                ));
+            }
+        }
+    }
+    let ratio = slope.abs() / factor;
+    if !(0.5..=2.0).contains(&ratio) {
+        return Err(format!(
+            "the {name} channel turns {ratio:.2} times as much as the GPS path: check its unit"
+        ));
+    }
+    let sign = if slope < 0.0 {
+        notes.push(format!(
+            "the {name} channel is positive to the right (the GPS path turns the other way, correlation {:.2}): its sign is flipped",
+            correlation
+        ));
+        -1.0
+    } else {
+        1.0
+    };
+    for p in passes.iter_mut() {
+        for x in p.k.iter_mut() {
+            *x *= sign * factor;
+        }
+    }
+
+    // Length and alignment.
+    let lengths: Vec<f64> = passes.iter().map(|p| p.d[p.d.len() - 1]).collect();
+    if gps_length_m > 0.0 && (lengths[0] / gps_length_m - 1.0).abs() > 0.1 {
+        return Err(format!(
+            "the distance from the speed ({:.1} m) and the GPS path's length ({gps_length_m:.1} m) differ by more than 10 %: check the speed's unit",
+            lengths[0]
+        ));
+    }
+    let mut shifts = vec![0.0; passes.len()];
+    let length_m = if closed && passes.len() > 1 {
+        let grid = |p: &ChannelPass, len: f64| -> Vec<f64> {
+            let count = (len / CHANNEL_GRID_M).floor() as usize + 1;
+            let s: Vec<(f64, f64, f64)> =
+                (0..p.d.len()).map(|i| (p.d[i], p.k[i], p.w[i])).collect();
+            kernel_profile(&s, ALIGN_KERNEL_M, CHANNEL_GRID_M, count, false)
+        };
+        let first = grid(&passes[0], lengths[0]);
+        let max_step = passes
+            .iter()
+            .flat_map(|p| p.d.windows(2).map(|w| w[1] - w[0]))
+            .fold(0.0, f64::max);
+        let reach_m = (3.0 * max_step).max(10.0);
+        for k in 1..passes.len() {
+            shifts[k] = best_shift(
+                &first,
+                &grid(&passes[k], lengths[k]),
+                CHANNEL_GRID_M,
+                reach_m,
+            );
+        }
+        let length_of = |shifts: &[f64]| -> f64 {
+            // Consecutive passes: the lap from one pass's first sample to the next's is
+            // the lap plus the difference of their offsets past the gate.
+            let mut est = Vec::new();
+            for k in 0..passes.len() {
+                if let Some(j) = (0..passes.len())
+                    .find(|&j| ch.lap_number.get(j) == ch.lap_number.get(k).map(|n| n + 1).as_ref())
+                {
+                    est.push(lengths[k] - shifts[k] + shifts[j]);
+                }
+            }
+            if est.is_empty() {
+                lengths.iter().sum::<f64>() / lengths.len() as f64
+            } else {
+                est.iter().sum::<f64>() / est.len() as f64
+            }
+        };
+        // Then each pass again against all of them folded together (denser than one).
+        for _ in 0..ALIGN_ROUNDS {
+            let l = length_of(&shifts);
+            let count = ((l / CHANNEL_GRID_M).round() as usize).max(8);
+            let step = l / count as f64;
+            let all: Vec<(f64, f64, f64)> = passes
+                .iter()
+                .enumerate()
+                .flat_map(|(k, p)| {
+                    let shift = shifts[k];
+                    (0..p.d.len()).map(move |i| ((p.d[i] - shift).rem_euclid(l), p.k[i], p.w[i]))
+                })
+                .collect();
+            let fold = kernel_profile(&all, ALIGN_KERNEL_M, step, count, true);
+            let mut next = shifts.clone();
+            for k in 0..passes.len() {
+                let pk = grid(&passes[k], lengths[k]);
+                let a: Vec<f64> = (0..pk.len())
+                    .map(|j| fold[((j as f64 * CHANNEL_GRID_M / step).round() as usize) % count])
+                    .collect();
+                next[k] = best_shift(&a, &pk, CHANNEL_GRID_M, 0.5 * reach_m);
+            }
+            let anchor = next[0];
+            for x in next.iter_mut() {
+                *x -= anchor;
+            }
+            shifts = next;
+        }
+        length_of(&shifts)
+    } else {
+        lengths[0]
+    };
+    if !(length_m.is_finite() && length_m > 1.0) {
+        return Err("the distance from the speed has no length".into());
+    }
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let mut speeds: Vec<(f64, f64, f64)> = Vec::new();
+    for (k, p) in passes.iter().enumerate() {
+        for i in 0..p.d.len() {
+            let u = p.d[i] - shifts[k];
+            let u = if closed {
+                u.rem_euclid(length_m)
+            } else {
+                u.clamp(0.0, length_m)
+            };
+            samples.push((u, p.k[i], p.w[i]));
+            speeds.push((u, p.v[i], 1.0));
+        }
+    }
+    let used = samples.iter().filter(|s| s.2 > 0.0).count();
+    let count = if closed {
+        ((length_m / CHANNEL_GRID_M).round() as usize).max(8)
+    } else {
+        ((length_m / CHANNEL_GRID_M).ceil() as usize).max(8) + 1
+    };
+    let step_m = length_m / if closed { count } else { count - 1 } as f64;
+    let rho = used as f64 / length_m;
+    let bandwidth_m = (CHANNEL_SPACING_FACTOR / rho.max(1e-9)).max(CHANNEL_MIN_BANDWIDTH_M);
+    let v_mean = kernel_profile(&speeds, 2.0, step_m, count, closed);
+    let profile = |h: f64, notes: Option<&mut Vec<String>>| -> Vec<f64> {
+        let mut k = kernel_profile(&samples, h, step_m, count, closed);
+        if closed {
+            let total: f64 = k.iter().sum::<f64>() * step_m;
+            let turns = (total / std::f64::consts::TAU).round();
+            let gap = turns * std::f64::consts::TAU - total;
+            let model: Vec<f64> = v_mean
+                .iter()
+                .map(|&v| {
+                    let v = v.max(CHANNEL_MIN_SPEED_MPS);
+                    match ch.kind {
+                        ChannelKind::YawRate => 1.0 / v,
+                        ChannelKind::Lateral => 1.0 / (v * v),
+                    }
+                })
+                .collect();
+            let bias = gap / (model.iter().sum::<f64>() * step_m);
+
+            for (x, m) in k.iter_mut().zip(&model) {
+                *x += bias * m;
+            }
+            if let Some(notes) = notes {
+                notes.push(format!(
+                    "heading closed to {} turn{} by {:+.1}° (a {name} bias of {:+.3} {})",
+                    turns,
+                    if turns.abs() == 1.0 { "" } else { "s" },
+                    gap.to_degrees(),
+                    bias,
+                    match ch.kind {
+                        ChannelKind::YawRate => "rad/s",
+                        ChannelKind::Lateral => "m/s²",
+                    }
+                ));
+            }
+        }
+        k
+    };
+    let curvature_1pm = profile(bandwidth_m, Some(&mut notes));
+    let wider_1pm = profile(super::estimate::RANGE_FACTOR * bandwidth_m, None);
+    notes.push(format!(
+        "curvature from the {} ({} pass{}, {used} samples, kernel {bandwidth_m:.2} m), along the distance from the speed: {length_m:.1} m (the GPS path's: {gps_length_m:.1} m)",
+        ch.from,
+        passes.len(),
+        if passes.len() == 1 { "" } else { "es" },
+    ));
+    Ok(ChannelProfile {
+        distance_m: (0..count).map(|j| j as f64 * step_m).collect(),
+        curvature_1pm,
+        wider_1pm,
+        length_m,
+        bandwidth_m,
+        passes: passes.len(),
+        samples: used,
+        notes,
+    })
 }
 
 #[cfg(test)]

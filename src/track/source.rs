@@ -33,6 +33,71 @@ pub enum Geometry {
         /// Length of the whole line, m (on a circuit, one step past the last sample).
         length_m: f64,
     },
+    /// A log whose logger measured curvature itself (speed and yaw rate or lateral
+    /// acceleration): the passes as in [`Geometry::Laps`] (one for an open course), and the
+    /// channel at each of their samples. `--smoothing auto` builds the track from the
+    /// channel along the distance the speed gives ([`super::gps::channel_profile`]); an
+    /// explicit `--smoothing M` uses the positions as [`Geometry::Laps`] would.
+    Logged {
+        /// Passes of the line (the first is the one built), each an ordered line.
+        laps: Vec<Vec<Point2<f64>>>,
+        /// The channel at their samples.
+        channel: CurvatureChannel,
+    },
+}
+
+/// Which channel a logger measured curvature with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelKind {
+    /// Yaw rate r, rad/s: κ = r / v.
+    YawRate,
+    /// Lateral acceleration a_y, m/s²: κ = a_y / v².
+    Lateral,
+}
+
+/// A logged curvature channel and the speed beside it, per pass of the line (the same
+/// samples as the positions of [`Geometry::Logged`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvatureChannel {
+    /// Which channel.
+    pub kind: ChannelKind,
+    /// What it was read from, for the notes (`yaw rate \`Yaw Rate\` (deg/s, from its
+    /// name) over speed \`GPS Speed\``).
+    pub from: String,
+    /// Whether the channel's unit was read from its name; else it was assumed, and the
+    /// other candidate (`alternative`) is tried against the GPS path.
+    pub unit_given: bool,
+    /// The other plausible unit: the factor from the assumed SI value to it, and its name.
+    pub alternative: Option<(f64, &'static str)>,
+    /// Per pass, the channel at each sample in SI (rad/s or m/s²; left positive as logged,
+    /// the sign is checked against the path).
+    pub value: Vec<Vec<f64>>,
+    /// Per pass, the logged speed at each sample, m/s.
+    pub speed_mps: Vec<Vec<f64>>,
+    /// Per pass, the time of each sample, s.
+    pub time_s: Vec<Vec<f64>>,
+    /// Per pass, its lap number in the log (consecutive numbers are consecutive laps).
+    pub lap_number: Vec<usize>,
+}
+
+impl CurvatureChannel {
+    /// The same channel driven the other way (each pass's samples in reverse order, as
+    /// its points are reversed): the curvature changes sign, time runs back from the end.
+    pub fn reversed(&mut self) {
+        for k in 0..self.value.len() {
+            self.value[k].reverse();
+            for v in self.value[k].iter_mut() {
+                *v = -*v;
+            }
+            self.speed_mps[k].reverse();
+            let t = &mut self.time_s[k];
+            let end = t.last().copied().unwrap_or(0.0);
+            t.reverse();
+            for x in t.iter_mut() {
+                *x = end - *x;
+            }
+        }
+    }
 }
 
 /// What an importer read from a track file, before smoothing and resampling.
@@ -128,6 +193,9 @@ pub struct GeometryFit {
     /// The track fitted at √2 times the bandwidth (for the geometry error bar); `None`
     /// where it could not be built.
     pub wider: Option<Track>,
+    /// Where the curvature came from when a logged channel gave it (`yaw rate \`Yaw
+    /// Rate\` (deg/s, from its name) over speed \`GPS Speed\``); `None`: the points.
+    pub curvature_from: Option<String>,
 }
 
 /// A built track and what was noticed on the way.
@@ -287,6 +355,74 @@ fn clean(points: Vec<Point2<f64>>, fail: &dyn Fn(String) -> Error) -> Result<Vec
     Ok(unique)
 }
 
+/// A track from a logged channel's curvature profile: elements from the curvature (its
+/// steps put back, as for a fitted line), laid where the log starts (the first fix, the
+/// heading of its first 5 m, both calmed of the position noise); the same at the
+/// kernel's wide end for the geometry error bar.
+fn logged_track(
+    name: &str,
+    first: &[Point2<f64>],
+    profile: &super::gps::ChannelProfile,
+    channel: &CurvatureChannel,
+    closed: bool,
+    p: &Processing,
+) -> Result<(Track, GeometryFit)> {
+    let noise_m = super::estimate::noise_from_points(&[first]).unwrap_or(0.0);
+    let calm = super::estimate::calmed(first, noise_m);
+    let origin = calm[0];
+    let heading = calm
+        .iter()
+        .find(|q| (*q - origin).norm() >= 5.0)
+        .map_or(nalgebra::Vector2::x(), |q| (q - origin).normalize());
+    let place = |t: Track| -> Track {
+        let (c, s) = (heading.x, heading.y);
+        let at = |q: Point2<f64>| -> Point2<f64> {
+            let r = q - t.start;
+            origin + nalgebra::Vector2::new(c * r.x - s * r.y, s * r.x + c * r.y)
+        };
+        Track {
+            name: t.name.clone(),
+            closed: t.closed,
+            start: origin,
+            elements: t
+                .elements
+                .iter()
+                .map(|e| super::Element {
+                    end: at(e.end),
+                    ..*e
+                })
+                .collect(),
+        }
+    };
+    let blur_m = profile.bandwidth_m;
+    let make = |k: &[f64], blur_m: f64| -> Result<Track> {
+        let t = Track::from_curvature(
+            name,
+            &profile.distance_m,
+            k,
+            profile.length_m,
+            closed,
+            p.element_length_m,
+        )?;
+        Ok(place(super::estimate::straights_and_arcs(
+            &t, blur_m, blur_m,
+        )))
+    };
+    let track = make(&profile.curvature_1pm, blur_m)?;
+    let wider = make(&profile.wider_1pm, super::estimate::RANGE_FACTOR * blur_m).ok();
+    Ok((
+        track,
+        GeometryFit {
+            noise_m,
+            noise_from_source: false,
+            bandwidth_m: blur_m,
+            passes: profile.passes,
+            wider,
+            curvature_from: Some(channel.from.clone()),
+        },
+    ))
+}
+
 /// Smooth, resample and build the track (MODEL.md §2).
 pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     let TrackSource {
@@ -302,6 +438,51 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         message,
     };
     let mut fit = None;
+    let geometry = match geometry {
+        Geometry::Logged { laps, channel } => {
+            let closed = p.closed.or(closed).unwrap_or(laps.len() > 1);
+            if p.smoothing == Smoothing::Auto {
+                match super::gps::channel_profile(&laps, &channel, closed) {
+                    Ok(profile) => {
+                        notes.extend(profile.notes.iter().cloned());
+                        let built = logged_track(&name, &laps[0], &profile, &channel, closed, p)?;
+                        let mut out_notes = notes;
+                        if let Some(note) = super::smooth::spike_note(&built.0, 0.0) {
+                            out_notes.push(note);
+                        }
+                        let points_m = built.0.points();
+                        return Ok(Built {
+                            track: built.0,
+                            points_m,
+                            notes: out_notes,
+                            log,
+                            fit: Some(built.1),
+                        });
+                    }
+                    Err(why) => notes.push(format!("{why}: curvature from the positions instead")),
+                }
+            } else {
+                notes.push(format!(
+                    "the {} is not used: --smoothing {} asks for the positions",
+                    channel.from, p.smoothing
+                ));
+            }
+            // The positions, as any log's: a circuit's passes end on the next lap's first
+            // fix, which a line of points does not repeat.
+            let mut laps = laps;
+            if closed {
+                for l in laps.iter_mut() {
+                    l.pop();
+                }
+            }
+            if laps.len() == 1 {
+                Geometry::Points(laps.remove(0))
+            } else {
+                Geometry::Laps(laps)
+            }
+        }
+        other => other,
+    };
     let (track, points) = match geometry {
         Geometry::Points(_) | Geometry::Laps(_) => {
             let (points, others) = match geometry {
@@ -386,6 +567,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 bandwidth_m: e.bandwidth_m,
                                 passes: e.passes,
                                 wider,
+                                curvature_from: None,
                             });
                             e.points_m
                         }
@@ -454,6 +636,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             };
             (track, resampled)
         }
+        Geometry::Logged { .. } => unreachable!("turned into points above"),
         Geometry::Curvature {
             distance_m,
             curvature_1pm,

@@ -44,6 +44,21 @@ pub struct Case {
     pub quantum_deg: f64,
     /// Whether the log has a GPS speed column.
     pub speed_column: bool,
+    /// A curvature channel beside the speed (which it implies).
+    pub channel: Channel,
+}
+
+/// A logged curvature channel in a generated log.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Channel {
+    /// None: positions only.
+    None,
+    /// `Lateral Acc [g]` = v²κ / g plus white noise of this many g.
+    Lateral { noise_g: f64 },
+    /// The same, positive to the right.
+    LateralFlipped { noise_g: f64 },
+    /// `Yaw Rate [deg/s]` = vκ plus white noise of this many deg/s.
+    Yaw { noise_degps: f64 },
 }
 
 /// A random FSAE-like circuit: a star-shaped polygon whose corners are filleted with arcs
@@ -206,6 +221,8 @@ struct Path {
     pts: Vec<Point2<f64>>,
     s: Vec<f64>,
     closed: bool,
+    /// Each piece's end distance along the spec and its curvature (left positive), 1/m.
+    pieces: Vec<(f64, f64)>,
 }
 
 impl Path {
@@ -218,11 +235,47 @@ impl Path {
         for w in pts.windows(2) {
             s.push(s[s.len() - 1] + (w[1] - w[0]).norm());
         }
+        let mut end_m = 0.0;
+        let pieces = spec
+            .piece
+            .iter()
+            .map(|p| {
+                end_m += p.length_m();
+                let k = match *p {
+                    Piece::Arc {
+                        radius_m,
+                        turn: Turn::Left,
+                        ..
+                    } => 1.0 / radius_m,
+                    Piece::Arc {
+                        radius_m,
+                        turn: Turn::Right,
+                        ..
+                    } => -1.0 / radius_m,
+                    _ => 0.0,
+                };
+                (end_m, k)
+            })
+            .collect();
         Path {
             pts,
             s,
             closed: spec.closed,
+            pieces,
         }
+    }
+    /// The exact curvature at distance `d` along the polyline, 1/m.
+    fn curvature_at(&self, d: f64) -> f64 {
+        let total = self.pieces.last().map_or(1.0, |p| p.0);
+        let l = self.length_m();
+        let d = if self.closed {
+            d.rem_euclid(l)
+        } else {
+            d.clamp(0.0, l)
+        } * total
+            / l;
+        let i = self.pieces.partition_point(|p| p.0 <= d);
+        self.pieces.get(i).map_or(0.0, |p| p.1)
     }
     fn length_m(&self) -> f64 {
         self.s[self.s.len() - 1]
@@ -342,10 +395,15 @@ pub fn generate(case: &Case, dir: &str) -> Generated {
                 + (std::f64::consts::TAU * t / periods[1] + phases[axis + 2]).sin())
     };
     let decimals = (-case.quantum_deg.log10()).round() as usize;
-    let mut csv = String::from(if case.speed_column {
-        "time_s,lat,lon,speed_mps\n"
-    } else {
-        "time_s,lat,lon\n"
+    let mut csv = String::from(match case.channel {
+        Channel::None if case.speed_column => "time_s,lat,lon,speed_mps\n",
+        Channel::None => "time_s,lat,lon\n",
+        Channel::Lateral { .. } | Channel::LateralFlipped { .. } => {
+            "Time [s],GPS Latitude,GPS Longitude,GPS Speed [km/h],Lateral Acc [g]\n"
+        }
+        Channel::Yaw { .. } => {
+            "Time [s],GPS Latitude,GPS Longitude,GPS Speed [km/h],Yaw Rate [deg/s]\n"
+        }
     });
     let cos0 = LAT0_DEG.to_radians().cos();
     for &(t, d, v) in &samples {
@@ -361,8 +419,28 @@ pub fn generate(case: &Case, dir: &str) -> Generated {
             t + 2.0,
             decimals = decimals
         );
-        if case.speed_column {
-            let _ = write!(csv, ",{:.2}", (v + 0.1 * gauss(&mut rng)).max(0.0));
+        let logged_v = (v + 0.1 * gauss(&mut rng)).max(0.0);
+        let k = path.curvature_at(d);
+        match case.channel {
+            Channel::None => {
+                if case.speed_column {
+                    let _ = write!(csv, ",{logged_v:.2}");
+                }
+            }
+            Channel::Lateral { noise_g } | Channel::LateralFlipped { noise_g } => {
+                let sign = if matches!(case.channel, Channel::Lateral { .. }) {
+                    1.0
+                } else {
+                    -1.0
+                };
+                // Flipped: the same log, the channel's sign the other way.
+                let a_g = sign * (v * v * k / 9.80665 + noise_g * gauss(&mut rng));
+                let _ = write!(csv, ",{:.2},{a_g:.4}", 3.6 * logged_v);
+            }
+            Channel::Yaw { noise_degps } => {
+                let r = (v * k).to_degrees() + noise_degps * gauss(&mut rng);
+                let _ = write!(csv, ",{:.2},{r:.3}", 3.6 * logged_v);
+            }
         }
         csv.push('\n');
     }
@@ -449,6 +527,7 @@ fn sweep(seeds: u64, rates: &[f64], kinds: &[Kind]) -> Vec<(Case, Outcome, f64)>
                         drift_m,
                         quantum_deg,
                         speed_column: seed.is_multiple_of(2),
+                        channel: Channel::None,
                     };
                     let o = measure(&case, "geometry_sweep");
                     out.push((case, o, target));
@@ -668,6 +747,7 @@ fn circuit(seed: u64, sigma_m: f64, drift_m: f64) -> Case {
         drift_m,
         quantum_deg: 1e-7,
         speed_column: seed.is_multiple_of(2),
+        channel: Channel::None,
     }
 }
 
@@ -719,6 +799,7 @@ fn gps_open_courses_come_out_near_the_true_lap() {
                 drift_m: sigma_m,
                 quantum_deg: 1e-7,
                 speed_column: seed.is_multiple_of(2),
+                channel: Channel::None,
             };
             let o = measure(&case, "geometry_open");
             assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
@@ -783,4 +864,168 @@ fn the_cli_reports_the_smoothing_and_the_geometry_error_bar() {
         "{text}"
     );
     assert!(text.contains("geometry      ±"), "{text}");
+}
+
+/// Logs with a lateral-acceleration channel (0.05 g of white noise) or a yaw rate beside
+/// the speed, at GPS σ = 1 and 2 m: the exploratory sweep (`-- --ignored --nocapture`).
+#[test]
+#[ignore = "exploratory sweep: prints the channel rows of the README's table"]
+fn channel_accuracy_sweep() {
+    let seeds = std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4u64);
+    let env_list = |k: &str, d: &str| -> Vec<f64> {
+        std::env::var(k)
+            .unwrap_or(d.into())
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let noise = env_list("CH_NOISE", "0.05");
+    let mut channels: Vec<Channel> = noise
+        .iter()
+        .map(|&n| Channel::Lateral { noise_g: n })
+        .collect();
+    if std::env::var("CH_ALL").is_ok() {
+        channels.extend([
+            Channel::LateralFlipped { noise_g: 0.05 },
+            Channel::Yaw { noise_degps: 0.5 },
+            Channel::None,
+        ]);
+    }
+    for kind in [Kind::Circuit, Kind::Open] {
+        for &channel in &channels {
+            for sigma_m in env_list("CH_SIGMA", "1,2") {
+                for rate_hz in env_list("CH_RATE", "5,10,20,25") {
+                    for seed in 0..seeds {
+                        let case = Case {
+                            kind,
+                            seed: 1000 + seed,
+                            rate_hz,
+                            sigma_m,
+                            drift_m: 0.5,
+                            quantum_deg: 1e-7,
+                            speed_column: true,
+                            channel,
+                        };
+                        let o = measure(&case, "geometry_channels");
+                        eprintln!(
+                            "{kind:?} {channel:?} σ {sigma_m} {rate_hz} Hz seed {seed}: lap {:+.2} % length {:+.2} % bar {} {}",
+                            100.0 * o.lap_err,
+                            100.0 * o.length_err,
+                            o.bar.map_or("-".into(), |b| format!("{:.2} %", 100.0 * b)),
+                            o.refused.as_deref().unwrap_or("")
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Issue 13, item 3: a log with speed and lateral acceleration (0.05 g of white noise)
+/// at GPS σ = 2 m, 10 Hz: the curvature from the channel (κ = a_y / v²) along the
+/// distance from the speed comes out within 1 % of the exact track's lap, circuits and
+/// an open course (from the positions alone, the same logs are 1.9–2 % off, and 2–9 %
+/// in the sweep at σ = 2 m); the same log with the channel's sign the other way gives
+/// the same lap (the sign is read off the GPS path), and a yaw-rate channel (κ = r / v)
+/// does as well.
+#[test]
+fn curvature_from_a_logged_channel_beats_the_positions() {
+    for (kind, seed) in [
+        (Kind::Circuit, 1000),
+        (Kind::Circuit, 1001),
+        (Kind::Open, 1000),
+    ] {
+        let case = |channel| Case {
+            kind,
+            seed,
+            rate_hz: 10.0,
+            sigma_m: 2.0,
+            drift_m: 0.5,
+            quantum_deg: 1e-7,
+            speed_column: true,
+            channel,
+        };
+        let lateral = measure(
+            &case(Channel::Lateral { noise_g: 0.05 }),
+            "geometry_channel",
+        );
+        let flipped = measure(
+            &case(Channel::LateralFlipped { noise_g: 0.05 }),
+            "geometry_channel",
+        );
+        let yaw = measure(&case(Channel::Yaw { noise_degps: 0.5 }), "geometry_channel");
+        for (what, o) in [("lateral", &lateral), ("flipped", &flipped), ("yaw", &yaw)] {
+            assert!(
+                o.refused.is_none(),
+                "{kind:?} {seed} {what}: {:?}",
+                o.refused
+            );
+            assert!(
+                o.lap_err.abs() < 0.01,
+                "{kind:?} {seed} {what}: lap {:+.2} %",
+                100.0 * o.lap_err
+            );
+            assert!(
+                o.length_err.abs() < 0.003,
+                "{kind:?} {seed} {what}: length {:+.2} %",
+                100.0 * o.length_err
+            );
+        }
+        assert!(
+            (flipped.lap_err - lateral.lap_err).abs() < 1e-9,
+            "{kind:?} {seed}: flipped {} against {}",
+            flipped.lap_err,
+            lateral.lap_err
+        );
+    }
+}
+
+/// The channel's note names it, and `lapsim track` says the curvature came from it; an
+/// explicit `--smoothing` uses the positions instead (and says so).
+#[test]
+fn the_cli_says_the_curvature_came_from_the_channel() {
+    let case = Case {
+        kind: Kind::Circuit,
+        seed: 1000,
+        rate_hz: 10.0,
+        sigma_m: 1.0,
+        drift_m: 0.5,
+        quantum_deg: 1e-7,
+        speed_column: true,
+        channel: Channel::LateralFlipped { noise_g: 0.05 },
+    };
+    let g = generate(&case, "geometry_channel_cli");
+    let track = g.path.to_str().unwrap();
+    let out = g.path.with_file_name("out");
+    let out = out.to_str().unwrap();
+    let o = lapsim_bin(&["track", "--track", track, "--no-plots", "--out", out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (text, notes) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(
+        notes.contains("curvature from the lateral acceleration `Lateral Acc [g]`"),
+        "{notes}"
+    );
+    assert!(notes.contains("its sign is flipped"), "{notes}");
+    assert!(
+        text.contains("curvature from lateral acceleration `Lateral Acc [g]`"),
+        "{text}"
+    );
+    let o = lapsim_bin(&[
+        "track",
+        "--track",
+        track,
+        "--no-plots",
+        "--out",
+        out,
+        "--smoothing",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not used: --smoothing"));
 }
