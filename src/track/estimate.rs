@@ -74,6 +74,12 @@ const EDGE_FACTOR: f64 = 2.0;
 /// The wide end of the plausible bandwidth: h × this.
 pub const RANGE_FACTOR: f64 = std::f64::consts::SQRT_2;
 
+/// An open line's curvature is penalised within this many bandwidths of its ends.
+const END_BANDWIDTHS: f64 = 2.0;
+
+/// The first reference of an open line runs straight over this many noise σ at each end.
+const END_STRAIGHT_NOISES: f64 = 2.0;
+
 /// Rounds of re-referencing.
 const ROUNDS: usize = 5;
 
@@ -341,7 +347,9 @@ fn solve(
     lambda: f64,
     pad_m: f64,
     edges: bool,
+    bandwidth_m: f64,
 ) -> Vec<Point2<f64>> {
+    let end_lambda = lambda / (bandwidth_m * bandwidth_m);
     let n = reference.len();
     let d = reference.step_m;
     let l = reference.length_m();
@@ -421,6 +429,36 @@ fn solve(
             }
         }
     }
+    // An open line's ends have data on one side only, and a fit penalising only the
+    // change of curvature lets them follow the noise into a hook (an arc of any
+    // curvature costs nothing there). Within END_BANDWIDTHS bandwidths of an end the
+    // curvature itself is penalised too (λ/h² ∫ κ² ds, fading to nothing): the ends
+    // run out straight unless the points bend them (a standstill start, a finish line).
+    if !reference.closed && end_lambda > 0.0 {
+        let reach_m = END_BANDWIDTHS * bandwidth_m;
+        for u in 1..m.saturating_sub(1) {
+            let from_end_m = (u as f64 * d).min((m - 1 - u) as f64 * d);
+            if from_end_m >= reach_m {
+                continue;
+            }
+            let fade = (1.0 - from_end_m / reach_m).powi(2);
+            let k0 = reference.kappa[node(u)];
+            let pen = end_lambda * d * fade;
+            let row = [
+                (u - 1, inv_d2),
+                (u, -2.0 * inv_d2 + k0 * k0),
+                (u + 1, inv_d2),
+            ];
+            for &(i, ri) in &row {
+                b[i] -= pen * k0 * ri;
+                for &(j, rj) in &row {
+                    if j <= i {
+                        add(&mut a, i, j, pen * ri * rj);
+                    }
+                }
+            }
+        }
+    }
     // A whisper of ridge keeps a stretch with no data and no curvature change solvable.
     let ridge = 1e-12 * a.iter().map(|r| r[0]).fold(0.0, f64::max).max(1e-300);
     for r in a.iter_mut() {
@@ -471,6 +509,45 @@ fn band_cholesky_solve<const W: usize>(a: &mut [[f64; W]], mut b: Vec<f64>) -> V
         b[i] = s / a[i][0];
     }
     b
+}
+
+/// An open line with its first and last `reach_m` replaced by the straight its tangent
+/// continues beyond them (points at the same distances from there): where the samples of
+/// a start bunch up (a standstill, a slow pull-away), noise larger than their spacing
+/// tangles the first reference into a hook no offset across it can undo.
+fn straight_ends(points: &[Point2<f64>], reach_m: f64) -> Vec<Point2<f64>> {
+    const TANGENT_M: f64 = 2.0;
+    let n = points.len();
+    if n < 4 || reach_m <= 0.0 || length_m(points, false) < 4.0 * (reach_m + TANGENT_M) {
+        return points.to_vec();
+    }
+    let mut out = points.to_vec();
+    for pass in 0..2 {
+        let idx = |k: usize| if pass == 0 { k } else { n - 1 - k };
+        let mut run = 0.0;
+        let mut dist = vec![0.0];
+        let mut k = 1;
+        while k < n && run < reach_m {
+            run += (out[idx(k)] - out[idx(k - 1)]).norm();
+            dist.push(run);
+            k += 1;
+        }
+        let anchor = k - 1;
+        let mut m = anchor;
+        while m + 1 < n && (out[idx(m)] - out[idx(anchor)]).norm() < TANGENT_M {
+            m += 1;
+        }
+        let t = out[idx(m)] - out[idx(anchor)];
+        if t.norm() < 1e-9 {
+            continue;
+        }
+        let t = t / t.norm();
+        let a = out[idx(anchor)];
+        for j in 0..anchor {
+            out[idx(j)] = a - t * (dist[anchor] - dist[j]);
+        }
+    }
+    out
 }
 
 /// Estimate the centre line from one or more passes of it (`lines[0]` is the one whose
@@ -534,6 +611,11 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         sigma_ref,
         GRID_M,
     );
+    let start = if closed {
+        start
+    } else {
+        straight_ends(&start, END_STRAIGHT_NOISES * noise_m)
+    };
     let mut reference = Reference::new(&start, closed);
     let weight = 1.0 / (noise_m * noise_m);
     let lambda_at = |h: f64| rho * weight * h.powi(6);
@@ -552,6 +634,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
             lambda_at(bandwidth_m),
             pad_m,
             EDGES,
+            bandwidth_m,
         );
         reference = Reference::new(&fitted, closed);
     }
@@ -567,6 +650,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         lambda_at(RANGE_FACTOR * bandwidth_m),
         pad_m,
         EDGES,
+        RANGE_FACTOR * bandwidth_m,
     );
     Some(Estimate {
         points_m: fitted,

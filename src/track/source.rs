@@ -179,6 +179,13 @@ pub const GEOMETRY_ERROR_FACTOR: f64 = 3.5;
 /// sweep (95 %; 137 without it).
 pub const GEOMETRY_ERROR_FLOOR: f64 = 0.005;
 
+/// The least geometry error bar for curvature from a logged channel, as a share of the
+/// lap time: its kernel is a fraction of the samples' spacing, so the wider kernel barely
+/// moves the lap, while the generated logs of `tests/integration/geometry.rs`
+/// (`channel_accuracy_sweep`) come out up to 0.95 % off at 10–25 Hz (and up to 4 % on
+/// 5 Hz circuits, which this does not cover).
+pub const CHANNEL_ERROR_FLOOR: f64 = 0.01;
+
 /// What the geometry estimator chose, and the track at the wide end of its plausible range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometryFit {
@@ -196,6 +203,9 @@ pub struct GeometryFit {
     /// Where the curvature came from when a logged channel gave it (`yaw rate \`Yaw
     /// Rate\` (deg/s, from its name) over speed \`GPS Speed\``); `None`: the points.
     pub curvature_from: Option<String>,
+    /// The least error bar, as a share of the lap time: [`GEOMETRY_ERROR_FLOOR`] for a
+    /// fit of positions, [`CHANNEL_ERROR_FLOOR`] for curvature from a channel.
+    pub error_floor: f64,
 }
 
 /// A built track and what was noticed on the way.
@@ -419,6 +429,7 @@ fn logged_track(
             passes: profile.passes,
             wider,
             curvature_from: Some(channel.from.clone()),
+            error_floor: CHANNEL_ERROR_FLOOR,
         },
     ))
 }
@@ -532,6 +543,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             }
             let mut noise_note = None;
             let mut blur_m = None;
+            let mut refit: Option<(Vec<Point2<f64>>, f64)> = None;
             let smoothed = match p.smoothing {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
@@ -560,6 +572,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             if sharpen {
                                 blur_m = Some(e.bandwidth_m);
                             }
+                            refit = Some((e.wider_m.clone(), e.bandwidth_m));
                             fit = Some(GeometryFit {
                                 noise_m: e.noise_m,
                                 noise_from_source: e.noise_from
@@ -568,6 +581,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 passes: e.passes,
                                 wider,
                                 curvature_from: None,
+                                error_floor: GEOMETRY_ERROR_FLOOR,
                             });
                             e.points_m
                         }
@@ -602,8 +616,41 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     }
                 }
             };
-            let resampled = resample_spline(&smoothed, closed, p.element_length_m);
-            let track = Track::from_points(&name, &resampled, closed).map_err(|e| match e {
+            let mut resampled = resample_spline(&smoothed, closed, p.element_length_m);
+            let mut built = Track::from_points(&name, &resampled, closed);
+            // A fit that folds (noise the bandwidth did not calm, somewhere) is not the end
+            // of a drivable log: the fit at the wide end of the plausible range is smoother.
+            if let (Err(Error::Track { message, .. }), Some((wide, h))) = (&built, &refit) {
+                let message = message.clone();
+                // The wider fit, then that with a Gaussian of one and two bandwidths
+                // (which rounds the corner the fit overshot).
+                for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
+                    let line = if sigma_m > 0.0 {
+                        gaussian(wide, closed, sigma_m, p.element_length_m)
+                    } else {
+                        wide.clone()
+                    };
+                    let again = resample_spline(&line, closed, p.element_length_m);
+                    if let Ok(t) = Track::from_points(&name, &again, closed) {
+                        notes.push(format!(
+                            "smoothing auto: the fit {message}; the fit at {:.2} times the bandwidth{} is used instead (no geometry error bar)",
+                            super::estimate::RANGE_FACTOR,
+                            if k > 0 {
+                                format!(", smoothed by a {sigma_m:.1} m Gaussian,")
+                            } else {
+                                String::new()
+                            }
+                        ));
+                        if let Some(f) = fit.as_mut() {
+                            f.wider = None;
+                        }
+                        resampled = again;
+                        built = Ok(t);
+                        break;
+                    }
+                }
+            }
+            let track = built.map_err(|e| match e {
                 // The fold was made by noise the smoothing asked for does not remove:
                 // say so (the flag to change is the command's to name).
                 Error::Track {

@@ -419,7 +419,12 @@ pub fn generate(case: &Case, dir: &str) -> Generated {
             t + 2.0,
             decimals = decimals
         );
-        let logged_v = (v + 0.1 * gauss(&mut rng)).max(0.0);
+        // (Drawn only where a speed is written: the other logs keep their noise.)
+        let logged_v = if case.speed_column || case.channel != Channel::None {
+            (v + 0.1 * gauss(&mut rng)).max(0.0)
+        } else {
+            0.0
+        };
         let k = path.curvature_at(d);
         match case.channel {
             Channel::None => {
@@ -720,7 +725,8 @@ fn summarise(r: &[(Case, Outcome, f64)]) {
                 .filter(|x| x.1.refused.is_none())
                 .map(|x| x.1.length_err.abs())
                 .fold(0.0, f64::max);
-            let bars: Vec<f64> = sel.iter().filter_map(|x| x.1.bar).collect();
+            let mut bars: Vec<f64> = sel.iter().filter_map(|x| x.1.bar).collect();
+            bars.sort_by(f64::total_cmp);
             eprintln!(
                 "| {kind:?} | σ {sigma_m} m, {q:.0e}° | {} | {}/{} within {:.1} % | median {:.2} % worst {:.2} % | length worst {:.2} % | bar covers {}/{} (median bar {:.2} %) | refused {refused} |",
                 sel.len(),
@@ -897,6 +903,7 @@ fn channel_accuracy_sweep() {
     for kind in [Kind::Circuit, Kind::Open] {
         for &channel in &channels {
             for sigma_m in env_list("CH_SIGMA", "1,2") {
+                let mut row: Vec<(f64, Outcome)> = Vec::new();
                 for rate_hz in env_list("CH_RATE", "5,10,20,25") {
                     for seed in 0..seeds {
                         let case = Case {
@@ -917,8 +924,36 @@ fn channel_accuracy_sweep() {
                             o.bar.map_or("-".into(), |b| format!("{:.2} %", 100.0 * b)),
                             o.refused.as_deref().unwrap_or("")
                         );
+                        row.push((rate_hz, o));
                     }
                 }
+                let driven: Vec<&(f64, Outcome)> =
+                    row.iter().filter(|x| x.1.refused.is_none()).collect();
+                let mut errs: Vec<f64> = driven.iter().map(|x| x.1.lap_err.abs()).collect();
+                errs.sort_by(f64::total_cmp);
+                let fast_worst = driven
+                    .iter()
+                    .filter(|x| x.0 >= 10.0)
+                    .map(|x| x.1.lap_err.abs())
+                    .fold(0.0, f64::max);
+                let mut bars: Vec<f64> = driven.iter().filter_map(|x| x.1.bar).collect();
+                bars.sort_by(f64::total_cmp);
+                let covered = driven
+                    .iter()
+                    .filter(|x| x.1.bar.is_some_and(|b| b >= x.1.lap_err.abs()))
+                    .count();
+                eprintln!(
+                    "| {kind:?} | {channel:?} | σ {sigma_m} m | {} | {}/{} within 1 % | median {:.2} % worst {:.2} % (≥ 10 Hz: {:.2} %) | length worst {:.2} % | bar covers {covered} (median bar {:.2} %) | refused {} |",
+                    row.len(),
+                    errs.iter().filter(|&&e| e <= 0.01).count(),
+                    row.len(),
+                    100.0 * errs.get(errs.len() / 2).copied().unwrap_or(f64::NAN),
+                    100.0 * errs.last().copied().unwrap_or(f64::NAN),
+                    100.0 * fast_worst,
+                    100.0 * driven.iter().map(|x| x.1.length_err.abs()).fold(0.0, f64::max),
+                    100.0 * bars.get(bars.len() / 2).copied().unwrap_or(f64::NAN),
+                    row.len() - driven.len()
+                );
             }
         }
     }
@@ -1028,4 +1063,80 @@ fn the_cli_says_the_curvature_came_from_the_channel() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("is not used: --smoothing"));
+}
+
+/// The real Terps Racing endurance lap (5 Hz GNSS, `gps_speed_mps`, `accel_y_mps2`,
+/// `angular_rate_z_degps`): the curvature from the yaw rate and, in a copy without the
+/// yaw rate, from the lateral acceleration — two independent sensors — give laps within
+/// 3 % of each other (measured: 54.1 s and 55.2 s with my20), the length from the speed
+/// is within 1 % of the GPS path's, and both laps lie inside the geometry error bar of the
+/// positions alone (a copy without either channel: 49.9 s ± 22.6 s, the 5 Hz fixes do
+/// not pin the corners down).
+#[test]
+#[ignore = "needs ../shared/data"]
+fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
+    let path = crate::common::shared_data("terps-racing-ev-lapsim/analysis/data/lap/first_lap.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let without = |prefixes: &[&str]| -> PathBuf {
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let keep: Vec<usize> = (0..header.len())
+            .filter(|&i| !prefixes.iter().any(|p| header[i].starts_with(p)))
+            .collect();
+        let mut out = String::new();
+        for line in text.lines() {
+            let cells: Vec<&str> = line.split(',').collect();
+            let row: Vec<&str> = keep.iter().map(|&i| cells[i]).collect();
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+        let dir = temp_dir(&format!("geometry_terps_{}", prefixes.len()));
+        let file = dir.join("first_lap.csv");
+        std::fs::write(&file, out).unwrap();
+        file
+    };
+    let lap_of = |file: &std::path::Path| {
+        let loaded = load(file, &TrackOptions::default()).unwrap();
+        let track = &loaded.built.track;
+        let opts = run_options(track.closed);
+        let lap = lapsim::simulate(&my20(), track, &opts)
+            .unwrap()
+            .summary
+            .lap_time_s;
+        let bar = loaded
+            .built
+            .fit
+            .as_ref()
+            .and_then(|f| lapsim::geometry_error_s(&my20(), f, lap, &opts));
+        (lap, loaded.built.notes.join("\n"), track.length_m(), bar)
+    };
+    let (yaw, yaw_notes, yaw_len, _) = lap_of(&path);
+    assert!(
+        yaw_notes.contains("curvature from the yaw rate `angular_rate_z_degps`"),
+        "{yaw_notes}"
+    );
+    let (lateral, lateral_notes, lateral_len, _) = lap_of(&without(&["angular_rate"]));
+    assert!(
+        lateral_notes.contains("curvature from the lateral acceleration `accel_y_mps2`"),
+        "{lateral_notes}"
+    );
+    let (positions, position_notes, _, bar) = lap_of(&without(&["angular_rate", "accel_"]));
+    assert!(
+        !position_notes.contains("curvature from the"),
+        "{position_notes}"
+    );
+    let bar = bar.expect("auto smoothing reports an error bar");
+    eprintln!(
+        "terps: yaw rate {yaw:.2} s, lateral {lateral:.2} s, positions {positions:.2} ± {bar:.2} s"
+    );
+    assert!(rel(yaw, lateral) < 0.03, "{yaw} against {lateral}");
+    for lap in [yaw, lateral] {
+        assert!(
+            (lap - positions).abs() < bar,
+            "{lap} outside {positions} ± {bar}"
+        );
+    }
+    // The GPS path's own length (trip distance 989 m; the fixes' polyline 993.8 m).
+    for len in [yaw_len, lateral_len] {
+        assert!(rel(len, 993.8) < 0.01, "{len}");
+    }
 }
