@@ -175,8 +175,8 @@ pub const GEOMETRY_ERROR_FACTOR: f64 = 3.5;
 /// (resampled, its elements' curvature measured, its steps put back) is never exact; clean
 /// x/y lines every 0.5–2 m come out 0.02–1 % from their pieces, and where the fit and its
 /// wider twin agree (a clean log at 20–25 Hz) the change alone says 0.00–0.3 % against true
-/// errors of up to 0.5 %. With this floor the bar covers 147 of the 155 driven logs of the
-/// sweep (95 %; 137 without it).
+/// errors of up to 0.5 %. With this floor the bar covers 152 of the 160 driven logs of the
+/// sweep (95 %; 147 of 155, and 137 without the floor, before no log was refused).
 pub const GEOMETRY_ERROR_FLOOR: f64 = 0.005;
 
 /// The least geometry error bar for curvature from a logged channel, as a share of the

@@ -678,7 +678,7 @@ fn gps_accuracy_sweep() {
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
-    // driven; it covers 95 % (147 of 155 at 4 seeds; 88 % without the bar's floor of 0.5 %
+    // driven; it covers 95 % (152 of 160 at 4 seeds; 88 % without the bar's floor of 0.5 %
     // of the lap, 84 % before straights and arcs), missing on 5 Hz noise-free logs, whose
     // corners have two or three points.
     let driven: Vec<&Outcome> = r
@@ -962,8 +962,8 @@ fn channel_accuracy_sweep() {
 /// Issue 13, item 3: a log with speed and lateral acceleration (0.05 g of white noise)
 /// at GPS σ = 2 m, 10 Hz: the curvature from the channel (κ = a_y / v²) along the
 /// distance from the speed comes out within 1 % of the exact track's lap, circuits and
-/// an open course (from the positions alone, the same logs are 1.9–2 % off, and 2–9 %
-/// in the sweep at σ = 2 m); the same log with the channel's sign the other way gives
+/// an open course (from the positions alone these two circuits are 1.9 % and 2.0 % off,
+/// and the sweep's logs at σ = 2 m a median of 4.3 %); the same log with the channel's sign the other way gives
 /// the same lap (the sign is read off the GPS path), and a yaw-rate channel (κ = r / v)
 /// does as well.
 #[test]
