@@ -84,7 +84,7 @@ const MPH_MPS: f64 = 0.44704;
 const KMH_MPS: f64 = 1.0 / 3.6;
 
 /// Speed column names, best first: factor to m/s and why that unit.
-const SPEED: [(&str, f64, &str); 17] = [
+const SPEED: [(&str, f64, &str); 18] = [
     ("gps_speed_mps", 1.0, "m/s, from its name"),
     ("speed_mps", 1.0, "m/s, from its name"),
     ("speed (m/s)", 1.0, "m/s, from its name"),
@@ -106,6 +106,7 @@ const SPEED: [(&str, f64, &str); 17] = [
     ),
     ("speed", 1.0, "m/s, assumed (its name has no unit)"),
     ("gps_speed", 1.0, "m/s, assumed (its name has no unit)"),
+    ("gps speed", 1.0, "m/s, assumed (its name has no unit)"),
 ];
 
 /// The columns a GPS log is read from.
@@ -1010,5 +1011,58 @@ mod tests {
             "gps lat [deg]",
             "gps long [deg]"
         ])));
+    }
+
+    #[test]
+    fn curvature_channels_are_found_by_the_names_loggers_export() {
+        let find = |names: &[&str]| {
+            let lower: Vec<String> = names.iter().map(|s| s.to_lowercase()).collect();
+            channel_column(&lower).map(|c| (c.column, c.kind, c.unit, c.unit_given))
+        };
+        use ChannelKind::{Lateral, YawRate};
+        let deg = "deg/s";
+        assert_eq!(
+            find(&["Time", "GPS Speed", "Yaw Rate"]),
+            Some((2, YawRate, deg, false))
+        );
+        assert_eq!(
+            find(&["lat", "lon", "Lateral Acc [g]", "Yaw Rate [rad/s]"]),
+            Some((3, YawRate, "rad/s", true))
+        );
+        assert_eq!(
+            find(&["lat", "lon", "G Force Lat"]),
+            Some((2, Lateral, "g", true))
+        );
+        assert_eq!(
+            find(&["GPS_LatAcc", "GPS_Heading"]),
+            Some((0, Lateral, "g", false))
+        );
+        assert_eq!(
+            find(&["accel_x_mps2", "accel_y_mps2", "angular_rate_z_degps"]),
+            Some((2, YawRate, deg, true))
+        );
+        assert_eq!(
+            find(&["accel x (m/s²)", "accel y (m/s²)"]),
+            Some((1, Lateral, "m/s²", true))
+        );
+        assert_eq!(
+            find(&["gyro x (deg/s)", "gyro z (deg/s)", "turn rate (deg/s)"]),
+            Some((1, YawRate, deg, true))
+        );
+        assert_eq!(
+            find(&["Lateral Acceleration (m/s^2)"]),
+            Some((0, Lateral, "m/s²", true))
+        );
+        // Coordinates, headings and other axes are not curvature channels.
+        assert_eq!(
+            find(&[
+                "lat (deg)",
+                "gps_latitude_deg",
+                "heading (deg)",
+                "accel x",
+                "yaw angle"
+            ]),
+            None
+        );
     }
 }

@@ -1113,4 +1113,90 @@ mod tests {
         let t: Vec<f64> = (0..51).map(|i| i as f64 * 0.1).collect();
         assert_eq!(longest_clean_run(&pts, Some(&t)), 1..51);
     }
+
+    /// Three laps of an anticlockwise circle of R 20 m at 10 m/s, 10 Hz, positions with
+    /// 1 m of noise, and a yaw-rate channel of `scale` × v/R.
+    fn circle_channel(scale: f64, unit_given: bool) -> (Vec<Vec<Point2<f64>>>, CurvatureChannel) {
+        let (r, v, hz) = (20.0, 10.0, 10.0);
+        let per_lap = (std::f64::consts::TAU * r / v * hz).round() as usize;
+        let mut state = 99u64;
+        let mut noise = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 3.4
+        };
+        let (mut laps, mut value, mut speed, mut time) = (vec![], vec![], vec![], vec![]);
+        for lap in 0..3 {
+            let (mut p, mut val, mut sp, mut t) = (vec![], vec![], vec![], vec![]);
+            // Each pass runs to the next lap's first fix, a little past the gate.
+            for i in 0..=per_lap {
+                let tt = (lap * per_lap + i) as f64 / hz + 0.03 * lap as f64;
+                let a = v * tt / r;
+                p.push(Point2::new(
+                    r * a.sin() + noise(),
+                    r * (1.0 - a.cos()) + noise(),
+                ));
+                val.push(scale * v / r);
+                sp.push(v);
+                t.push(tt);
+            }
+            laps.push(p);
+            value.push(val);
+            speed.push(sp);
+            time.push(t);
+        }
+        let channel = CurvatureChannel {
+            kind: ChannelKind::YawRate,
+            from: "yaw rate `r` over speed `v`".into(),
+            unit_given,
+            alternative: (!unit_given).then_some((180.0 / std::f64::consts::PI, "rad/s")),
+            value,
+            speed_mps: speed,
+            time_s: time,
+            lap_number: vec![1, 2, 3],
+        };
+        (laps, channel)
+    }
+
+    #[test]
+    fn a_yaw_rate_channel_gives_the_circle_whatever_its_sign_and_unnamed_unit() {
+        let r = 20.0;
+        let check = |p: &ChannelProfile| {
+            assert!(
+                (p.length_m / (std::f64::consts::TAU * r) - 1.0).abs() < 0.01,
+                "{}",
+                p.length_m
+            );
+            for &k in &p.curvature_1pm {
+                assert!((k * r - 1.0).abs() < 0.02, "{k}");
+            }
+        };
+        let (laps, ch) = circle_channel(1.0, true);
+        let p = channel_profile(&laps, &ch, true).unwrap();
+        check(&p);
+        assert_eq!(p.passes, 3);
+        // Positive to the right: flipped, with a note.
+        let (laps, ch) = circle_channel(-1.0, true);
+        let p = channel_profile(&laps, &ch, true).unwrap();
+        check(&p);
+        assert!(
+            p.notes.iter().any(|n| n.contains("its sign is flipped")),
+            "{:?}",
+            p.notes
+        );
+        // Logged in rad/s without a unit (read as deg/s): the GPS path picks rad/s.
+        let (laps, ch) = circle_channel(std::f64::consts::PI / 180.0, false);
+        let p = channel_profile(&laps, &ch, true).unwrap();
+        check(&p);
+        assert!(
+            p.notes.iter().any(|n| n.contains("unit taken as rad/s")),
+            "{:?}",
+            p.notes
+        );
+        // A unit given and wrong: not used.
+        let (laps, ch) = circle_channel(std::f64::consts::PI / 180.0, true);
+        let err = channel_profile(&laps, &ch, true).unwrap_err();
+        assert!(err.contains("check its unit"), "{err}");
+    }
 }
