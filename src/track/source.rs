@@ -365,10 +365,93 @@ fn clean(points: Vec<Point2<f64>>, fail: &dyn Fn(String) -> Error) -> Result<Vec
     Ok(unique)
 }
 
+/// A track built from curvature (which starts at the origin heading east) laid on the
+/// fixes it was logged with, for plots and `track.csv`: the rigid motion that best fits
+/// its positions at the fixes' distances `distance_m` to the fixes (least squares), then
+/// the positions moved by the fixes' remaining offset smoothed over 20 m along the line
+/// (the heading integrated from a channel drifts; the fixes do not). The elements'
+/// curvature and lengths, all the solver uses, are unchanged.
+fn laid_on_fixes(t: Track, fixes: &[Point2<f64>], distance_m: &[f64]) -> Track {
+    const DRIFT_SIGMA_M: f64 = 20.0;
+    let n = fixes.len().min(distance_m.len());
+    let total = t.length_m();
+    if n < 3 || total.is_nan() || total <= 0.0 {
+        return t;
+    }
+    let ends: Vec<f64> = t.elements.iter().map(|e| e.end_distance_m).collect();
+    let at = |x: f64| -> Point2<f64> {
+        let x = if t.closed {
+            x.rem_euclid(total)
+        } else {
+            x.clamp(0.0, total)
+        };
+        let k = ends.partition_point(|&e| e < x).min(ends.len() - 1);
+        let (a, s0) = if k == 0 {
+            (t.start, 0.0)
+        } else {
+            (t.elements[k - 1].end, ends[k - 1])
+        };
+        let e = &t.elements[k];
+        let f = ((x - s0) / e.length_m.max(1e-12)).clamp(0.0, 1.0);
+        a + (e.end - a) * f
+    };
+    let own: Vec<Point2<f64>> = distance_m[..n].iter().map(|&x| at(x)).collect();
+    let centre = |q: &[Point2<f64>]| {
+        q.iter()
+            .fold(nalgebra::Vector2::zeros(), |s, p| s + p.coords)
+            / q.len() as f64
+    };
+    let (ca, cb) = (centre(&own), centre(&fixes[..n]));
+    let (mut sc, mut ss) = (0.0, 0.0);
+    for (a, b) in own.iter().zip(fixes) {
+        let (a, b) = (a.coords - ca, b.coords - cb);
+        sc += a.x * b.x + a.y * b.y;
+        ss += a.x * b.y - a.y * b.x;
+    }
+    let angle = ss.atan2(sc);
+    let (c, s) = (angle.cos(), angle.sin());
+    let rigid = |q: Point2<f64>| -> Point2<f64> {
+        let r = q.coords - ca;
+        Point2::from(cb + nalgebra::Vector2::new(c * r.x - s * r.y, s * r.x + c * r.y))
+    };
+    // The fixes' offset from the moved line, smoothed along it.
+    let offset: Vec<nalgebra::Vector2<f64>> = (0..n).map(|i| fixes[i] - rigid(own[i])).collect();
+    let reach_m = 3.0 * DRIFT_SIGMA_M;
+    let drift = |x: f64| -> nalgebra::Vector2<f64> {
+        let lo = distance_m[..n].partition_point(|&d| d < x - reach_m);
+        let hi = distance_m[..n].partition_point(|&d| d <= x + reach_m);
+        let (mut sum, mut w) = (nalgebra::Vector2::zeros(), 0.0);
+        for i in lo..hi {
+            let z = (distance_m[i] - x) / DRIFT_SIGMA_M;
+            let k = (-0.5 * z * z).exp();
+            sum += offset[i] * k;
+            w += k;
+        }
+        if w > 0.0 {
+            sum / w
+        } else {
+            nalgebra::Vector2::zeros()
+        }
+    };
+    let moved = |q: Point2<f64>, x: f64| rigid(q) + drift(x);
+    Track {
+        name: t.name.clone(),
+        closed: t.closed,
+        start: moved(t.start, 0.0),
+        elements: t
+            .elements
+            .iter()
+            .map(|e| super::Element {
+                end: moved(e.end, e.end_distance_m),
+                ..*e
+            })
+            .collect(),
+    }
+}
+
 /// A track from a logged channel's curvature profile: elements from the curvature (its
-/// steps put back, as for a fitted line), laid where the log starts (the first fix, the
-/// heading of its first 5 m, both calmed of the position noise); the same at the
-/// kernel's wide end for the geometry error bar.
+/// steps put back, as for a fitted line), laid on the first pass's fixes
+/// ([`laid_on_fixes`]); the same at the kernel's wide end for the geometry error bar.
 fn logged_track(
     name: &str,
     first: &[Point2<f64>],
@@ -378,32 +461,13 @@ fn logged_track(
     p: &Processing,
 ) -> Result<(Track, GeometryFit)> {
     let noise_m = super::estimate::noise_from_points(&[first]).unwrap_or(0.0);
-    let calm = super::estimate::calmed(first, noise_m);
-    let origin = calm[0];
-    let heading = calm
-        .iter()
-        .find(|q| (*q - origin).norm() >= 5.0)
-        .map_or(nalgebra::Vector2::x(), |q| (q - origin).normalize());
-    let place = |t: Track| -> Track {
-        let (c, s) = (heading.x, heading.y);
-        let at = |q: Point2<f64>| -> Point2<f64> {
-            let r = q - t.start;
-            origin + nalgebra::Vector2::new(c * r.x - s * r.y, s * r.x + c * r.y)
-        };
-        Track {
-            name: t.name.clone(),
-            closed: t.closed,
-            start: origin,
-            elements: t
-                .elements
-                .iter()
-                .map(|e| super::Element {
-                    end: at(e.end),
-                    ..*e
-                })
-                .collect(),
-        }
-    };
+    // The first pass's distance from its speed: where each fix lies along the profile.
+    let (t, v) = (&channel.time_s[0], &channel.speed_mps[0]);
+    let mut d = vec![0.0; first.len().min(t.len()).min(v.len())];
+    for i in 1..d.len() {
+        d[i] = d[i - 1] + 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]);
+    }
+    let place = |t: Track| -> Track { laid_on_fixes(t, first, &d) };
     let blur_m = profile.bandwidth_m;
     let make = |k: &[f64], blur_m: f64| -> Result<Track> {
         let t = Track::from_curvature(
