@@ -420,6 +420,10 @@ pub const CHANNEL_MIN_BANDWIDTH_M: f64 = 0.1;
 /// The kernel in combined sample spacings (all passes together).
 pub const CHANNEL_SPACING_FACTOR: f64 = 0.1;
 
+/// Most passes a channel's curvature is averaged over (the first ones; a long log's others
+/// add little and cost an alignment each).
+pub const MAX_CHANNEL_PASSES: usize = 20;
+
 /// Windows of at least this length compare the channel's turning with the GPS path's, m.
 const CHECK_WINDOW_M: f64 = 20.0;
 
@@ -618,7 +622,8 @@ pub fn channel_profile(
         .len()
         .min(ch.value.len())
         .min(ch.speed_mps.len())
-        .min(ch.time_s.len());
+        .min(ch.time_s.len())
+        .min(MAX_CHANNEL_PASSES);
     let mut passes: Vec<ChannelPass> = Vec::with_capacity(n_pass);
     for (k, lap) in laps.iter().enumerate().take(n_pass) {
         let (val, v, t) = (&ch.value[k], &ch.speed_mps[k], &ch.time_s[k]);
@@ -658,6 +663,12 @@ pub fn channel_profile(
         return Err(format!("the {name} channel has no pass"));
     }
     let mut notes = Vec::new();
+    if laps.len() > n_pass && n_pass == MAX_CHANNEL_PASSES {
+        notes.push(format!(
+            "the channel's curvature is averaged over the first {MAX_CHANNEL_PASSES} of {} laps",
+            laps.len()
+        ));
+    }
 
     // The GPS path's turning against the channel's, window by window.
     let line_refs: Vec<&[Point2<f64>]> = laps[..n_pass].iter().map(|l| l.as_slice()).collect();
