@@ -1209,5 +1209,16 @@ mod tests {
         let (laps, ch) = circle_channel(std::f64::consts::PI / 180.0, true);
         let err = channel_profile(&laps, &ch, true).unwrap_err();
         assert!(err.contains("check its unit"), "{err}");
+        // A dead channel (all zero) is not used.
+        let (laps, ch) = circle_channel(0.0, true);
+        let err = channel_profile(&laps, &ch, true).unwrap_err();
+        assert!(err.contains("no turning"), "{err}");
+        // A speed in the wrong unit (km/h read as m/s): the distance disagrees with the path.
+        let (laps, mut ch) = circle_channel(1.0, true);
+        for v in ch.speed_mps.iter_mut().flatten() {
+            *v *= 3.6;
+        }
+        let err = channel_profile(&laps, &ch, true).unwrap_err();
+        assert!(err.contains("check the speed's unit"), "{err}");
     }
 }
