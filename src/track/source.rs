@@ -33,6 +33,71 @@ pub enum Geometry {
         /// Length of the whole line, m (on a circuit, one step past the last sample).
         length_m: f64,
     },
+    /// A log whose logger measured curvature itself (speed and yaw rate or lateral
+    /// acceleration): the passes as in [`Geometry::Laps`] (one for an open course), and the
+    /// channel at each of their samples. `--smoothing auto` builds the track from the
+    /// channel along the distance the speed gives ([`super::gps::channel_profile`]); an
+    /// explicit `--smoothing M` uses the positions as [`Geometry::Laps`] would.
+    Logged {
+        /// Passes of the line (the first is the one built), each an ordered line.
+        laps: Vec<Vec<Point2<f64>>>,
+        /// The channel at their samples.
+        channel: CurvatureChannel,
+    },
+}
+
+/// Which channel a logger measured curvature with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelKind {
+    /// Yaw rate r, rad/s: κ = r / v.
+    YawRate,
+    /// Lateral acceleration a_y, m/s²: κ = a_y / v².
+    Lateral,
+}
+
+/// A logged curvature channel and the speed beside it, per pass of the line (the same
+/// samples as the positions of [`Geometry::Logged`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvatureChannel {
+    /// Which channel.
+    pub kind: ChannelKind,
+    /// What it was read from, for the notes (`yaw rate \`Yaw Rate\` (deg/s, from its
+    /// name) over speed \`GPS Speed\``).
+    pub from: String,
+    /// Whether the channel's unit was read from its name; else it was assumed, and the
+    /// other candidate (`alternative`) is tried against the GPS path.
+    pub unit_given: bool,
+    /// The other plausible unit: the factor from the assumed SI value to it, and its name.
+    pub alternative: Option<(f64, &'static str)>,
+    /// Per pass, the channel at each sample in SI (rad/s or m/s²; left positive as logged,
+    /// the sign is checked against the path).
+    pub value: Vec<Vec<f64>>,
+    /// Per pass, the logged speed at each sample, m/s.
+    pub speed_mps: Vec<Vec<f64>>,
+    /// Per pass, the time of each sample, s.
+    pub time_s: Vec<Vec<f64>>,
+    /// Per pass, its lap number in the log (consecutive numbers are consecutive laps).
+    pub lap_number: Vec<usize>,
+}
+
+impl CurvatureChannel {
+    /// The same channel driven the other way (each pass's samples in reverse order, as
+    /// its points are reversed): the curvature changes sign, time runs back from the end.
+    pub fn reversed(&mut self) {
+        for k in 0..self.value.len() {
+            self.value[k].reverse();
+            for v in self.value[k].iter_mut() {
+                *v = -*v;
+            }
+            self.speed_mps[k].reverse();
+            let t = &mut self.time_s[k];
+            let end = t.last().copied().unwrap_or(0.0);
+            t.reverse();
+            for x in t.iter_mut() {
+                *x = end - *x;
+            }
+        }
+    }
 }
 
 /// What an importer read from a track file, before smoothing and resampling.
@@ -110,9 +175,16 @@ pub const GEOMETRY_ERROR_FACTOR: f64 = 3.5;
 /// (resampled, its elements' curvature measured, its steps put back) is never exact; clean
 /// x/y lines every 0.5–2 m come out 0.02–1 % from their pieces, and where the fit and its
 /// wider twin agree (a clean log at 20–25 Hz) the change alone says 0.00–0.3 % against true
-/// errors of up to 0.5 %. With this floor the bar covers 147 of the 155 driven logs of the
-/// sweep (95 %; 137 without it).
+/// errors of up to 0.5 %. With this floor the bar covers 152 of the 160 driven logs of the
+/// sweep (95 %; 147 of 155, and 137 without the floor, before no log was refused).
 pub const GEOMETRY_ERROR_FLOOR: f64 = 0.005;
+
+/// The least geometry error bar for curvature from a logged channel, as a share of the
+/// lap time: its kernel is a fraction of the samples' spacing, so the wider kernel barely
+/// moves the lap, while the generated logs of `tests/integration/geometry.rs`
+/// (`channel_accuracy_sweep`) come out up to 0.95 % off at 10–25 Hz (and up to 4 % on
+/// 5 Hz circuits, which this does not cover).
+pub const CHANNEL_ERROR_FLOOR: f64 = 0.01;
 
 /// What the geometry estimator chose, and the track at the wide end of its plausible range.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,6 +200,12 @@ pub struct GeometryFit {
     /// The track fitted at √2 times the bandwidth (for the geometry error bar); `None`
     /// where it could not be built.
     pub wider: Option<Track>,
+    /// Where the curvature came from when a logged channel gave it (`yaw rate \`Yaw
+    /// Rate\` (deg/s, from its name) over speed \`GPS Speed\``); `None`: the points.
+    pub curvature_from: Option<String>,
+    /// The least error bar, as a share of the lap time: [`GEOMETRY_ERROR_FLOOR`] for a
+    /// fit of positions, [`CHANNEL_ERROR_FLOOR`] for curvature from a channel.
+    pub error_floor: f64,
 }
 
 /// A built track and what was noticed on the way.
@@ -287,6 +365,139 @@ fn clean(points: Vec<Point2<f64>>, fail: &dyn Fn(String) -> Error) -> Result<Vec
     Ok(unique)
 }
 
+/// A track built from curvature (which starts at the origin heading east) laid on the
+/// fixes it was logged with, for plots and `track.csv`: the rigid motion that best fits
+/// its positions at the fixes' distances `distance_m` to the fixes (least squares), then
+/// the positions moved by the fixes' remaining offset smoothed over 20 m along the line
+/// (the heading integrated from a channel drifts; the fixes do not). The elements'
+/// curvature and lengths, all the solver uses, are unchanged.
+fn laid_on_fixes(t: Track, fixes: &[Point2<f64>], distance_m: &[f64]) -> Track {
+    const DRIFT_SIGMA_M: f64 = 20.0;
+    let n = fixes.len().min(distance_m.len());
+    let total = t.length_m();
+    if n < 3 || total.is_nan() || total <= 0.0 {
+        return t;
+    }
+    let ends: Vec<f64> = t.elements.iter().map(|e| e.end_distance_m).collect();
+    let at = |x: f64| -> Point2<f64> {
+        let x = if t.closed {
+            x.rem_euclid(total)
+        } else {
+            x.clamp(0.0, total)
+        };
+        let k = ends.partition_point(|&e| e < x).min(ends.len() - 1);
+        let (a, s0) = if k == 0 {
+            (t.start, 0.0)
+        } else {
+            (t.elements[k - 1].end, ends[k - 1])
+        };
+        let e = &t.elements[k];
+        let f = ((x - s0) / e.length_m.max(1e-12)).clamp(0.0, 1.0);
+        a + (e.end - a) * f
+    };
+    let own: Vec<Point2<f64>> = distance_m[..n].iter().map(|&x| at(x)).collect();
+    let centre = |q: &[Point2<f64>]| {
+        q.iter()
+            .fold(nalgebra::Vector2::zeros(), |s, p| s + p.coords)
+            / q.len() as f64
+    };
+    let (ca, cb) = (centre(&own), centre(&fixes[..n]));
+    let (mut sc, mut ss) = (0.0, 0.0);
+    for (a, b) in own.iter().zip(fixes) {
+        let (a, b) = (a.coords - ca, b.coords - cb);
+        sc += a.x * b.x + a.y * b.y;
+        ss += a.x * b.y - a.y * b.x;
+    }
+    let angle = ss.atan2(sc);
+    let (c, s) = (angle.cos(), angle.sin());
+    let rigid = |q: Point2<f64>| -> Point2<f64> {
+        let r = q.coords - ca;
+        Point2::from(cb + nalgebra::Vector2::new(c * r.x - s * r.y, s * r.x + c * r.y))
+    };
+    // The fixes' offset from the moved line, smoothed along it.
+    let offset: Vec<nalgebra::Vector2<f64>> = (0..n).map(|i| fixes[i] - rigid(own[i])).collect();
+    let reach_m = 3.0 * DRIFT_SIGMA_M;
+    let drift = |x: f64| -> nalgebra::Vector2<f64> {
+        let lo = distance_m[..n].partition_point(|&d| d < x - reach_m);
+        let hi = distance_m[..n].partition_point(|&d| d <= x + reach_m);
+        let (mut sum, mut w) = (nalgebra::Vector2::zeros(), 0.0);
+        for i in lo..hi {
+            let z = (distance_m[i] - x) / DRIFT_SIGMA_M;
+            let k = (-0.5 * z * z).exp();
+            sum += offset[i] * k;
+            w += k;
+        }
+        if w > 0.0 {
+            sum / w
+        } else {
+            nalgebra::Vector2::zeros()
+        }
+    };
+    let moved = |q: Point2<f64>, x: f64| rigid(q) + drift(x);
+    Track {
+        name: t.name.clone(),
+        closed: t.closed,
+        start: moved(t.start, 0.0),
+        elements: t
+            .elements
+            .iter()
+            .map(|e| super::Element {
+                end: moved(e.end, e.end_distance_m),
+                ..*e
+            })
+            .collect(),
+    }
+}
+
+/// A track from a logged channel's curvature profile: elements from the curvature (its
+/// steps put back, as for a fitted line), laid on the first pass's fixes
+/// ([`laid_on_fixes`]); the same at the kernel's wide end for the geometry error bar.
+fn logged_track(
+    name: &str,
+    first: &[Point2<f64>],
+    profile: &super::gps::ChannelProfile,
+    channel: &CurvatureChannel,
+    closed: bool,
+    p: &Processing,
+) -> Result<(Track, GeometryFit)> {
+    let noise_m = super::estimate::noise_from_points(&[first]).unwrap_or(0.0);
+    // The first pass's distance from its speed: where each fix lies along the profile.
+    let (t, v) = (&channel.time_s[0], &channel.speed_mps[0]);
+    let mut d = vec![0.0; first.len().min(t.len()).min(v.len())];
+    for i in 1..d.len() {
+        d[i] = d[i - 1] + 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]);
+    }
+    let place = |t: Track| -> Track { laid_on_fixes(t, first, &d) };
+    let blur_m = profile.bandwidth_m;
+    let make = |k: &[f64], blur_m: f64| -> Result<Track> {
+        let t = Track::from_curvature(
+            name,
+            &profile.distance_m,
+            k,
+            profile.length_m,
+            closed,
+            p.element_length_m,
+        )?;
+        Ok(place(super::estimate::straights_and_arcs(
+            &t, blur_m, blur_m,
+        )))
+    };
+    let track = make(&profile.curvature_1pm, blur_m)?;
+    let wider = make(&profile.wider_1pm, super::estimate::RANGE_FACTOR * blur_m).ok();
+    Ok((
+        track,
+        GeometryFit {
+            noise_m,
+            noise_from_source: false,
+            bandwidth_m: blur_m,
+            passes: profile.passes,
+            wider,
+            curvature_from: Some(channel.from.clone()),
+            error_floor: CHANNEL_ERROR_FLOOR,
+        },
+    ))
+}
+
 /// Smooth, resample and build the track (MODEL.md §2).
 pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     let TrackSource {
@@ -302,6 +513,51 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         message,
     };
     let mut fit = None;
+    let geometry = match geometry {
+        Geometry::Logged { laps, channel } => {
+            let closed = p.closed.or(closed).unwrap_or(laps.len() > 1);
+            if p.smoothing == Smoothing::Auto {
+                match super::gps::channel_profile(&laps, &channel, closed) {
+                    Ok(profile) => {
+                        notes.extend(profile.notes.iter().cloned());
+                        let built = logged_track(&name, &laps[0], &profile, &channel, closed, p)?;
+                        let mut out_notes = notes;
+                        if let Some(note) = super::smooth::spike_note(&built.0, 0.0) {
+                            out_notes.push(note);
+                        }
+                        let points_m = built.0.points();
+                        return Ok(Built {
+                            track: built.0,
+                            points_m,
+                            notes: out_notes,
+                            log,
+                            fit: Some(built.1),
+                        });
+                    }
+                    Err(why) => notes.push(format!("{why}: curvature from the positions instead")),
+                }
+            } else {
+                notes.push(format!(
+                    "the {} is not used: --smoothing {} asks for the positions",
+                    channel.from, p.smoothing
+                ));
+            }
+            // The positions, as any log's: a circuit's passes end on the next lap's first
+            // fix, which a line of points does not repeat.
+            let mut laps = laps;
+            if closed {
+                for l in laps.iter_mut() {
+                    l.pop();
+                }
+            }
+            if laps.len() == 1 {
+                Geometry::Points(laps.remove(0))
+            } else {
+                Geometry::Laps(laps)
+            }
+        }
+        other => other,
+    };
     let (track, points) = match geometry {
         Geometry::Points(_) | Geometry::Laps(_) => {
             let (points, others) = match geometry {
@@ -351,6 +607,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             }
             let mut noise_note = None;
             let mut blur_m = None;
+            let mut refit: Option<(Vec<Point2<f64>>, f64)> = None;
             let smoothed = match p.smoothing {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
@@ -379,6 +636,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             if sharpen {
                                 blur_m = Some(e.bandwidth_m);
                             }
+                            refit = Some((e.wider_m.clone(), e.bandwidth_m));
                             fit = Some(GeometryFit {
                                 noise_m: e.noise_m,
                                 noise_from_source: e.noise_from
@@ -386,6 +644,8 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 bandwidth_m: e.bandwidth_m,
                                 passes: e.passes,
                                 wider,
+                                curvature_from: None,
+                                error_floor: GEOMETRY_ERROR_FLOOR,
                             });
                             e.points_m
                         }
@@ -420,8 +680,41 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     }
                 }
             };
-            let resampled = resample_spline(&smoothed, closed, p.element_length_m);
-            let track = Track::from_points(&name, &resampled, closed).map_err(|e| match e {
+            let mut resampled = resample_spline(&smoothed, closed, p.element_length_m);
+            let mut built = Track::from_points(&name, &resampled, closed);
+            // A fit that folds (noise the bandwidth did not calm, somewhere) is not the end
+            // of a drivable log: the fit at the wide end of the plausible range is smoother.
+            if let (Err(Error::Track { message, .. }), Some((wide, h))) = (&built, &refit) {
+                let message = message.clone();
+                // The wider fit, then that with a Gaussian of one and two bandwidths
+                // (which rounds the corner the fit overshot).
+                for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
+                    let line = if sigma_m > 0.0 {
+                        gaussian(wide, closed, sigma_m, p.element_length_m)
+                    } else {
+                        wide.clone()
+                    };
+                    let again = resample_spline(&line, closed, p.element_length_m);
+                    if let Ok(t) = Track::from_points(&name, &again, closed) {
+                        notes.push(format!(
+                            "smoothing auto: the fit {message}; the fit at {:.2} times the bandwidth{} is used instead (no geometry error bar)",
+                            super::estimate::RANGE_FACTOR,
+                            if k > 0 {
+                                format!(", smoothed by a {sigma_m:.1} m Gaussian,")
+                            } else {
+                                String::new()
+                            }
+                        ));
+                        if let Some(f) = fit.as_mut() {
+                            f.wider = None;
+                        }
+                        resampled = again;
+                        built = Ok(t);
+                        break;
+                    }
+                }
+            }
+            let track = built.map_err(|e| match e {
                 // The fold was made by noise the smoothing asked for does not remove:
                 // say so (the flag to change is the command's to name).
                 Error::Track {
@@ -454,6 +747,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             };
             (track, resampled)
         }
+        Geometry::Logged { .. } => unreachable!("turned into points above"),
         Geometry::Curvature {
             distance_m,
             curvature_1pm,
