@@ -120,8 +120,10 @@ pub struct EventsArgs {
     /// tolerance of 1e-6 m/s at least, so that differences are not step noise).
     #[arg(long, conflicts_with = "energy_budget_kwh")]
     pub sensitivity: bool,
-    /// The highest power limit with which endurance fits in this much energy, kWh, and
-    /// the endurance time and points at that limit.
+    /// Drive endurance within this much energy, kWh (out of the accumulator net of
+    /// regeneration for a car with one): the highest flat power limit that fits, and the
+    /// energy plan (a power cap and lift-and-coast searched, the faster chosen) with each
+    /// one's time, energy, cost per kWh saved and points.
     #[arg(long, value_name = "KWH", allow_negative_numbers = true)]
     pub energy_budget_kwh: Option<f64>,
     #[command(flatten)]
