@@ -19,18 +19,16 @@ use crate::car::CarSpec;
 use crate::error::{Error, Result};
 use crate::lap::Lap;
 use crate::vehicle::accumulator::PackLimit;
-use crate::vehicle::electric::Electric;
+use crate::vehicle::electric::{Electric, LimitSource};
 use crate::vehicle::Vehicle;
 
-/// Solves of one lap at most, guessing its end state of charge.
-const MAX_SOLVES_PER_LAP: usize = 8;
+/// Solves of one lap at most, guessing its lowest state of charge (and highest
+/// temperature).
+const MAX_SOLVES_PER_LAP: usize = 10;
 
-/// A lap's guessed highest temperature more than this above what it reached is tried
-/// again, K (the limit may rise when the pack cooled).
+/// How closely a lap's highest temperature is bracketed, K: a guess more than this above
+/// what is known too cool is tried again lower (the limit may rise when the pack cooled).
 const REFINE_C: f64 = 0.2;
-
-/// Such tries at most per lap.
-const MAX_REFINEMENTS: usize = 2;
 
 /// The pack along one element.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -68,6 +66,8 @@ pub struct StintLap {
     /// The pack's temperature at the lap's end, °C (with a thermal model).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub temperature_end_c: Option<f64>,
+    /// What set that limit.
+    pub limited_by: LimitSource,
 }
 
 /// Energy totals of a stint, kWh: where the pack's chemical energy went.
@@ -219,19 +219,36 @@ pub fn drive(
     let mut whole: Option<Lap> = None;
     let mut driven_m = 0.0;
     for k in 0..laps {
-        // The lap's end state of charge, guessed (from the lap before) and then taken from
-        // the lap driven at the guess's limit. A lower guess lowers the limit, so the lap
-        // uses less and ends higher: the second guess holds (within a few solves where the
-        // pack's limit clips the first).
+        // The lap's lowest state of charge, guessed (from the lap before) and then taken
+        // from the lap driven at the guess's limit. A lower guess lowers the limit, so the
+        // lap uses less and ends higher: the second guess holds (within a few solves where
+        // the pack's limit clips the first).
         let mut guess = (soc - used).max(0.0);
-        // And its highest temperature, guessed from the rise of the lap before.
-        let mut hottest_c = temperature_c.map(|c| c + rise_c);
+        // With a thermal model, the lap's hottest temperature likewise, bracketed: `cool_c`
+        // a guess the lap ran hotter than (at first its start), `warm_c` one it stayed
+        // within; the lowest that holds gives the highest limit.
+        let max_c = electric.pack().thermal().map(|t| t.max_c);
+        let mut cool_c = temperature_c;
+        let mut warm_c: Option<f64> = None;
+        let mut hottest_c = match (temperature_c, max_c) {
+            (Some(c), Some(top)) => Some((c + rise_c).min(0.5 * (c + top)).max(c)),
+            _ => None,
+        };
         let mut solved = None;
         let mut short_m = 0.0;
         let mut from_start = false;
-        let mut refinements = 0;
         for _ in 0..MAX_SOLVES_PER_LAP {
             let mut cap_kw = electric.motor_power_limit_at_kw(guess, hottest_c);
+            if cap_kw <= 0.0 && electric.pack().derate(hottest_c) <= 0.0 {
+                // Guessed at the limit: halfway back to what is known too cool.
+                match (cool_c, hottest_c) {
+                    (Some(c), Some(h)) if h - c > REFINE_C => {
+                        hottest_c = Some(0.5 * (c + h));
+                        continue;
+                    }
+                    _ => return Err(hot(k, short_m, driven_m + short_m, electric.pack())),
+                }
+            }
             if cap_kw <= 0.0 && !from_start {
                 // Nothing left by the guessed end: drive at the limit of the lap's start
                 // to find where the pack gives out.
@@ -239,9 +256,6 @@ pub fn drive(
                 cap_kw = electric.motor_power_limit_at_kw(soc, temperature_c);
             }
             if cap_kw <= 0.0 {
-                if electric.pack().derate(hottest_c) <= 0.0 {
-                    return Err(hot(k, short_m, driven_m + short_m, electric.pack()));
-                }
                 return Err(empty(k, short_m, driven_m + short_m, guess));
             }
             let lap = if cap_kw == base_kw {
@@ -252,36 +266,60 @@ pub fn drive(
             let mut t = totals;
             let mut rows = Vec::with_capacity(lap.elements.len());
             match integrate(&electric, &lap, soc, temperature_c, &mut t, &mut rows) {
-                Ok(done)
-                    if done.short_at.is_none()
-                        && done.soc_min >= guess - 1e-12
-                        && done.temperature_max_c <= hottest_c.map(|c| c + 1e-9) =>
-                {
-                    // Drivable. A temperature guessed well above what the lap reached (it
-                    // cooled at the lower limit) is tried again at what it reached.
-                    let cooler = match (done.temperature_max_c, hottest_c) {
-                        (Some(top), Some(guessed)) if top < guessed - REFINE_C => Some(top),
-                        _ => None,
-                    };
-                    solved = Some((lap, t, rows, done, cap_kw));
-                    match cooler {
-                        Some(top) if refinements < MAX_REFINEMENTS => {
-                            refinements += 1;
-                            hottest_c = Some(top + 1e-6);
+                Ok(done) => {
+                    let charge_ok = done.short_at.is_none() && done.soc_min >= guess - 1e-12;
+                    let heat_ok = done.temperature_max_c <= hottest_c.map(|c| c + 1e-9);
+                    if charge_ok && heat_ok {
+                        // Drivable. Where the lap stayed well below the guess (it cooled at
+                        // the lower limit), try cooler: at what it reached, or halfway.
+                        warm_c = hottest_c;
+                        let top = done.temperature_max_c;
+                        let by = electric.limit_source(guess, hottest_c);
+                        solved = Some((lap, t, rows, done, cap_kw, by));
+                        match (top, cool_c, warm_c) {
+                            (Some(top), Some(c), Some(w)) if w - top.max(c) > REFINE_C => {
+                                hottest_c = Some(top.max(0.5 * (c + w)));
+                            }
+                            _ => break,
                         }
-                        _ => break,
+                        continue;
+                    }
+                    if !charge_ok {
+                        short_m = done
+                            .short_at
+                            .map_or(short_m, |i| lap.elements[i].distance_m);
+                        guess = done.soc_min.min(guess) - 1e-9;
+                    }
+                    if !heat_ok {
+                        cool_c = hottest_c;
+                        hottest_c = match (warm_c, done.temperature_max_c, hottest_c, max_c) {
+                            // Between the two known guesses.
+                            (Some(w), _, Some(h), _) => Some(0.5 * (h + w)),
+                            // Hotter, at most halfway to the limit.
+                            (None, Some(top), Some(h), Some(m)) => Some(top.min(0.5 * (h + m))),
+                            (_, top, h, _) => hotter(h, top),
+                        };
+                    }
+                    if solved.is_some() && charge_ok {
+                        // A cooler try that ran too hot: the drivable lap stands unless the
+                        // bracket is still wide.
+                        if let (Some(c), Some(w)) = (cool_c, warm_c) {
+                            if w - c <= REFINE_C {
+                                break;
+                            }
+                        }
                     }
                 }
-                Ok(_) if refinements > 0 => break,
-                Ok(done) => {
-                    short_m = done
-                        .short_at
-                        .map_or(short_m, |i| lap.elements[i].distance_m);
-                    guess = done.soc_min.min(guess) - 1e-9;
-                    hottest_c = hotter(hottest_c, done.temperature_max_c).map(|c| c + 1e-6);
-                }
+                Err(_) if solved.is_some() => break,
                 Err(i) => {
                     let at = lap.elements[i].distance_m;
+                    let here = rows
+                        .last()
+                        .and_then(|r| r.pack_temperature_c)
+                        .or(temperature_c);
+                    if electric.pack().derate(here) <= 0.0 {
+                        return Err(hot(k, at, driven_m + at, electric.pack()));
+                    }
                     return Err(empty(
                         k,
                         at,
@@ -291,7 +329,7 @@ pub fn drive(
                 }
             }
         }
-        let Some((lap, t, rows, done, cap_kw)) = solved else {
+        let Some((lap, t, rows, done, cap_kw, limited_by)) = solved else {
             return Err(Error::Internal {
                 message: format!("lap {}'s power limit did not settle", k + 1),
             });
@@ -304,6 +342,7 @@ pub fn drive(
             soc_end: done.soc_end,
             motor_power_limit_kw: cap_kw,
             temperature_end_c: done.temperature_end_c,
+            limited_by,
         });
         totals = t;
         used = soc - done.soc_min;

@@ -28,6 +28,22 @@ pub fn check(car: &CarSpec) -> Result<(), InvalidKey> {
 /// open-circuit voltage, the highest above its lowest).
 fn accumulator(car: &CarSpec) -> Result<(), InvalidKey> {
     let Some(a) = &car.accumulator else {
+        // The electric keys count only with a pack: refused rather than ignored.
+        let p = &car.powertrain;
+        for (key, set) in [
+            ("motor_efficiency", p.motor_efficiency.is_some()),
+            ("inverter_efficiency", p.inverter_efficiency.is_some()),
+            ("regen_fraction", p.regen_fraction.is_some()),
+            ("regen_power_kw", p.regen_power_kw.is_some()),
+            ("regen_torque_nm", p.regen_torque_nm.is_some()),
+        ] {
+            if set {
+                return Err(InvalidKey {
+                    key: format!("powertrain.{key}"),
+                    message: "counts only for a car with an [accumulator] (it would be ignored): add the section or remove the key".into(),
+                });
+            }
+        }
         return Ok(());
     };
     let bad = |key: &str, message: String| InvalidKey {

@@ -86,6 +86,9 @@ pub struct Courses {
     pub endurance_pair: Track,
     /// One lap as an open run: a stint's last lap.
     pub endurance_single: Track,
+    /// Two whole laps as one open run: a stint's lap for a car whose braking from its top
+    /// speed takes longer than [`STINT_LOOKAHEAD_M`].
+    pub endurance_two: Track,
 }
 
 impl Courses {
@@ -106,6 +109,7 @@ impl Courses {
             endurance: endurance_lap.laps(laps)?,
             endurance_pair: lap_and_lookahead(&endurance_lap)?,
             endurance_single: endurance_lap.laps(1)?,
+            endurance_two: endurance_lap.laps(2)?,
             autocross,
             endurance_lap,
             endurance_laps: laps,
@@ -144,6 +148,19 @@ fn energy_source(car: &CarSpec) -> Result<EnergySource> {
 /// How far into the next lap a stint's lap looks for the braking it must begin before the
 /// line, m: longer than any FSAE braking zone (40 m/s at 0.8 g takes 100 m).
 pub const STINT_LOOKAHEAD_M: f64 = 400.0;
+
+/// The distance `vehicle` needs to brake from its top speed to rest at its weakest (no
+/// downforce, straight), m: v² / 2a at the lowest speed's deceleration.
+fn braking_from_top_m(vehicle: &Vehicle) -> f64 {
+    use crate::vehicle::VehicleModel;
+    let decel = vehicle.brake_force_n(0.0, 0.0) / vehicle.mass_kg();
+    let top = vehicle.speed_cap_mps();
+    if decel > 0.0 && top.is_finite() {
+        top * top / (2.0 * decel)
+    } else {
+        f64::INFINITY
+    }
+}
 
 /// `lap` and the first [`STINT_LOOKAHEAD_M`] of the lap after it, as one open run.
 fn lap_and_lookahead(lap: &Track) -> Result<Track> {
@@ -218,6 +235,10 @@ pub struct LapSplit {
     /// pack's, lower as it empties), kW.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motor_power_limit_kw: Option<f64>,
+    /// With an accumulator: what set that limit (`motor`: `max_power_kw`, the rules' or a
+    /// strategy's cap; `charge`: the pack's voltage sag; `temperature`: its derating).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limited_by: Option<crate::vehicle::electric::LimitSource>,
 }
 
 /// An electric car's accumulator over endurance.
@@ -319,6 +340,7 @@ pub struct Competition<'a> {
     endurance: Prepared<'a>,
     endurance_pair: Prepared<'a>,
     endurance_single: Prepared<'a>,
+    endurance_two: Prepared<'a>,
 }
 
 impl<'a> Competition<'a> {
@@ -348,6 +370,7 @@ impl<'a> Competition<'a> {
             endurance: Prepared::new(&courses.endurance, opts),
             endurance_pair: Prepared::new(&courses.endurance_pair, opts),
             endurance_single: Prepared::new(&courses.endurance_single, opts),
+            endurance_two: Prepared::new(&courses.endurance_two, opts),
         })
     }
 
@@ -380,9 +403,7 @@ impl<'a> Competition<'a> {
         let (endurance, endurance_pack) = match strategy {
             strategy::Strategy::FullPower => self.drive_endurance(ws, car, None)?,
             strategy::Strategy::PowerCap { power_limit_kw } => {
-                let mut capped = car.clone();
-                capped.powertrain.max_power_kw = power_limit_kw;
-                self.drive_endurance(ws, &capped, None)?
+                self.drive_endurance(ws, &strategy::power_capped(car, power_limit_kw), None)?
             }
             strategy::Strategy::LiftAndCoast { price_s_per_kj, .. } => {
                 self.drive_endurance(ws, car, Some(LiftAndCoast { price_s_per_kj }))?
@@ -436,7 +457,13 @@ impl<'a> Competition<'a> {
             if k + 1 == n {
                 self.endurance_single.lap_with(ws, vehicle, entry, coast)
             } else {
-                let pair = self.endurance_pair.lap_with(ws, vehicle, entry, coast)?;
+                // The lap and enough of the next to brake from the top speed before it.
+                let course = if braking_from_top_m(vehicle) <= STINT_LOOKAHEAD_M {
+                    &self.endurance_pair
+                } else {
+                    &self.endurance_two
+                };
+                let pair = course.lap_with(ws, vehicle, entry, coast)?;
                 Ok(pair.truncated(lap_elements))
             }
         })
@@ -465,6 +492,7 @@ impl<'a> Competition<'a> {
                     soc_end: stint_lap.map(|l| l.soc_end),
                     regen_kwh: stint_lap.map(|l| l.regen_kwh),
                     motor_power_limit_kw: stint_lap.map(|l| l.motor_power_limit_kw),
+                    limited_by: stint_lap.map(|l| l.limited_by),
                 };
                 before = (t, e);
                 split
@@ -628,11 +656,9 @@ impl Competition<'_> {
         budget_kwh: f64,
     ) -> Result<Budget> {
         let car_power_kw = car.powertrain.max_power_kw;
-        let mut limited = car.clone();
         // A run fits when it finishes (an accumulator that runs out does not) within budget.
-        let mut at = |kw: f64, ws: &mut Workspace| {
-            limited.powertrain.max_power_kw = kw;
-            self.endurance_scored(ws, &limited, None)
+        let at = |kw: f64, ws: &mut Workspace| {
+            self.endurance_scored(ws, &strategy::power_capped(car, kw), None)
                 .map(|r| r.filter(|(d, _, _)| d.energy_kwh <= budget_kwh))
         };
         let budget = |kw: f64, (endurance, endurance_points, efficiency)| Budget {

@@ -29,6 +29,8 @@ const MIN_POWER_KW: f64 = 1.0;
 const POWER_RESOLUTION_KW: f64 = 0.1;
 /// Lift-and-coast prices searched, s per kJ: from none to coasting nearly everywhere.
 const MAX_PRICE_S_PER_KJ: f64 = 1.0e3;
+/// The lowest lift-and-coast price tried, s per kJ (a coast of millimetres).
+const MIN_PRICE_S_PER_KJ: f64 = 1e-6;
 /// Relative resolution of the lift-and-coast price.
 const PRICE_RESOLUTION: f64 = 1e-2;
 
@@ -149,11 +151,14 @@ impl Competition<'_> {
         };
         let full = self.endurance_scored(ws, car, None)?;
         // The unconstrained run: the accumulator held at its start (a thousand times the
-        // capacity keeps its state of charge, so its voltage, where it began). Only a pack
-        // that gives nothing at its start fails it: full power's error says where.
+        // capacity keeps its state of charge, so its voltage, where it began; the heat
+        // capacity its temperature). Only a pack that gives nothing at its start fails it:
+        // full power's error says where.
         let mut held = car.clone();
         if let Some(a) = held.accumulator.as_mut() {
             a.cell_capacity_ah *= 1e3;
+            // And its temperature: a thousand times the heat capacity.
+            a.heat_capacity_j_per_k = a.heat_capacity_j_per_k.map(|c| 1e3 * c);
         }
         let Some(reference) = self.endurance_scored(ws, &held, None)? else {
             return Err(self.full_power_error(ws, car));
@@ -237,11 +242,8 @@ impl Competition<'_> {
         car: &CarSpec,
         fits: &dyn Fn(&Scored) -> bool,
     ) -> Result<Option<(Strategy, Endurance)>> {
-        let mut capped = car.clone();
-        let mut at = |kw: f64, ws: &mut Workspace| {
-            capped.powertrain.max_power_kw = kw;
-            self.endurance_scored(ws, &capped, None)
-        };
+        let at =
+            |kw: f64, ws: &mut Workspace| self.endurance_scored(ws, &power_capped(car, kw), None);
         let (mut lo, mut hi) = (
             MIN_POWER_KW.min(car.powertrain.max_power_kw),
             car.powertrain.max_power_kw,
@@ -276,9 +278,11 @@ impl Competition<'_> {
             };
             self.endurance_scored(ws, car, Some(plan))
         };
-        // Double up to a price that fits.
+        // Double up to a price that fits, or halve down to one that does not (price 0 is
+        // full power, which does not fit), then bisect between them.
         let mut hi = 2e-3;
         let mut best = at(hi, ws)?;
+        let doubled = !fits(&best);
         while !fits(&best) {
             hi *= 2.0;
             if hi > MAX_PRICE_S_PER_KJ {
@@ -287,7 +291,21 @@ impl Competition<'_> {
             best = at(hi, ws)?;
         }
         let mut lo = hi / 2.0;
-        while hi / lo > 1.0 + PRICE_RESOLUTION && lo > 1e-6 {
+        if !doubled {
+            loop {
+                if lo < MIN_PRICE_S_PER_KJ {
+                    lo = 0.0;
+                    break;
+                }
+                let r = at(lo, ws)?;
+                if !fits(&r) {
+                    break;
+                }
+                (hi, best) = (lo, r);
+                lo /= 2.0;
+            }
+        }
+        while lo > 0.0 && hi / lo > 1.0 + PRICE_RESOLUTION {
             let mid = (lo * hi).sqrt();
             let r = at(mid, ws)?;
             if fits(&r) {
@@ -306,6 +324,16 @@ impl Competition<'_> {
             b,
         )))
     }
+}
+
+/// `car` with its power limit at `power_limit_kw` (where the car's limit is measured),
+/// its regeneration's limit kept at the car's own (which defaults to `max_power_kw`).
+pub fn power_capped(car: &CarSpec, power_limit_kw: f64) -> CarSpec {
+    let mut capped = car.clone();
+    let p = &mut capped.powertrain;
+    p.regen_power_kw = Some(p.regen_power_kw.unwrap_or(p.max_power_kw));
+    p.max_power_kw = power_limit_kw;
+    capped
 }
 
 /// Whether `e` is an accumulator running out (in an event or not).

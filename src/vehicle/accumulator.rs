@@ -265,14 +265,14 @@ impl Pack {
                 return Err(PackLimit::Overdrawn(most));
             }
         }
-        let i0 = self
-            .current_a(e0, power_w)
-            .ok_or(PackLimit::Overdrawn(self.max_discharge_at_w(soc, e0)))?;
+        let i0 = self.current_a(e0, power_w).ok_or(PackLimit::Overdrawn(
+            derate * self.max_discharge_at_w(soc, e0),
+        ))?;
         let mid = soc - 0.5 * i0 * dt_s / self.capacity_c;
         let e = self.ocv_v(mid);
-        let i = self
-            .current_a(e, power_w)
-            .ok_or(PackLimit::Overdrawn(self.max_discharge_at_w(mid, e)))?;
+        let i = self.current_a(e, power_w).ok_or(PackLimit::Overdrawn(
+            derate * self.max_discharge_at_w(mid, e),
+        ))?;
         let soc_end = soc - i * dt_s / self.capacity_c;
         if soc_end < 0.0 {
             return Err(PackLimit::Empty);

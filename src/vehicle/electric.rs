@@ -72,6 +72,23 @@ impl Electric {
         self.motor_power_limit_at_kw(soc, self.pack.initial_temperature_c())
     }
 
+    /// What sets [`Electric::motor_power_limit_at_kw`] at `soc` and `temperature_c`.
+    pub fn limit_source(&self, soc: f64, temperature_c: Option<f64>) -> LimitSource {
+        let rule_kw = match self.at {
+            PowerLimitAt::Accumulator => self.max_power_kw * self.eta_electric,
+            PowerLimitAt::Motor => self.max_power_kw,
+        };
+        let pack_kw = self.pack.max_discharge_w(soc) / 1000.0 * self.eta_electric;
+        let derate = self.pack.derate(temperature_c);
+        if rule_kw <= pack_kw * derate {
+            LimitSource::Motor
+        } else if derate < 1.0 && pack_kw * derate < rule_kw.min(pack_kw) {
+            LimitSource::Temperature
+        } else {
+            LimitSource::Charge
+        }
+    }
+
     /// [`Electric::motor_power_limit_kw`] with the pack at `temperature_c` (its thermal
     /// model's derating of what it can give).
     pub fn motor_power_limit_at_kw(&self, soc: f64, temperature_c: Option<f64>) -> f64 {
@@ -134,6 +151,18 @@ impl Electric {
         let power_n = g.shaft_w / (v_mps * self.eta_drivetrain);
         (g.fraction * share * brake_n).min(torque_n).min(power_n)
     }
+}
+
+/// What sets a lap's power limit at the motor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitSource {
+    /// `max_power_kw` where it is measured (the rules', or a strategy's cap).
+    Motor,
+    /// The pack at its state of charge: its voltage sags as it empties.
+    Charge,
+    /// The pack's temperature (its thermal model's derating).
+    Temperature,
 }
 
 /// Piecewise-linear interpolation of `[x, y]` points, held beyond the ends.

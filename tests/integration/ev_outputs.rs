@@ -319,7 +319,10 @@ fn events_of_an_electric_car_carry_its_pack_through_endurance_and_plot_it() {
     assert!(
         power.contains(&format!(
             "below the rules' {rules_kw:.2} kW at the motor from lap 1"
-        )) && power.contains(&format!("falling to {:.2} kW in lap 2", limits[1])),
+        )) && power.contains(&format!(
+            "lowest {:.2} kW in lap 2 (its voltage sags)",
+            limits[1]
+        )),
         "{power}"
     );
     for l in laps {

@@ -195,24 +195,44 @@ fn accumulator_lines(
         e.pack_loss_kwh,
         e.chemical_kwh
     );
-    let limits: Vec<(usize, f64)> = d
+    use lapsim::vehicle::electric::LimitSource;
+    let limits: Vec<(usize, f64, Option<LimitSource>)> = d
         .laps
         .iter()
-        .filter_map(|l| Some((l.lap, l.motor_power_limit_kw?)))
+        .filter_map(|l| Some((l.lap, l.motor_power_limit_kw?, l.limited_by)))
         .collect();
-    let sagged: Vec<&(usize, f64)> = limits.iter().filter(|l| l.1 < rules_kw - SAG_KW).collect();
-    t.push_str(&match (sagged.first(), limits.last()) {
-        (Some(&&(from, kw)), Some(&(last, last_kw))) => format!(
-            "power limit   the pack's below the rules' {rules_kw:.2} kW at the motor from lap {from}: {kw:.2} kW, falling to {last_kw:.2} kW in lap {last} as its voltage sags\n"
+    let by_pack = |l: &&(usize, f64, Option<LimitSource>)| {
+        l.1 < rules_kw - SAG_KW
+            && matches!(l.2, Some(LimitSource::Charge | LimitSource::Temperature))
+    };
+    let lowest = limits
+        .iter()
+        .filter(by_pack)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let why = |s: Option<LimitSource>| match s {
+        Some(LimitSource::Temperature) => "its temperature derates it",
+        _ => "its voltage sags",
+    };
+    t.push_str(&match (limits.iter().find(by_pack), lowest) {
+        (Some(&(from, kw, by)), Some(&(low, low_kw, low_by))) => format!(
+            "power limit   the pack's below the rules' {rules_kw:.2} kW at the motor from lap {from}: {kw:.2} kW ({}), lowest {low_kw:.2} kW in lap {low} ({})\n",
+            why(by),
+            why(low_by)
         ),
-        _ => format!("power limit   the rules' {rules_kw:.2} kW at the motor in every lap\n"),
+        _ => match limits.iter().map(|l| l.1).reduce(f64::min) {
+            Some(cap_kw) if cap_kw < rules_kw - SAG_KW => format!(
+                "power limit   a strategy's cap of {cap_kw:.2} kW at the motor (the rules' {rules_kw:.2} kW)\n"
+            ),
+            _ => format!("power limit   the rules' {rules_kw:.2} kW at the motor in every lap\n"),
+        },
     });
     t
 }
 
 /// Endurance lap by lap for a car with an accumulator: time, energy out of the pack,
 /// regeneration, state of charge at the lap's end and the power limit at the motor it
-/// was driven at, marked `sag` where that is the pack's, below the rules' `rules_kw`.
+/// was driven at, marked where it is below the rules' `rules_kw`: `sag` where the pack's
+/// charge set it, `hot` its temperature, `cap` a strategy's power cap.
 fn lap_table(d: &lapsim::events::EnduranceDetail, rules_kw: f64) -> String {
     let mut t = format!(
         "\n{:<6}{:>11}{:>12}{:>12}{:>9}{:>14}\n",
@@ -231,7 +251,12 @@ fn lap_table(d: &lapsim::events::EnduranceDetail, rules_kw: f64) -> String {
             format!("{regen:.3} kWh"),
             format!("{:.1} %", 100.0 * soc),
             format!("{kw:.2} kW"),
-            if kw < rules_kw - SAG_KW { "  sag" } else { "" }
+            match l.limited_by {
+                _ if kw >= rules_kw - SAG_KW => "",
+                Some(lapsim::vehicle::electric::LimitSource::Charge) => "  sag",
+                Some(lapsim::vehicle::electric::LimitSource::Temperature) => "  hot",
+                _ => "  cap",
+            }
         ));
     }
     t

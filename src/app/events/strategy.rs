@@ -40,7 +40,7 @@ fn how(s: &Strategy) -> String {
             price_s_per_kj,
             coasted_m,
         } => format!(
-            "lift-and-coast ({:.0} m; {:.1} s per wheel kWh)",
+            "lift-and-coast ({:.0} m; {:.2} s per wheel kWh)",
             coasted_m,
             price_s_per_kj * 3600.0,
         ),
