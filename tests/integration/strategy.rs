@@ -229,3 +229,37 @@ fn a_pack_that_heats_up_is_derated_lap_by_lap_and_one_at_its_limit_cannot_start(
         assert!(err.contains("60 °C limit in lap 1"), "{err}");
     });
 }
+
+#[test]
+fn a_budget_just_below_full_power_is_met_by_a_short_coast_and_a_hot_pack_is_planned() {
+    let car: CarSpec = lapsim::input::car_toml::load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    competition_run(&car, 3, |comp, ws| {
+        let full = comp.plan_energy(ws, &car, None).unwrap();
+        assert!(full.full_power_fits);
+        let (o, _) = comp.run(ws, &car).unwrap();
+        let budget = 0.99 * o.endurance.energy_kwh;
+        let plan = comp.plan_energy(ws, &car, Some(budget)).unwrap();
+        for s in &plan.strategies {
+            // Each gives up no more than it must: a coast of a few metres, not a floor.
+            assert!(
+                s.energy_kwh <= budget && s.energy_kwh > 0.98 * budget,
+                "{s:?}"
+            );
+        }
+    });
+    // A pack that overheats at full power: planned to the finish, not refused.
+    let mut hot = car.clone();
+    let a = hot.accumulator.as_mut().unwrap();
+    a.heat_capacity_j_per_k = Some(10_000.0);
+    a.thermal_resistance_k_per_w = Some(0.01);
+    a.initial_temperature_c = Some(50.0);
+    competition_run(&hot, 3, |comp, ws| {
+        let (o, laps, _) = comp.run_planned(ws, &hot).unwrap();
+        let pack = laps.endurance_pack.unwrap();
+        assert!(pack
+            .rows
+            .iter()
+            .all(|r| r.pack_temperature_c.unwrap() <= 60.0 + 1e-9));
+        assert!(o.endurance.time_s.is_finite());
+    });
+}
