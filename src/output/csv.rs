@@ -9,7 +9,7 @@ use crate::track::Track;
 pub const TRACK_COLUMNS: [&str; 4] = ["x_m", "y_m", "distance_m", "radius_m"];
 
 /// Column names, in order. Scripts depend on them: never reorder, only append.
-pub const VELOCITY_COLUMNS: [&str; 26] = [
+pub const VELOCITY_COLUMNS: [&str; 27] = [
     "element",
     "segment",
     "mode",
@@ -36,6 +36,7 @@ pub const VELOCITY_COLUMNS: [&str; 26] = [
     "pack_current_a",
     "battery_power_kw",
     "regen_kw",
+    "pack_temperature_c",
 ];
 
 /// The accumulator's columns at the end of a velocity CSV row (issue 18), each with its
@@ -153,8 +154,12 @@ pub fn velocity_csv_with(lap: &Lap, pack: Option<&[PackRow]>) -> Vec<u8> {
                     out.push(b',');
                     push_num(&mut out, v, decimals);
                 }
+                out.push(b',');
+                if let Some(c) = p.pack_temperature_c {
+                    push_num(&mut out, c, 3);
+                }
             }
-            None => out.extend_from_slice(b",,,,,"),
+            None => out.extend_from_slice(b",,,,,,"),
         }
         out.push(b'\n');
     }
@@ -286,9 +291,14 @@ mod tests {
                         w.write_field(num(&mut buf, v, decimals))
                             .expect("in-memory CSV");
                     }
+                    match p.pack_temperature_c {
+                        Some(c) => w.write_field(num(&mut buf, c, 3)),
+                        None => w.write_field(""),
+                    }
+                    .expect("in-memory CSV");
                 }
                 None => {
-                    for _ in 0..5 {
+                    for _ in 0..6 {
                         w.write_field("").expect("in-memory CSV");
                     }
                 }
@@ -320,8 +330,10 @@ mod tests {
     /// The same with an accumulator's columns filled: an electric car's one-lap stint.
     #[test]
     fn the_velocity_csv_with_a_pack_is_what_the_csv_crate_writes_to_the_byte() {
-        let car: crate::car::CarSpec =
+        let mut car: crate::car::CarSpec =
             toml::from_str(include_str!("../../cars/ev_endurance.toml")).unwrap();
+        // With the thermal model, so that the temperature's column is filled too.
+        car.accumulator.as_mut().unwrap().heat_capacity_j_per_k = Some(40_000.0);
         let spec: crate::track::generate::TrackSpec =
             toml::from_str(include_str!("../../tracks/autocross.toml")).unwrap();
         let track =

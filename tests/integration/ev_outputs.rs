@@ -9,7 +9,8 @@ use lapsim::car::CarSpec;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// The five columns issue 18 appends to velocity.csv, in order.
+/// The five columns issue 18 appends to velocity.csv, in order (the thermal model's
+/// temperature follows them, empty without it).
 const PACK_COLUMNS: [&str; 5] = [
     "soc",
     "pack_voltage_v",
@@ -169,7 +170,8 @@ fn run_of_an_electric_car_is_a_one_lap_stint_with_its_pack_in_the_csv_and_summar
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let t = Table::read(&out.join("velocity.csv"));
-    assert_eq!(&t.header[21..], PACK_COLUMNS);
+    assert_eq!(&t.header[21..26], PACK_COLUMNS);
+    assert_eq!(t.header[26], "pack_temperature_c");
     assert_eq!(t.header[20], "fz_rear_n");
     let car = ev();
     let soc_start = car.accumulator.as_ref().unwrap().initial_soc.unwrap_or(1.0);
@@ -250,7 +252,8 @@ fn events_of_an_electric_car_carry_its_pack_through_endurance_and_plot_it() {
     // The endurance CSV: every row with the pack, which adds up lap over lap.
     let car = ev();
     let t = Table::read(&out.join("endurance/velocity.csv"));
-    assert_eq!(&t.header[21..], PACK_COLUMNS);
+    assert_eq!(&t.header[21..26], PACK_COLUMNS);
+    assert_eq!(t.header[26], "pack_temperature_c");
     let sums = check_pack_columns(&t, &car, f(&a["soc_start"]));
     let e = &a["energy"];
     assert!((f(&e["battery_kwh"]) - sums.battery_kwh).abs() < 1e-5 * sums.battery_kwh);
@@ -407,7 +410,8 @@ fn events_without_plots_write_no_energy_plot_and_a_car_without_a_pack_no_pack() 
         "{text}"
     );
     let t = Table::read(&out.join("endurance/velocity.csv"));
-    assert_eq!(&t.header[21..], PACK_COLUMNS);
+    assert_eq!(&t.header[21..26], PACK_COLUMNS);
+    assert_eq!(t.header[26], "pack_temperature_c");
     for c in PACK_COLUMNS {
         assert!(t.cells(c).iter().all(|s| s.is_empty()), "{c}");
     }

@@ -122,6 +122,7 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_and_pack_one
         "pack_current_a",
         "battery_power_kw",
         "regen_kw",
+        "pack_temperature_c",
     ];
     let expected: Vec<&str> = first.iter().chain(&appended).copied().collect();
     assert_eq!(VELOCITY_COLUMNS.to_vec(), expected);
@@ -144,7 +145,7 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_and_pack_one
         / car.powertrain.gear_ratio.unwrap();
     let mut limits = std::collections::BTreeSet::new();
     for row in &rows {
-        assert_eq!(row.len(), 26);
+        assert_eq!(row.len(), 27);
         assert!(
             row[21..].iter().all(String::is_empty),
             "my20 has no accumulator"
