@@ -873,14 +873,15 @@ fn the_cli_reports_the_smoothing_and_the_geometry_error_bar() {
 }
 
 /// Logs with a lateral-acceleration channel (0.05 g of white noise) or a yaw rate beside
-/// the speed, at GPS σ = 1 and 2 m: the exploratory sweep (`-- --ignored --nocapture`).
+/// the speed, at GPS σ = 1 and 2 m: every log of 10 Hz or more within 1 % of the exact
+/// lap. In the suite one seed at 10 Hz and σ = 2 m; the README's rows with
+/// `CH_ALL=1 SWEEP_SEEDS=4 CH_RATE=5,10,20,25 CH_SIGMA=1,2 … -- --nocapture`.
 #[test]
-#[ignore = "exploratory sweep: prints the channel rows of the README's table"]
 fn channel_accuracy_sweep() {
     let seeds = std::env::var("SWEEP_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(4u64);
+        .unwrap_or(1u64);
     let env_list = |k: &str, d: &str| -> Vec<f64> {
         std::env::var(k)
             .unwrap_or(d.into())
@@ -902,9 +903,9 @@ fn channel_accuracy_sweep() {
     }
     for kind in [Kind::Circuit, Kind::Open] {
         for &channel in &channels {
-            for sigma_m in env_list("CH_SIGMA", "1,2") {
+            for sigma_m in env_list("CH_SIGMA", "2") {
                 let mut row: Vec<(f64, Outcome)> = Vec::new();
-                for rate_hz in env_list("CH_RATE", "5,10,20,25") {
+                for rate_hz in env_list("CH_RATE", "10") {
                     for seed in 0..seeds {
                         let case = Case {
                             kind,
@@ -954,6 +955,18 @@ fn channel_accuracy_sweep() {
                     100.0 * bars.get(bars.len() / 2).copied().unwrap_or(f64::NAN),
                     row.len() - driven.len()
                 );
+                if channel != Channel::None {
+                    assert_eq!(
+                        driven.len(),
+                        row.len(),
+                        "{kind:?} {channel:?}: a log refused"
+                    );
+                    assert!(
+                        fast_worst <= 0.01,
+                        "{kind:?} {channel:?} σ {sigma_m} m: {:.2} % at ≥ 10 Hz",
+                        100.0 * fast_worst
+                    );
+                }
             }
         }
     }
