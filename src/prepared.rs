@@ -107,8 +107,25 @@ impl<'a> Prepared<'a> {
     }
 
     /// `car`'s lap time, top speed, energy and peak power (a sweep's case): the solve and
-    /// its row numbers ([`case_result`]), no per-element report.
+    /// its row numbers ([`case_result`]), no per-element report. A car with an
+    /// accumulator is driven as `lapsim run` drives it, a one-lap stint (slower: its rows
+    /// are built to step the pack).
     pub fn case(&self, ws: &mut Workspace, car: &CarSpec) -> Result<CaseResult> {
+        if car.accumulator.is_some() {
+            // As `lapsim run` drives it: a stint of one lap, at the pack's limit at the
+            // lap's lowest state of charge.
+            let stint = crate::stint::drive(car, 1, |_, vehicle, entry| {
+                self.lap_with(ws, vehicle, entry, None)
+            })?;
+            let s = &stint.lap.summary;
+            return CaseResult {
+                lap_time_s: s.lap_time_s,
+                max_speed_mps: s.max_speed_mps,
+                energy_kwh: s.energy_kwh,
+                max_power_kw: s.max_power_kw,
+            }
+            .computed();
+        }
         crate::with_vehicle!(&Vehicle::new(car), |vehicle| {
             let profile = self.solve(ws, vehicle)?;
             case_result(&self.lengths_m, &profile.v_mps, vehicle).computed()

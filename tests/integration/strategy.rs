@@ -263,3 +263,23 @@ fn a_budget_just_below_full_power_is_met_by_a_short_coast_and_a_hot_pack_is_plan
         assert!(o.endurance.time_s.is_finite());
     });
 }
+
+#[test]
+fn a_sweep_case_of_an_electric_car_is_its_one_lap_stint() {
+    let car: CarSpec = lapsim::input::car_toml::load_car(&repo("cars/ev_endurance.toml")).unwrap();
+    let track = shipped("autocross");
+    let prepared = Prepared::new(&track, RunOptions::default());
+    let mut ws = Workspace::new();
+    let case = prepared.case(&mut ws, &car).unwrap();
+    let stint = lapsim::stint::drive(&car, 1, |_, vehicle, entry| {
+        prepared.lap_with(&mut ws, vehicle, entry, None)
+    })
+    .unwrap();
+    assert_eq!(case.lap_time_s, stint.lap.summary.lap_time_s);
+    assert_eq!(case.energy_kwh, stint.lap.summary.energy_kwh);
+    // Slower than the lap at the full pack's limit: the pack sags over the lap.
+    let fresh = prepared
+        .lap_with(&mut ws, &Vehicle::new(&car), None, None)
+        .unwrap();
+    assert!(case.lap_time_s > fresh.summary.lap_time_s);
+}
