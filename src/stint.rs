@@ -256,7 +256,7 @@ pub fn drive(
                 cap_kw = electric.motor_power_limit_at_kw(soc, temperature_c);
             }
             if cap_kw <= 0.0 {
-                return Err(empty(k, short_m, driven_m + short_m, guess));
+                return Err(empty(k, short_m, driven_m + short_m));
             }
             let lap = if cap_kw == base_kw {
                 solve_lap(k, &base, entry)?
@@ -320,12 +320,7 @@ pub fn drive(
                     if electric.pack().derate(here) <= 0.0 {
                         return Err(hot(k, at, driven_m + at, electric.pack()));
                     }
-                    return Err(empty(
-                        k,
-                        at,
-                        driven_m + at,
-                        rows.last().map_or(soc, |r| r.soc),
-                    ));
+                    return Err(empty(k, at, driven_m + at));
                 }
             }
         }
@@ -395,7 +390,7 @@ fn hot(k: usize, at_m: f64, driven_m: f64, pack: &crate::vehicle::accumulator::P
 }
 
 /// The error of a pack that runs out in lap `k` (from 0), `at_m` into it.
-fn empty(k: usize, at_m: f64, driven_m: f64, _soc: f64) -> Error {
+fn empty(k: usize, at_m: f64, driven_m: f64) -> Error {
     Error::AccumulatorEmpty {
         lap: k + 1,
         at_m,

@@ -657,38 +657,32 @@ impl Competition<'_> {
     ) -> Result<Budget> {
         let car_power_kw = car.powertrain.max_power_kw;
         // A run fits when it finishes (an accumulator that runs out does not) within budget.
-        let at = |kw: f64, ws: &mut Workspace| {
-            self.endurance_scored(ws, &strategy::power_capped(car, kw), None)
-                .map(|r| r.filter(|(d, _, _)| d.energy_kwh <= budget_kwh))
+        let fits = |r: &Option<(EnduranceDetail, f64, EfficiencyScore)>| {
+            r.as_ref()
+                .is_some_and(|(d, _, _)| d.energy_kwh <= budget_kwh)
         };
-        let budget = |kw: f64, (endurance, endurance_points, efficiency)| Budget {
+        let full = self.endurance_scored(ws, car, None)?;
+        let best = match full {
+            Some(run) if run.0.energy_kwh <= budget_kwh => Some((car_power_kw, run)),
+            _ => self.highest_power_cap(ws, car, &fits, POWER_RESOLUTION_KW)?,
+        };
+        let Some((kw, (endurance, endurance_points, efficiency))) = best else {
+            return Err(crate::error::Error::Usage {
+                flag: "energy-budget-kwh",
+                message: format!(
+                    "{budget_kwh} kWh is not enough: even at {} kW the {} laps of endurance do not fit",
+                    MIN_POWER_KW.min(car_power_kw),
+                    self.courses.endurance_laps
+                ),
+            });
+        };
+        Ok(Budget {
             budget_kwh,
             power_limit_kw: kw,
             binding: kw < car_power_kw,
             endurance,
             endurance_points,
             efficiency,
-        };
-        if let Some(full) = at(car_power_kw, ws)? {
-            return Ok(budget(car_power_kw, full));
-        }
-        let (mut lo, mut hi) = (MIN_POWER_KW.min(car_power_kw), car_power_kw);
-        let Some(mut fits) = at(lo, ws)? else {
-            return Err(crate::error::Error::Usage {
-                flag: "energy-budget-kwh",
-                message: format!(
-                    "{budget_kwh} kWh is not enough: even at {lo} kW the {} laps of endurance do not fit",
-                    self.courses.endurance_laps
-                ),
-            });
-        };
-        while hi - lo > POWER_RESOLUTION_KW {
-            let mid = 0.5 * (lo + hi);
-            match at(mid, ws)? {
-                Some(r) => (lo, fits) = (mid, r),
-                None => hi = mid,
-            }
-        }
-        Ok(budget(lo, fits))
+        })
     }
 }

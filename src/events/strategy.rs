@@ -16,17 +16,16 @@
 //! start: what the car would use without a budget): the time it costs per kWh saved, and
 //! the endurance and efficiency points it scores.
 
-use super::{Competition, EnduranceDetail};
+use super::{Competition, EnduranceDetail, MIN_POWER_KW};
 use crate::car::CarSpec;
 use crate::error::{Error, Result};
 use crate::events::rules::EfficiencyScore;
 use crate::solver::{LiftAndCoast, Workspace};
 use serde::Serialize;
 
-/// The lowest power cap searched, kW.
-const MIN_POWER_KW: f64 = 1.0;
-/// Power caps told apart, kW.
-const POWER_RESOLUTION_KW: f64 = 0.1;
+/// Power caps the plan tells apart, kW (coarser than `--energy-budget-kwh`'s line, to keep
+/// the plan's search short).
+const PLAN_POWER_RESOLUTION_KW: f64 = 0.1;
 /// Lift-and-coast prices searched, s per kJ: from none to coasting nearly everywhere.
 const MAX_PRICE_S_PER_KJ: f64 = 1.0e3;
 /// The lowest lift-and-coast price tried, s per kJ (a coast of millimetres).
@@ -242,6 +241,20 @@ impl Competition<'_> {
         car: &CarSpec,
         fits: &dyn Fn(&Scored) -> bool,
     ) -> Result<Option<(Strategy, Endurance)>> {
+        let best = self.highest_power_cap(ws, car, fits, PLAN_POWER_RESOLUTION_KW)?;
+        Ok(best.map(|(kw, b)| (Strategy::PowerCap { power_limit_kw: kw }, b)))
+    }
+
+    /// The highest power limit between [`MIN_POWER_KW`] and `car`'s own whose endurance
+    /// `fits`, to `resolution_kw`, by bisection, with that endurance; `None` when even
+    /// the lowest does not fit. (Less power never uses more energy over the same laps.)
+    pub(super) fn highest_power_cap(
+        &self,
+        ws: &mut Workspace,
+        car: &CarSpec,
+        fits: &dyn Fn(&Scored) -> bool,
+        resolution_kw: f64,
+    ) -> Result<Option<(f64, Endurance)>> {
         let at =
             |kw: f64, ws: &mut Workspace| self.endurance_scored(ws, &power_capped(car, kw), None);
         let (mut lo, mut hi) = (
@@ -252,7 +265,7 @@ impl Competition<'_> {
         if !fits(&best) {
             return Ok(None);
         }
-        while hi - lo > POWER_RESOLUTION_KW {
+        while hi - lo > resolution_kw {
             let mid = 0.5 * (lo + hi);
             let r = at(mid, ws)?;
             if fits(&r) {
@@ -261,7 +274,7 @@ impl Competition<'_> {
                 hi = mid;
             }
         }
-        Ok(best.map(|b| (Strategy::PowerCap { power_limit_kw: lo }, b)))
+        Ok(best.map(|b| (lo, b)))
     }
 
     /// The lowest lift-and-coast price that fits, by bisection on a log scale (more

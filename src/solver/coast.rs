@@ -22,9 +22,6 @@ use crate::vehicle::VehicleModel;
 /// as it is.
 const MAX_HALVINGS: usize = 12;
 
-/// Deceleration beyond coasting that counts as braking, m/s² (as the shift pass has it).
-const BRAKING_MPS2: f64 = 1e-3;
-
 /// Lift-and-coast at a marginal price of time per energy saved.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LiftAndCoast {
@@ -51,13 +48,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
     let inv_m = 1.0 / m;
     let v = &mut profile.v_mps;
     let brakes: Vec<bool> = (0..n)
-        .map(|e| {
-            let (v0, v1) = (v[e], v[e + 1]);
-            v1 < v0 && {
-                let coast_mps2 = vehicle.coast_force_n(0.5 * (v0 + v1)) * inv_m;
-                v1 * v1 - v0 * v0 < 2.0 * track.elements[e].length_m * (coast_mps2 - BRAKING_MPS2)
-            }
-        })
+        .map(|e| super::brakes(vehicle, inv_m, v[e], v[e + 1], track.elements[e].length_m))
         .collect();
     let mut stats = step::StepStats::default();
     let mut coasted_m = 0.0;

@@ -36,6 +36,26 @@ pub const DEFAULT_TOLERANCE_MPS: f64 = 1e-3;
 /// has effectively stopped: the lap is reported as one it cannot complete.
 pub const MIN_SPEED_MPS: f64 = 0.01;
 
+/// Deceleration beyond coasting that counts as braking, m/s².
+const BRAKING_MPS2: f64 = 1e-3;
+
+/// Whether an element of length `length_m` from `v0_mps` to `v1_mps` slows harder than
+/// coasting would (the brakes are on): (v1² − v0²)/(2d) < coast − margin, without a
+/// division (the shift pass and lift-and-coast both ask).
+#[inline]
+fn brakes<V: VehicleModel + ?Sized>(
+    vehicle: &V,
+    inv_mass: f64,
+    v0_mps: f64,
+    v1_mps: f64,
+    length_m: f64,
+) -> bool {
+    v1_mps < v0_mps && {
+        let coast_mps2 = vehicle.coast_force_n(0.5 * (v0_mps + v1_mps)) * inv_mass;
+        v1_mps * v1_mps - v0_mps * v0_mps < 2.0 * length_m * (coast_mps2 - BRAKING_MPS2)
+    }
+}
+
 /// How the lap begins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Start {

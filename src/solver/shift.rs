@@ -24,9 +24,6 @@ use crate::vehicle::VehicleModel;
 /// at an apex wobbles by about 1e-11 m/s).
 const HELD: f64 = 1e-9;
 
-/// Deceleration beyond coasting that counts as braking, m/s².
-const BRAKING_MPS2: f64 = 1e-3;
-
 impl<V: VehicleModel + ?Sized> Solver<'_, V> {
     /// Lower the solved profile by every upshift's lost drive.
     pub(super) fn apply_shifts(&mut self) {
@@ -66,11 +63,7 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
                 }
             }
             let (v0, v1) = (self.v[e], self.v[e + 1]);
-            // Slower than coasting: (v1² − v0²)/(2d) < coast − margin, without a division.
-            let brakes = v1 < v0 && {
-                let coast_mps2 = vehicle.coast_force_n(0.5 * (v0 + v1)) * inv_m;
-                v1 * v1 - v0 * v0 < 2.0 * el.length_m * (coast_mps2 - BRAKING_MPS2)
-            };
+            let brakes = super::brakes(vehicle, inv_m, v0, v1, el.length_m);
             if brakes {
                 // Down to the best gear at the exit: min(gear, the gear index of v1).
                 while gear > 0 && v1 < ups[gear - 1] {

@@ -72,12 +72,18 @@ impl Electric {
         self.motor_power_limit_at_kw(soc, self.pack.initial_temperature_c())
     }
 
-    /// What sets [`Electric::motor_power_limit_at_kw`] at `soc` and `temperature_c`.
-    pub fn limit_source(&self, soc: f64, temperature_c: Option<f64>) -> LimitSource {
-        let rule_kw = match self.at {
+    /// The car's own power limit at the motor, kW: `max_power_kw` where it is measured
+    /// (at the accumulator: times both efficiencies).
+    pub fn rules_motor_kw(&self) -> f64 {
+        match self.at {
             PowerLimitAt::Accumulator => self.max_power_kw * self.eta_electric,
             PowerLimitAt::Motor => self.max_power_kw,
-        };
+        }
+    }
+
+    /// What sets [`Electric::motor_power_limit_at_kw`] at `soc` and `temperature_c`.
+    pub fn limit_source(&self, soc: f64, temperature_c: Option<f64>) -> LimitSource {
+        let rule_kw = self.rules_motor_kw();
         let pack_kw = self.pack.max_discharge_w(soc) / 1000.0 * self.eta_electric;
         let derate = self.pack.derate(temperature_c);
         if rule_kw <= pack_kw * derate {
@@ -94,11 +100,7 @@ impl Electric {
     pub fn motor_power_limit_at_kw(&self, soc: f64, temperature_c: Option<f64>) -> f64 {
         let pack_kw = self.pack.max_discharge_w(soc) * self.pack.derate(temperature_c) / 1000.0
             * self.eta_electric;
-        let rule_kw = match self.at {
-            PowerLimitAt::Accumulator => self.max_power_kw * self.eta_electric,
-            PowerLimitAt::Motor => self.max_power_kw,
-        };
-        rule_kw.min(pack_kw)
+        self.rules_motor_kw().min(pack_kw)
     }
 
     /// Drivetrain efficiency.

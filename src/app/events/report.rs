@@ -162,16 +162,7 @@ pub(super) fn competition_text(
 /// `max_power_kw` where it is measured, at the accumulator times the inverter's and the
 /// motor's efficiency (`None` without an accumulator).
 fn rules_motor_power_limit_kw(car: &lapsim::car::CarSpec) -> Option<f64> {
-    let pack = car.accumulator.as_ref()?;
-    let p = &car.powertrain;
-    Some(match pack.power_limit_at.unwrap_or_default() {
-        lapsim::car::PowerLimitAt::Accumulator => {
-            p.max_power_kw
-                * p.motor_efficiency.unwrap_or(1.0)
-                * p.inverter_efficiency.unwrap_or(1.0)
-        }
-        lapsim::car::PowerLimitAt::Motor => p.max_power_kw,
-    })
+    lapsim::vehicle::electric::Electric::of(car).map(|e| e.rules_motor_kw())
 }
 
 /// A limit below the rules' by more than this is the pack's, kW.
