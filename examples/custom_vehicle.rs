@@ -5,6 +5,7 @@
 //! `cargo run --release --example custom_vehicle`
 
 use lapsim::input::{load_car, load_track, TrackOptions};
+use lapsim::track::Road;
 use lapsim::vehicle::{Limit, PointMass, VehicleModel};
 use lapsim::RunOptions;
 use std::path::Path;
@@ -27,14 +28,17 @@ impl VehicleModel for GripScaled {
     fn grip_n(&self, v: f64) -> f64 {
         self.factor * self.inner.grip_n(v)
     }
-    fn accel_force_n(&self, v: f64, k: f64) -> f64 {
-        self.scaled.accel_force_n(v, k)
+    fn accel_force_n(&self, v: f64, k: f64, road: &Road) -> f64 {
+        self.scaled.accel_force_n(v, k, road)
     }
-    fn brake_force_n(&self, v: f64, k: f64) -> f64 {
-        self.scaled.brake_force_n(v, k)
+    fn brake_force_n(&self, v: f64, k: f64, road: &Road) -> f64 {
+        self.scaled.brake_force_n(v, k, road)
     }
-    fn apex_speed_mps(&self, k: f64) -> f64 {
-        self.scaled.apex_speed_mps(k)
+    fn apex_speed_mps(&self, k: f64, road: &Road) -> f64 {
+        self.scaled.apex_speed_mps(k, road)
+    }
+    fn grade_force_n(&self, road: &Road) -> f64 {
+        self.inner.grade_force_n(road)
     }
     fn speed_cap_mps(&self) -> f64 {
         self.inner.speed_cap_mps()
@@ -45,14 +49,14 @@ impl VehicleModel for GripScaled {
     fn lateral_limit_mps2(&self, v: f64) -> f64 {
         self.scaled.lateral_limit_mps2(v)
     }
-    fn drive_limit(&self, v: f64, k: f64) -> Limit {
-        self.scaled.drive_limit(v, k)
+    fn drive_limit(&self, v: f64, k: f64, road: &Road) -> Limit {
+        self.scaled.drive_limit(v, k, road)
     }
     fn gear_and_rpm(&self, v: f64) -> (usize, f64) {
         self.inner.gear_and_rpm(v)
     }
-    fn axle_loads_n(&self, v: f64, a_x: f64, a_y: f64) -> (f64, f64) {
-        self.inner.axle_loads_n(v, a_x, a_y)
+    fn axle_loads_n(&self, v: f64, a_x: f64, a_y: f64, road: &Road) -> (f64, f64) {
+        self.inner.axle_loads_n(v, a_x, a_y, road)
     }
 }
 

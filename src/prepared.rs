@@ -126,7 +126,20 @@ impl<'a> Prepared<'a> {
             }
             .computed();
         }
-        crate::with_vehicle!(&Vehicle::new(car), |vehicle| {
+        let vehicle = Vehicle::new(car);
+        if !self.track.is_flat() {
+            // The block sums below are the plane's; a road's forces go through the lap.
+            let lap = self.lap_with(ws, &vehicle, None, None)?;
+            let s = &lap.summary;
+            return CaseResult {
+                lap_time_s: s.lap_time_s,
+                max_speed_mps: s.max_speed_mps,
+                energy_kwh: s.energy_kwh,
+                max_power_kw: s.max_power_kw,
+            }
+            .computed();
+        }
+        crate::with_vehicle!(&vehicle, |vehicle| {
             let profile = self.solve(ws, vehicle)?;
             case_result(&self.lengths_m, &profile.v_mps, vehicle).computed()
         })
@@ -185,7 +198,7 @@ fn case_result_in_blocks<V: VehicleModel>(
         let v_ave = 0.5 * (v_in + v_out);
         let dt = l / v_ave;
         let a_long = (v_out * v_out - v_in * v_in) / (2.0 * l);
-        let force_n = vehicle.tyre_force_n(v_ave, a_long);
+        let force_n = vehicle.tyre_force_n(v_ave, a_long, &crate::track::Road::FLAT);
         (dt, vehicle.motor_power_w(v_ave, force_n) / 1000.0)
     };
     let n = lengths_m.len().min(v_mps.len().saturating_sub(1));

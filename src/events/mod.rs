@@ -153,7 +153,7 @@ pub const STINT_LOOKAHEAD_M: f64 = 400.0;
 /// downforce, straight), m: v² / 2a at the lowest speed's deceleration.
 fn braking_from_top_m(vehicle: &Vehicle) -> f64 {
     use crate::vehicle::VehicleModel;
-    let decel = vehicle.brake_force_n(0.0, 0.0) / vehicle.mass_kg();
+    let decel = vehicle.brake_force_n(0.0, 0.0, &crate::track::Road::FLAT) / vehicle.mass_kg();
     let top = vehicle.speed_cap_mps();
     if decel > 0.0 && top.is_finite() {
         top * top / (2.0 * decel)

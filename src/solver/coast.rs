@@ -48,7 +48,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
     let inv_m = 1.0 / m;
     let v = &mut profile.v_mps;
     let brakes: Vec<bool> = (0..n)
-        .map(|e| super::brakes(vehicle, inv_m, v[e], v[e + 1], track.elements[e].length_m))
+        .map(|e| super::brakes(vehicle, inv_m, v[e], v[e + 1], &track.elements[e]))
         .collect();
     let mut stats = step::StepStats::default();
     let mut coasted_m = 0.0;
@@ -60,10 +60,10 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
         }
         // The braking point p: how far to coast before it.
         let vp = v[p];
-        let k = track.elements[p].curvature_1pm;
-        let a_d = (vehicle.accel_force_n(vp, 0.0) * inv_m).max(0.0);
-        let a_c = -vehicle.coast_force_n(vp) * inv_m;
-        let a_b = vehicle.brake_force_n(vp, k) * inv_m;
+        let (k, road) = (track.elements[p].curvature_1pm, &track.elements[p].road);
+        let a_d = (vehicle.accel_force_n(vp, 0.0, road) * inv_m).max(0.0);
+        let a_c = -vehicle.coast_force_n(vp, road) * inv_m;
+        let a_b = vehicle.brake_force_n(vp, k, road) * inv_m;
         if a_b <= a_c {
             continue;
         }
@@ -91,7 +91,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
                 if e >= p && !brakes[e] && profile.mode[e] == Mode::Forward {
                     break;
                 }
-                let coast = |x: f64| vehicle.coast_force_n(x) * inv_m;
+                let coast = |x: f64| vehicle.coast_force_n(x, &el.road) * inv_m;
                 let (reach, a) =
                     step::solve(v[e], el.length_m, a_guess, tolerance_mps, &mut stats, coast);
                 a_guess = a;

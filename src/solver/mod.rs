@@ -39,20 +39,20 @@ pub const MIN_SPEED_MPS: f64 = 0.01;
 /// Deceleration beyond coasting that counts as braking, m/s².
 const BRAKING_MPS2: f64 = 1e-3;
 
-/// Whether an element of length `length_m` from `v0_mps` to `v1_mps` slows harder than
-/// coasting would (the brakes are on): (v1² − v0²)/(2d) < coast − margin, without a
-/// division (the shift pass and lift-and-coast both ask).
+/// Whether element `el` driven from `v0_mps` to `v1_mps` slows harder than coasting
+/// would (the brakes are on): (v1² − v0²)/(2d) < coast − margin, without a division (the
+/// shift pass and lift-and-coast both ask).
 #[inline]
 fn brakes<V: VehicleModel + ?Sized>(
     vehicle: &V,
     inv_mass: f64,
     v0_mps: f64,
     v1_mps: f64,
-    length_m: f64,
+    el: &Element,
 ) -> bool {
     v1_mps < v0_mps && {
-        let coast_mps2 = vehicle.coast_force_n(0.5 * (v0_mps + v1_mps)) * inv_mass;
-        v1_mps * v1_mps - v0_mps * v0_mps < 2.0 * length_m * (coast_mps2 - BRAKING_MPS2)
+        let coast_mps2 = vehicle.coast_force_n(0.5 * (v0_mps + v1_mps), &el.road) * inv_mass;
+        v1_mps * v1_mps - v0_mps * v0_mps < 2.0 * el.length_m * (coast_mps2 - BRAKING_MPS2)
     }
 }
 
@@ -299,7 +299,8 @@ impl<V: VehicleModel + ?Sized> Physics<'_, V> {
         stats: &mut StepStats,
     ) -> f64 {
         let (vehicle, k, inv_m) = (self.vehicle, el.curvature_1pm, self.inv_mass);
-        let accel = |v: f64| vehicle.accel_force_n(v, k) * inv_m;
+        let road = &el.road;
+        let accel = |v: f64| vehicle.accel_force_n(v, k, road) * inv_m;
         let guess = v_in_mps + pred.predict();
         let (d, tol) = (el.length_m, self.tol);
         let (v, free, _) = step::solve_capped(v_in_mps, d, guess, limit_mps, tol, stats, accel);
@@ -320,7 +321,8 @@ impl<V: VehicleModel + ?Sized> Physics<'_, V> {
         stats: &mut StepStats,
     ) -> f64 {
         let (vehicle, k, inv_m) = (self.vehicle, el.curvature_1pm, self.inv_mass);
-        let decel = |v: f64| vehicle.brake_force_n(v, k) * inv_m;
+        let road = &el.road;
+        let decel = |v: f64| vehicle.brake_force_n(v, k, road) * inv_m;
         let guess = v_out_mps + pred.predict();
         let (d, tol) = (el.length_m, self.tol);
         let (v, free, _) = step::solve_capped(v_out_mps, d, guess, limit_mps, tol, stats, decel);
@@ -369,7 +371,7 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         node_cap.clear();
         let mut before = vehicle.speed_cap_mps();
         node_cap.extend(track.elements.iter().map(|el| {
-            let here = vehicle.element_cap_mps(el.curvature_1pm);
+            let here = vehicle.element_cap_mps(el.curvature_1pm, &el.road);
             let cap = before.min(here);
             before = here;
             cap
@@ -470,15 +472,18 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// The fastest the car can hold on element `e`: its limit, or lower where full
     /// throttle cannot beat drag there (found by bisection on the accelerating force).
     fn sustainable_speed(&self, e: usize) -> f64 {
-        let k = self.track.elements[e].curvature_1pm;
-        let cap = self.vehicle.element_cap_mps(k);
-        if self.vehicle.accel_force_n(cap, k) >= 0.0 {
+        let (k, road) = (
+            self.track.elements[e].curvature_1pm,
+            &self.track.elements[e].road,
+        );
+        let cap = self.vehicle.element_cap_mps(k, road);
+        if self.vehicle.accel_force_n(cap, k, road) >= 0.0 {
             return cap;
         }
         let (mut lo, mut hi) = (0.0, cap);
         for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
-            if self.vehicle.accel_force_n(mid, k) >= 0.0 {
+            if self.vehicle.accel_force_n(mid, k, road) >= 0.0 {
                 lo = mid;
             } else {
                 hi = mid;

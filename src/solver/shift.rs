@@ -44,10 +44,10 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
             let el = &self.track.elements[e];
             if redrive {
                 let inside = (coast_left_m / el.length_m).clamp(0.0, 1.0);
-                let k = el.curvature_1pm;
+                let (k, road) = (el.curvature_1pm, &el.road);
                 let accel = |x: f64| {
-                    let coast = vehicle.coast_force_n(x);
-                    let full = vehicle.accel_force_n(x, k);
+                    let coast = vehicle.coast_force_n(x, road);
+                    let full = vehicle.accel_force_n(x, k, road);
                     (inside * coast + (1.0 - inside) * full) * inv_m
                 };
                 let (reach, a) =
@@ -63,7 +63,7 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
                 }
             }
             let (v0, v1) = (self.v[e], self.v[e + 1]);
-            let brakes = super::brakes(vehicle, inv_m, v0, v1, el.length_m);
+            let brakes = super::brakes(vehicle, inv_m, v0, v1, el);
             if brakes {
                 // Down to the best gear at the exit: min(gear, the gear index of v1).
                 while gear > 0 && v1 < ups[gear - 1] {

@@ -10,9 +10,10 @@ use crate::vehicle::VehicleModel;
 impl<V: VehicleModel + ?Sized> Solver<'_, V> {
     /// Set the apex element's exit node and return its entry speed.
     pub(super) fn start(&mut self, apex: usize) -> f64 {
-        let v_apex = self
-            .vehicle
-            .element_cap_mps(self.track.elements[apex].curvature_1pm);
+        let v_apex = self.vehicle.element_cap_mps(
+            self.track.elements[apex].curvature_1pm,
+            &self.track.elements[apex].road,
+        );
         let v_out = v_apex.min(self.node_cap[apex + 1]);
         let v_in_limit = v_apex.min(self.node_cap[apex]);
         self.v[apex + 1] = v_out;

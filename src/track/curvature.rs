@@ -172,6 +172,7 @@ impl Track {
                 curvature_1pm: k,
                 end_distance_m: s_end,
                 end: Point2::new(x, y),
+                road: crate::track::Road::FLAT,
             });
             s_start = s_end;
         }

@@ -872,6 +872,7 @@ pub fn straights_and_arcs(track: &super::Track, blur_m: f64, min_run_m: f64) -> 
                 } else {
                     from + (e.end - from) * frac
                 },
+                road: e.road,
             });
             a = b;
         }

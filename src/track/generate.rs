@@ -277,6 +277,7 @@ impl TrackSpec {
                     },
                     end_distance_m: s0 + s,
                     end: p,
+                    road: super::Road::FLAT,
                 });
                 from = (s, p);
                 heading_before = h;

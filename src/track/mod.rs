@@ -11,11 +11,13 @@ pub mod generate;
 pub mod gps;
 pub mod raster;
 pub mod resample;
+mod road;
 pub mod smooth;
 pub mod source;
 
 use crate::error::{Error, Result};
 use nalgebra::{Point2, Vector2};
+pub use road::Road;
 
 /// Largest number of elements a track may have (memory guard: 5 million elements is a
 /// 2 500 km track at 0.5 m).
@@ -37,8 +39,11 @@ pub struct Element {
     pub curvature_1pm: f64,
     /// Distance from the start line to the element's end, m.
     pub end_distance_m: f64,
-    /// Position of the element's end, m.
+    /// Position of the element's end, m (plan view).
     pub end: Point2<f64>,
+    /// The road under it: grade, banking, grip, height and sector ([`Road::FLAT`] on a
+    /// level track).
+    pub road: Road,
 }
 
 impl Element {
@@ -164,6 +169,7 @@ impl Track {
                 curvature_1pm,
                 end_distance_m: distance_m,
                 end: b,
+                road: Road::FLAT,
             });
         }
         let track = Track {
@@ -186,6 +192,12 @@ impl Track {
             points.pop();
         }
         points
+    }
+
+    /// Whether every element lies on the plane ([`Road::is_flat`]): no grade, banking,
+    /// vertical curvature or grip factor anywhere.
+    pub fn is_flat(&self) -> bool {
+        self.elements.iter().all(|e| e.road.is_flat())
     }
 
     /// Total length, m.
@@ -237,8 +249,9 @@ impl Track {
     }
 
     /// The same line in elements about twice as long: each pair of elements merged into
-    /// one with their length and their turning, except where the curvature jumps between
-    /// them (a join of pieces, kept where it is: merging across it would smear it). Solving
+    /// one with their length and their turning (and their mean road), except where the
+    /// curvature jumps between them (a join of pieces, kept where it is: merging across it
+    /// would smear it) or the road does (a sector line, a grip patch's edge). Solving
     /// this and the track itself estimates the lap time's discretisation error
     /// (Richardson), with no second import and the geometry unchanged.
     pub fn coarsened(&self) -> Track {
@@ -247,13 +260,18 @@ impl Track {
         while i < self.elements.len() {
             let a = self.elements[i];
             match self.elements.get(i + 1) {
-                Some(b) if !curvature_jumps(a.curvature_1pm, b.curvature_1pm) => {
+                Some(b)
+                    if !curvature_jumps(a.curvature_1pm, b.curvature_1pm)
+                        && a.road.joins(&b.road) =>
+                {
                     let length_m = a.length_m + b.length_m;
                     let turn = a.curvature_1pm * a.length_m + b.curvature_1pm * b.length_m;
                     elements.push(Element {
                         length_m,
                         curvature_1pm: turn / length_m,
-                        ..*b
+                        end_distance_m: b.end_distance_m,
+                        end: b.end,
+                        road: a.road.merged(a.length_m, &b.road, b.length_m),
                     });
                     i += 2;
                 }
@@ -388,6 +406,7 @@ fn sharpen_joins(elements: Vec<Element>) -> Vec<Element> {
                         curvature_1pm: k1,
                         end_distance_m: start_m + if second { first_m } else { length_m },
                         end: if second { join } else { last.end },
+                        road: run[0].road,
                     });
                 }
                 if second {

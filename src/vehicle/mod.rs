@@ -18,6 +18,7 @@ pub use point_mass::PointMass;
 pub use powertrain::Powertrain;
 
 use crate::car::CarSpec;
+use crate::track::Road;
 
 /// The model a car is solved with: the single mass when it is one
 /// ([`crate::car::AxleSpec::is_single_mass`]), the axle model otherwise.
@@ -105,7 +106,9 @@ macro_rules! with_vehicle {
 }
 
 /// What the solver needs to know about a car. Speeds in m/s, forces in N; `curvature_1pm`
-/// is 1/R in 1/m, its sign ignored (0 on a straight).
+/// is 1/R in 1/m, positive turning left (0 on a straight; its sign matters only on a banked
+/// road). `road` is the element's [`Road`]: its grade, banking, vertical curvature and grip
+/// (MODEL.md §9); on [`Road::FLAT`] every force is the plane's.
 pub trait VehicleModel {
     /// Mass with driver, kg.
     fn mass_kg(&self) -> f64;
@@ -117,15 +120,18 @@ pub trait VehicleModel {
     fn grip_n(&self, v_mps: f64) -> f64;
 
     /// Net longitudinal force at full throttle: the drive force the tyres and motor can
-    /// both give, minus drag, N. Negative where drag outgrows the drive.
-    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64;
+    /// both give, minus drag and the grade's pull (m g sin θ), N. Negative where they
+    /// outgrow the drive.
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64;
 
-    /// Largest decelerating force: the tyres' grip left after turning plus drag, N (≥ 0).
-    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64;
+    /// Largest decelerating force: the tyres' grip left after turning plus drag and the
+    /// grade's pull, N (≥ 0: a slope steeper than the grip can hold is not modelled).
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64;
 
     /// Steady speed on a turn of this curvature with all grip used laterally except what
-    /// balances drag ("start mode"); `f64::INFINITY` where grip grows faster than needed.
-    fn apex_speed_mps(&self, curvature_1pm: f64) -> f64;
+    /// balances drag and the grade ("start mode"); `f64::INFINITY` where grip grows faster
+    /// than needed.
+    fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64;
 
     /// The speed the car can never exceed (motor rpm limit), m/s.
     fn speed_cap_mps(&self) -> f64;
@@ -136,21 +142,25 @@ pub trait VehicleModel {
     /// than the car has (they read 80.0005 kW on an 80 kW car).
     fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64;
 
-    /// Longitudinal tyre force for an acceleration `a_long_mps2` at `v_mps`: m·a + drag, N
-    /// (positive drives, negative brakes).
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64) -> f64 {
-        self.mass_kg() * a_long_mps2 + self.drag_n(v_mps)
+    /// Longitudinal tyre force for an acceleration `a_long_mps2` at `v_mps` on `road`:
+    /// m·a + drag + m g sin θ, N (positive drives, negative brakes).
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
+        self.mass_kg() * a_long_mps2 + self.drag_n(v_mps) + self.grade_force_n(road)
     }
 
+    /// The grade's pull against the car, m g sin θ, N (negative downhill).
+    fn grade_force_n(&self, road: &Road) -> f64;
+
     /// Speed limit of an element of this curvature: the lower of the apex speed and the cap.
-    fn element_cap_mps(&self, curvature_1pm: f64) -> f64 {
-        self.apex_speed_mps(curvature_1pm).min(self.speed_cap_mps())
+    fn element_cap_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        self.apex_speed_mps(curvature_1pm, road)
+            .min(self.speed_cap_mps())
     }
 
     /// Net longitudinal force with no drive and no brake (coasting, and during a gear
-    /// shift): −(drag + rolling resistance), N.
-    fn coast_force_n(&self, v_mps: f64) -> f64 {
-        -self.drag_n(v_mps)
+    /// shift): −(drag + rolling resistance + the grade's pull), N.
+    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
+        -self.drag_n(v_mps) - self.grade_force_n(road)
     }
 
     /// Road speeds at which the best gear changes up (m/s, increasing), where an
@@ -179,18 +189,18 @@ pub trait VehicleModel {
         };
         let inv_m = 1.0 / self.mass_kg();
         (
-            self.accel_force_n(v_mps, k) * inv_m,
-            -self.brake_force_n(v_mps, k) * inv_m,
+            self.accel_force_n(v_mps, k, &Road::FLAT) * inv_m,
+            -self.brake_force_n(v_mps, k, &Road::FLAT) * inv_m,
         )
     }
 
     /// What limits full throttle at `v_mps` on `curvature_1pm`: the tyres of the driven
     /// axle(s) ([`Limit::Traction`]) or the motor ([`Limit::Power`]).
-    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64) -> Limit;
+    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit;
 
     /// What limits full braking: every axle at its grip ([`Limit::Grip`]) or the fixed
     /// bias, one axle at its limit first ([`Limit::Brake`]).
-    fn brake_limit(&self, _v_mps: f64, _curvature_1pm: f64) -> Limit {
+    fn brake_limit(&self, _v_mps: f64, _curvature_1pm: f64, _road: &Road) -> Limit {
         Limit::Grip
     }
 
@@ -204,27 +214,33 @@ pub trait VehicleModel {
     }
 
     /// Normal loads on the front and rear axle at `v_mps` with accelerations `a_x_mps2`
-    /// (forward) and `a_y_mps2`, N.
-    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64) -> (f64, f64);
+    /// (forward) and `a_y_mps2` (horizontal, v²κ) on `road`, N.
+    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64);
 
     /// The car's state on an element driven at average speed `v_ave_mps` with
-    /// acceleration `a_long_mps2` on `curvature_1pm` (the axle model's columns of
+    /// acceleration `a_long_mps2` on `curvature_1pm` and `road` (the axle model's columns of
     /// `velocity.csv`). Full throttle (within 0.1 % of the drive force) is limited by
     /// traction or power, full braking by grip or the bias, drive at the coasting force
     /// on a car with gears by the shift (`power`: the powertrain gives nothing); a speed
     /// held at the rpm limit is `rpm`, anything else is held by a turn (`corner`).
-    fn operating(&self, v_ave_mps: f64, a_long_mps2: f64, curvature_1pm: f64) -> Operating {
+    fn operating(
+        &self,
+        v_ave_mps: f64,
+        a_long_mps2: f64,
+        curvature_1pm: f64,
+        road: &Road,
+    ) -> Operating {
         let m = self.mass_kg();
         let (v, k) = (v_ave_mps, curvature_1pm);
         let needed_n = m * a_long_mps2;
         let near = |a: f64, b: f64| (a - b).abs() <= 1e-3 * (a.abs().max(b.abs()) + m * 1e-2);
-        let limit = if a_long_mps2 > 0.0 && near(needed_n, self.accel_force_n(v, k)) {
-            self.drive_limit(v, k)
-        } else if a_long_mps2 < 0.0 && near(-needed_n, self.brake_force_n(v, k)) {
-            self.brake_limit(v, k)
+        let limit = if a_long_mps2 > 0.0 && near(needed_n, self.accel_force_n(v, k, road)) {
+            self.drive_limit(v, k, road)
+        } else if a_long_mps2 < 0.0 && near(-needed_n, self.brake_force_n(v, k, road)) {
+            self.brake_limit(v, k, road)
         } else if !self.upshift_speeds_mps().is_empty()
             && a_long_mps2 < 0.0
-            && near(needed_n, self.coast_force_n(v))
+            && near(needed_n, self.coast_force_n(v, road))
         {
             Limit::Power
         } else if v >= self.speed_cap_mps() * (1.0 - 1e-6) {
@@ -233,7 +249,7 @@ pub trait VehicleModel {
             Limit::Corner
         };
         let (gear, motor_rpm) = self.gear_and_rpm(v);
-        let (fz_front_n, fz_rear_n) = self.axle_loads_n(v, a_long_mps2, v * v * k);
+        let (fz_front_n, fz_rear_n) = self.axle_loads_n(v, a_long_mps2, v * v * k, road);
         Operating {
             gear,
             motor_rpm,
@@ -302,14 +318,17 @@ impl VehicleModel for Vehicle {
     fn grip_n(&self, v_mps: f64) -> f64 {
         with_vehicle!(self, |v| v.grip_n(v_mps))
     }
-    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        with_vehicle!(self, |v| v.accel_force_n(v_mps, curvature_1pm))
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.accel_force_n(v_mps, curvature_1pm, road))
     }
-    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        with_vehicle!(self, |v| v.brake_force_n(v_mps, curvature_1pm))
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.brake_force_n(v_mps, curvature_1pm, road))
     }
-    fn apex_speed_mps(&self, curvature_1pm: f64) -> f64 {
-        with_vehicle!(self, |v| v.apex_speed_mps(curvature_1pm))
+    fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.apex_speed_mps(curvature_1pm, road))
+    }
+    fn grade_force_n(&self, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.grade_force_n(road))
     }
     fn speed_cap_mps(&self) -> f64 {
         with_vehicle!(self, |v| v.speed_cap_mps())
@@ -317,11 +336,11 @@ impl VehicleModel for Vehicle {
     fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64 {
         with_vehicle!(self, |v| v.motor_power_w(v_mps, tyre_force_n))
     }
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64) -> f64 {
-        with_vehicle!(self, |v| v.tyre_force_n(v_mps, a_long_mps2))
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.tyre_force_n(v_mps, a_long_mps2, road))
     }
-    fn coast_force_n(&self, v_mps: f64) -> f64 {
-        with_vehicle!(self, |v| v.coast_force_n(v_mps))
+    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.coast_force_n(v_mps, road))
     }
     fn upshift_speeds_mps(&self) -> &[f64] {
         with_vehicle!(self, |v| v.upshift_speeds_mps())
@@ -335,11 +354,11 @@ impl VehicleModel for Vehicle {
     fn accel_limits_mps2(&self, v_mps: f64, a_y_mps2: f64) -> (f64, f64) {
         with_vehicle!(self, |v| v.accel_limits_mps2(v_mps, a_y_mps2))
     }
-    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64) -> Limit {
-        with_vehicle!(self, |v| v.drive_limit(v_mps, curvature_1pm))
+    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
+        with_vehicle!(self, |v| v.drive_limit(v_mps, curvature_1pm, road))
     }
-    fn brake_limit(&self, v_mps: f64, curvature_1pm: f64) -> Limit {
-        with_vehicle!(self, |v| v.brake_limit(v_mps, curvature_1pm))
+    fn brake_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
+        with_vehicle!(self, |v| v.brake_limit(v_mps, curvature_1pm, road))
     }
     fn gear_and_rpm(&self, v_mps: f64) -> (usize, f64) {
         with_vehicle!(self, |v| v.gear_and_rpm(v_mps))
@@ -347,10 +366,72 @@ impl VehicleModel for Vehicle {
     fn held_gear_and_rpm(&self, v_mps: f64, band: usize) -> (usize, f64) {
         with_vehicle!(self, |v| v.held_gear_and_rpm(v_mps, band))
     }
-    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64) -> (f64, f64) {
-        with_vehicle!(self, |v| v.axle_loads_n(v_mps, a_x_mps2, a_y_mps2))
+    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64) {
+        with_vehicle!(self, |v| v.axle_loads_n(v_mps, a_x_mps2, a_y_mps2, road))
     }
-    fn operating(&self, v_ave_mps: f64, a_long_mps2: f64, curvature_1pm: f64) -> Operating {
-        with_vehicle!(self, |v| v.operating(v_ave_mps, a_long_mps2, curvature_1pm))
+    fn operating(
+        &self,
+        v_ave_mps: f64,
+        a_long_mps2: f64,
+        curvature_1pm: f64,
+        road: &Road,
+    ) -> Operating {
+        with_vehicle!(self, |v| v.operating(
+            v_ave_mps,
+            a_long_mps2,
+            curvature_1pm,
+            road
+        ))
+    }
+}
+
+/// The apex speed of a single mass on a road (MODEL.md §9), m/s: with u = v², the highest
+/// u reached from standstill at which (A + B u)² ≥ (C u − D)² + (E u + F)² — the grip
+/// circle μ N = A + B u holding the turn's lateral force C u − D and the drag plus the
+/// grade's pull E u + F at a_x = 0. `f64::INFINITY` where it holds at every speed. Where
+/// it cannot hold at standstill (a bank steeper than the grip) but does at speed, the top
+/// of that band; 0 where it never holds.
+pub(crate) fn first_infeasible_speed(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> f64 {
+    let qa = b * b - c * c - e * e;
+    let qb = 2.0 * (a * b + c * d - e * f);
+    let qc = a * a - d * d - f * f;
+    // The normal load A + B u vanishes at u0 (a crest that lifts the car): no grip beyond.
+    let lift_u = if b < 0.0 { -a / b } else { f64::INFINITY };
+    let disc = qb * qb - 4.0 * qa * qc;
+    // The real roots of qa u² + qb u + qc, ascending, by the stable formula.
+    let roots = || -> Option<(f64, f64)> {
+        if disc < 0.0 {
+            return None;
+        }
+        if qa == 0.0 {
+            return (qb != 0.0).then(|| {
+                let r = -qc / qb;
+                (r, r)
+            });
+        }
+        let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+        let (r1, r2) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            (q / qa, qc / q)
+        };
+        Some((r1.min(r2), r1.max(r2)))
+    };
+    let speed = |u: f64| u.max(0.0).sqrt();
+    if qc >= 0.0 {
+        match roots() {
+            // Holds from standstill to the first root at which it stops holding.
+            Some((_, r2)) if qa < 0.0 => speed(r2.min(lift_u)),
+            Some((r1, _)) if qa > 0.0 && r1 > 0.0 => speed(r1.min(lift_u)),
+            Some((r, _)) if qa == 0.0 && qb < 0.0 => speed(r.min(lift_u)),
+            _ if lift_u.is_finite() => speed(lift_u),
+            _ => f64::INFINITY,
+        }
+    } else {
+        match roots() {
+            Some((r1, r2)) if qa < 0.0 && r1 > 0.0 => speed(r2.min(lift_u)),
+            Some(_) if qa > 0.0 && lift_u.is_infinite() => f64::INFINITY,
+            _ => 0.0,
+        }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::{Limit, Powertrain, VehicleModel};
 use crate::car::CarSpec;
+use crate::track::Road;
 
 /// A single mass on one imaginary tyre with constant μ.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,12 +55,18 @@ impl PointMass {
         }
     }
 
-    /// F_t² − F_c² at speed² `v2`, N² (negative where turning needs more than the tyres
-    /// have).
+    /// F_t² − F_c² at speed² `v2` on `road`, N² (negative where turning needs more than
+    /// the tyres have). In the road's plane (MODEL.md §9): the tyres carry
+    /// N = m g cos θ cos φ + (m (κ sin φ + κ_v) + k_L) v² with μ times the grip factor, and
+    /// turn with F_y = m κ cos φ v² − m g cos θ sin φ; on the flat, μ (m g + k_L v²) and
+    /// m κ v².
     #[inline]
-    fn spare_grip2(&self, v2: f64, curvature_1pm: f64) -> f64 {
-        let total = (self.mu * (self.weight_n + self.k_lift * v2)).max(0.0);
-        let lateral = self.mass_kg * curvature_1pm * v2;
+    fn spare_grip2(&self, v2: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        let k_normal = self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm);
+        let normal_n = self.weight_n * road.normal_gravity() + k_normal * v2;
+        let total = (self.mu * road.grip_factor() * normal_n).max(0.0);
+        let lateral = self.mass_kg * curvature_1pm * road.cos_bank() * v2
+            - self.weight_n * road.lateral_gravity();
         total * total - lateral * lateral
     }
 }
@@ -81,40 +88,60 @@ impl VehicleModel for PointMass {
     }
 
     #[inline]
-    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        // min(√(F_t² − F_c²), F_motor) − drag, taking the root only when grip limits.
+    fn grade_force_n(&self, road: &Road) -> f64 {
+        self.weight_n * road.sin_grade()
+    }
+
+    #[inline]
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        // min(√(F_t² − F_c²), F_motor) − drag − m g sin θ, taking the root only when grip
+        // limits.
         let v2 = v_mps * v_mps;
         let motor = self.powertrain.drive_force_n(v_mps);
-        let spare2 = self.spare_grip2(v2, curvature_1pm);
+        let spare2 = self.spare_grip2(v2, curvature_1pm, road);
         let drive = if motor * motor <= spare2 {
             motor
         } else {
             spare2.max(0.0).sqrt()
         };
-        drive - self.k_drag * v2
+        drive - self.k_drag * v2 - self.grade_force_n(road)
     }
 
     #[inline]
-    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
         // The brakes can always lock the tyres (thesis assumption 4): grip-limited only.
         // Grip left for braking after turning, √(F_t² − F_c²) (0 when the turn alone
-        // needs more than the tyres have), plus drag.
+        // needs more than the tyres have), plus drag and the grade.
         let v2 = v_mps * v_mps;
-        self.spare_grip2(v2, curvature_1pm).max(0.0).sqrt() + self.k_drag * v2
+        (self.spare_grip2(v2, curvature_1pm, road).max(0.0).sqrt()
+            + self.k_drag * v2
+            + self.grade_force_n(road))
+        .max(0.0)
     }
 
     #[inline]
-    fn apex_speed_mps(&self, curvature_1pm: f64) -> f64 {
-        // F_t² = F_c² + F_drag² with N = m g + k_L v² has the closed form
-        // v² = μ m g / (√((m κ)² + k_D²) − μ k_L)  (MODEL.md §1).
-        let m_k = self.mass_kg * curvature_1pm;
-        let denominator = (m_k * m_k + self.k_drag * self.k_drag).sqrt() - self.mu * self.k_lift;
-        if denominator <= 0.0 {
-            return f64::INFINITY;
+    fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        if road.is_flat() {
+            // F_t² = F_c² + F_drag² with N = m g + k_L v² has the closed form
+            // v² = μ m g / (√((m κ)² + k_D²) − μ k_L)  (MODEL.md §1).
+            let m_k = self.mass_kg * curvature_1pm;
+            let denominator =
+                (m_k * m_k + self.k_drag * self.k_drag).sqrt() - self.mu * self.k_lift;
+            if denominator <= 0.0 {
+                return f64::INFINITY;
+            }
+            return (self.mu * self.mass_kg * self.gravity_mps2 / denominator).sqrt();
         }
-        (self.mu * self.mass_kg * self.gravity_mps2 / denominator).sqrt()
+        // On a road (MODEL.md §9), with u = v²: (A + B u)² = (C u − D)² + (E u + F)², the
+        // grip circle against the turn and the drag plus the grade at a_x = 0.
+        let mu = self.mu * road.grip_factor();
+        let a = mu * self.weight_n * road.normal_gravity();
+        let b = mu * (self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm));
+        let c = self.mass_kg * curvature_1pm * road.cos_bank();
+        let d = self.weight_n * road.lateral_gravity();
+        let (e, f) = (self.k_drag, self.grade_force_n(road));
+        super::first_infeasible_speed(a, b, c, d, e, f)
     }
-
     #[inline]
     fn speed_cap_mps(&self) -> f64 {
         self.powertrain.speed_cap_mps()
@@ -135,9 +162,9 @@ impl VehicleModel for PointMass {
         (total * total - drag * drag).max(0.0).sqrt() / self.mass_kg
     }
 
-    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64) -> Limit {
+    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
         let motor = self.powertrain.drive_force_n(v_mps);
-        if motor * motor <= self.spare_grip2(v_mps * v_mps, curvature_1pm) {
+        if motor * motor <= self.spare_grip2(v_mps * v_mps, curvature_1pm, road) {
             Limit::Power
         } else {
             Limit::Traction
@@ -148,8 +175,12 @@ impl VehicleModel for PointMass {
         (1, self.powertrain.motor_rpm(v_mps))
     }
 
-    fn axle_loads_n(&self, v_mps: f64, _a_x_mps2: f64, _a_y_mps2: f64) -> (f64, f64) {
-        let normal = self.weight_n + self.k_lift * v_mps * v_mps;
+    fn axle_loads_n(&self, v_mps: f64, _a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64) {
+        // a_y = v²κ: the turn's share into a banked road is a_y sin φ.
+        let v2 = v_mps * v_mps;
+        let normal = self.weight_n * road.normal_gravity()
+            + self.k_lift * v2
+            + self.mass_kg * (a_y_mps2 * road.sin_bank() + v2 * road.vertical_curvature_1pm());
         let front = self.front_weight_fraction * normal;
         (front, normal - front)
     }
@@ -167,7 +198,7 @@ mod tests {
     fn skidpad_apex_speed_is_the_thesis_number() {
         // MODEL.md §6: R = 9.125 m gives 11.185 m/s (to the rounding it is quoted with;
         // the closed form gives 11.18510).
-        let v = my20().apex_speed_mps(1.0 / 9.125);
+        let v = my20().apex_speed_mps(1.0 / 9.125, &crate::track::Road::FLAT);
         assert!((v - 11.185).abs() <= 0.0005, "{v}");
     }
 
@@ -175,12 +206,17 @@ mod tests {
     fn at_the_apex_speed_grip_balances_turning_and_drag_exactly() {
         let car = my20();
         for r in [4.5, 9.125, 25.0, 60.0] {
-            let v = car.apex_speed_mps(1.0 / r);
+            let v = car.apex_speed_mps(1.0 / r, &crate::track::Road::FLAT);
             let lateral = car.mass_kg * v * v / r;
             let need = lateral.hypot(car.drag_n(v));
             assert!((need - car.grip_n(v)).abs() < 1e-6 * need, "R={r}");
             // So full throttle just holds the speed there.
-            assert!(car.accel_force_n(v, 1.0 / r).abs() < 1e-6 * need, "R={r}");
+            assert!(
+                car.accel_force_n(v, 1.0 / r, &crate::track::Road::FLAT)
+                    .abs()
+                    < 1e-6 * need,
+                "R={r}"
+            );
         }
     }
 
@@ -188,9 +224,15 @@ mod tests {
     fn downforce_outgrowing_the_turn_gives_no_apex_limit() {
         // μ k_L = 2.24 > √((m/R)² + k_D²) once R ≳ 139 m for this car.
         let car = my20();
-        assert!(car.apex_speed_mps(1.0 / 200.0).is_infinite());
-        assert!(car.apex_speed_mps(0.0).is_infinite());
-        assert!(car.apex_speed_mps(1.0 / 100.0).is_finite());
+        assert!(car
+            .apex_speed_mps(1.0 / 200.0, &crate::track::Road::FLAT)
+            .is_infinite());
+        assert!(car
+            .apex_speed_mps(0.0, &crate::track::Road::FLAT)
+            .is_infinite());
+        assert!(car
+            .apex_speed_mps(1.0 / 100.0, &crate::track::Road::FLAT)
+            .is_finite());
     }
 
     #[test]
@@ -198,7 +240,8 @@ mod tests {
         let car = my20();
         for v in [1.0, 10.0, 20.0, 30.0] {
             assert!(
-                car.brake_force_n(v, 0.0) > car.accel_force_n(v, 0.0),
+                car.brake_force_n(v, 0.0, &crate::track::Road::FLAT)
+                    > car.accel_force_n(v, 0.0, &crate::track::Road::FLAT),
                 "v={v}"
             );
         }
@@ -208,7 +251,7 @@ mod tests {
     fn motor_power_never_exceeds_the_limit_at_full_throttle() {
         let car = my20();
         for v in [1.0, 10.0, 23.0, 25.0, 33.0] {
-            let f = car.accel_force_n(v, 0.0) + car.drag_n(v);
+            let f = car.accel_force_n(v, 0.0, &crate::track::Road::FLAT) + car.drag_n(v);
             assert!(car.motor_power_w(v, f) <= 80_000.0 * (1.0 + 1e-12), "v={v}");
         }
     }

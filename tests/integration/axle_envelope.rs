@@ -116,11 +116,11 @@ impl Gap {
                 "\n  element {e} (curvature {k:.5} 1/m) at v_ave {v:.5} m/s: apex {:.6} vs {:.6} \
                  m/s, a_max {:.6} vs {:.6}, a_min {:.6} vs {:.6} m/s² (library vs envelope); \
                  library gear {:?}",
-                lib.element_cap_mps(k),
+                lib.element_cap_mps(k, &lapsim::track::Road::FLAT),
                 env.apex(k),
-                lib.accel_force_n(v, k) / m,
+                lib.accel_force_n(v, k, &lapsim::track::Road::FLAT) / m,
                 env.accel_at(v, v * v * k.abs()),
-                -lib.brake_force_n(v, k) / m,
+                -lib.brake_force_n(v, k, &lapsim::track::Road::FLAT) / m,
                 env.brake_at(v, v * v * k.abs()),
                 lib.gear_and_rpm(v),
             );

@@ -84,6 +84,7 @@ fn exact_lap_s(spec: &TrackSpec, car: &lapsim::car::CarSpec, start: Start) -> f6
                 curvature_1pm: kappa_mean(a, b),
                 end_distance_m: end_m,
                 end: nalgebra::Point2::origin(),
+                road: lapsim::track::Road::FLAT,
             });
         }
     }

@@ -167,7 +167,7 @@ fn the_constant_radius_u_turn_holds_one_speed_through_the_turn() {
         .iter()
         .filter(|r| (r.radius_m - 9.125).abs() < 1e-6)
         .collect();
-    let v = PointMass::new(&my20()).apex_speed_mps(1.0 / 9.125);
+    let v = PointMass::new(&my20()).apex_speed_mps(1.0 / 9.125, &lapsim::track::Road::FLAT);
     for r in &turn {
         assert!(
             (r.v_in_mps - v).abs() < 1e-3 && (r.v_out_mps - v).abs() < 1e-3,

@@ -15,6 +15,8 @@ pub use table::{GgvTable, LATERAL_COLUMNS, SPEED_ROWS};
 
 use super::{Gearbox, Limit, VehicleModel};
 use crate::car::{BrakeBias, CarSpec};
+use crate::track::Road;
+pub use physics::Ground;
 
 /// Headroom of the table above the car's rpm-limited top speed.
 const TABLE_HEADROOM: f64 = 1.02;
@@ -101,6 +103,74 @@ impl AxleModel {
         self.eq.resist_n(v_mps * v_mps)
     }
 
+    /// Drag, rolling resistance and the grade's pull on `road` (turning at `curvature_1pm`)
+    /// at `v_mps`, and the ground there, N.
+    #[inline]
+    fn resist_on(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> (f64, Ground) {
+        let v2 = v_mps * v_mps;
+        let g = self.eq.ground(road, curvature_1pm);
+        let resist = self.eq.drag_n(v2) + self.eq.rolling_on(v2, &g) + g.grade_n(self.eq.mass_kg);
+        (resist, g)
+    }
+
+    /// Full-throttle acceleration's two branches on a road that is not flat, solved from
+    /// the equations (the table holds the plane only): traction and motor, m/s².
+    fn drive_branches_on(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> (f64, f64) {
+        let v2 = v_mps * v_mps;
+        let (resist, g) = self.resist_on(v_mps, curvature_1pm, road);
+        let a_y = self.eq.lateral_on(road, v2, curvature_1pm);
+        let traction = self.eq.traction_accel_on(v2, a_y, None, &g);
+        let motor = (self.gearbox.drive_force_n(v_mps) - resist) / self.drive_mass_kg;
+        (traction, motor)
+    }
+
+    /// The apex speed on a road that is not flat (MODEL.md §9): the first speed, scanning
+    /// up from walking pace and bisecting, at which the car no longer holds the turn with
+    /// a_x = 0 (both axles their in-plane lateral share, the driven axle(s) and the motor
+    /// the drag, rolling and grade); ∞ when it holds up to the rpm limit.
+    fn road_apex_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        let g = self.eq.ground(road, curvature_1pm);
+        let holds = |v: f64| {
+            let v2 = v * v;
+            let resist =
+                self.eq.drag_n(v2) + self.eq.rolling_on(v2, &g) + g.grade_n(self.eq.mass_kg);
+            self.eq
+                .holds_on(v2, self.eq.lateral_on(road, v2, curvature_1pm), &g)
+                && self.gearbox.drive_force_n(v) >= resist
+        };
+        let cap = self.gearbox.speed_cap_mps();
+        let mut v = 0.25;
+        let mut held = holds(v);
+        let mut was_held = held;
+        while v < cap {
+            let next = (v * 1.25).min(cap);
+            let now = holds(next);
+            if held && !now {
+                let (mut lo, mut hi) = (v, next);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if holds(mid) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                    if hi - lo <= 1e-12 * hi {
+                        break;
+                    }
+                }
+                return lo;
+            }
+            was_held |= now;
+            held = now;
+            v = next;
+        }
+        if was_held {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    }
+
     /// Full-throttle acceleration's two branches at (v, a_y): traction and motor, m/s².
     #[inline(always)]
     fn drive_branches(&self, v_mps: f64, a_y: f64) -> (f64, f64) {
@@ -148,21 +218,40 @@ impl VehicleModel for AxleModel {
         self.table.brake_n(v_mps, 0.0)
     }
 
+    #[inline]
+    fn grade_force_n(&self, road: &Road) -> f64 {
+        self.eq.weight_n * road.sin_grade()
+    }
+
     #[inline(always)]
-    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        let (traction, motor) = self.drive_branches(v_mps, v_mps * v_mps * curvature_1pm);
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        let (traction, motor) = if road.is_flat() {
+            self.drive_branches(v_mps, v_mps * v_mps * curvature_1pm)
+        } else {
+            self.drive_branches_on(v_mps, curvature_1pm, road)
+        };
         self.eq.mass_kg * traction.min(motor)
     }
 
     #[inline(always)]
-    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64) -> f64 {
-        self.table.brake_n(v_mps, v_mps * v_mps * curvature_1pm) + self.resist_n(v_mps)
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        if road.is_flat() {
+            return self.table.brake_n(v_mps, v_mps * v_mps * curvature_1pm) + self.resist_n(v_mps);
+        }
+        let v2 = v_mps * v_mps;
+        let g = self.eq.ground(road, curvature_1pm);
+        let a_y = self.eq.lateral_on(road, v2, curvature_1pm);
+        -self.eq.mass_kg * self.eq.brake_accel_on(v2, a_y, None, &g)
     }
 
-    fn apex_speed_mps(&self, curvature_1pm: f64) -> f64 {
-        self.table
-            .apex_speed_mps(curvature_1pm)
-            .min(self.motor_top_mps)
+    fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        if road.is_flat() {
+            self.table
+                .apex_speed_mps(curvature_1pm)
+                .min(self.motor_top_mps)
+        } else {
+            self.road_apex_mps(curvature_1pm, road)
+        }
     }
 
     #[inline]
@@ -180,17 +269,26 @@ impl VehicleModel for AxleModel {
     /// The force at the wheels for `a_long_mps2`: m a + drag + rolling, and when driving
     /// the rotating parts' J/r² a too (the motor spins them up; the brakes slow them).
     #[inline]
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64) -> f64 {
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
         let inertia = if a_long_mps2 > 0.0 {
             self.rotating_mass_kg * a_long_mps2
         } else {
             0.0
         };
-        self.eq.mass_kg * a_long_mps2 + self.resist_n(v_mps) + inertia
+        let resist = if road.is_flat() {
+            self.resist_n(v_mps)
+        } else {
+            self.resist_on(v_mps, 0.0, road).0
+        };
+        self.eq.mass_kg * a_long_mps2 + resist + inertia
     }
 
-    fn coast_force_n(&self, v_mps: f64) -> f64 {
-        -self.resist_n(v_mps)
+    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
+        if road.is_flat() {
+            -self.resist_n(v_mps)
+        } else {
+            -self.resist_on(v_mps, 0.0, road).0
+        }
     }
 
     fn upshift_speeds_mps(&self) -> &[f64] {
@@ -205,8 +303,12 @@ impl VehicleModel for AxleModel {
         self.table.lateral_limit_mps2(v_mps)
     }
 
-    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64) -> Limit {
-        let (traction, motor) = self.drive_branches(v_mps, v_mps * v_mps * curvature_1pm);
+    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
+        let (traction, motor) = if road.is_flat() {
+            self.drive_branches(v_mps, v_mps * v_mps * curvature_1pm)
+        } else {
+            self.drive_branches_on(v_mps, curvature_1pm, road)
+        };
         if traction < motor {
             Limit::Traction
         } else {
@@ -214,7 +316,7 @@ impl VehicleModel for AxleModel {
         }
     }
 
-    fn brake_limit(&self, _v_mps: f64, _curvature_1pm: f64) -> Limit {
+    fn brake_limit(&self, _v_mps: f64, _curvature_1pm: f64, _road: &Road) -> Limit {
         match self.eq.spec.brake_bias {
             BrakeBias::Ideal => Limit::Grip,
             BrakeBias::Front(_) => Limit::Brake,
@@ -229,8 +331,15 @@ impl VehicleModel for AxleModel {
         self.gearbox.band_gear_and_rpm(v_mps, band)
     }
 
-    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, _a_y_mps2: f64) -> (f64, f64) {
-        let [front, rear] = self.eq.axle_loads_n(v_mps * v_mps, a_x_mps2);
+    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64) {
+        let v2 = v_mps * v_mps;
+        let [front, rear] = if road.is_flat() {
+            self.eq.axle_loads_n(v2, a_x_mps2)
+        } else {
+            let curvature_1pm = if v2 > 0.0 { a_y_mps2 / v2 } else { 0.0 };
+            self.eq
+                .axle_loads_on(v2, a_x_mps2, &self.eq.ground(road, curvature_1pm))
+        };
         (front, rear)
     }
 }
@@ -266,18 +375,24 @@ mod tests {
             let v = 0.55 * i as f64;
             for r in [4.5, 7.0, 12.0, 30.0, 80.0, 1e9] {
                 let k = 1.0 / r;
-                if v > point.element_cap_mps(k) {
+                if v > point.element_cap_mps(k, &crate::track::Road::FLAT) {
                     continue;
                 }
                 let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
-                worst[0] = worst[0].max(rel(axle.accel_force_n(v, k), point.accel_force_n(v, k)));
-                worst[1] = worst[1].max(rel(axle.brake_force_n(v, k), point.brake_force_n(v, k)));
+                worst[0] = worst[0].max(rel(
+                    axle.accel_force_n(v, k, &crate::track::Road::FLAT),
+                    point.accel_force_n(v, k, &crate::track::Road::FLAT),
+                ));
+                worst[1] = worst[1].max(rel(
+                    axle.brake_force_n(v, k, &crate::track::Road::FLAT),
+                    point.brake_force_n(v, k, &crate::track::Road::FLAT),
+                ));
             }
         }
         for r in [4.5, 7.0, 9.125, 12.0, 30.0, 80.0] {
             let (a, p) = (
-                axle.element_cap_mps(1.0 / r),
-                point.element_cap_mps(1.0 / r),
+                axle.element_cap_mps(1.0 / r, &crate::track::Road::FLAT),
+                point.element_cap_mps(1.0 / r, &crate::track::Road::FLAT),
             );
             worst[2] = worst[2].max((a - p).abs() / p);
         }

@@ -22,6 +22,32 @@ pub struct Equations {
     pub(super) spec: AxleSpec,
 }
 
+/// What the road does to the loads (MODEL.md §9), in the road's plane: gravity into the
+/// road, the normal force its curvature adds at the CoG, gravity's pull along it, and the
+/// grip factor. [`Equations::flat`] is the plane's, with which every load is computed
+/// exactly as without it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ground {
+    /// m g cos θ cos φ, N.
+    pub weight_n: f64,
+    /// m (κ sin φ + κ_v), N/(m/s)²: the turn on a bank and the vertical curvature press
+    /// the car into the road at its CoG (split between the axles as its weight).
+    pub k_normal: f64,
+    /// g sin θ, m/s²: the grade's pull, carried by the tyres and pitching the car as an
+    /// acceleration does.
+    pub a_x_gravity: f64,
+    /// The factor on every tyre's μ.
+    pub grip_factor: f64,
+}
+
+impl Ground {
+    /// m g sin θ, N.
+    #[inline]
+    pub fn grade_n(&self, mass_kg: f64) -> f64 {
+        mass_kg * self.a_x_gravity
+    }
+}
+
 /// Both axles' state at one (v, a_x, a_y).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleForces {
@@ -96,6 +122,34 @@ impl AxleTire {
 }
 
 impl Equations {
+    /// The level road: the car's weight into it, no curvature, no grade, full grip.
+    #[inline]
+    pub fn flat(&self) -> Ground {
+        Ground {
+            weight_n: self.weight_n,
+            k_normal: 0.0,
+            a_x_gravity: 0.0,
+            grip_factor: 1.0,
+        }
+    }
+
+    /// The ground under an element of `road` turning at `curvature_1pm` (signed).
+    pub fn ground(&self, road: &crate::track::Road, curvature_1pm: f64) -> Ground {
+        Ground {
+            weight_n: self.weight_n * road.normal_gravity(),
+            k_normal: self.mass_kg * road.normal_curvature_1pm(curvature_1pm),
+            a_x_gravity: self.weight_n / self.mass_kg * road.sin_grade(),
+            grip_factor: road.grip_factor(),
+        }
+    }
+
+    /// The in-plane lateral acceleration the tyres give on `road` at speed² `v2` turning
+    /// at `curvature_1pm` (signed): v² κ cos φ − g cos θ sin φ, m/s².
+    #[inline]
+    pub fn lateral_on(&self, road: &crate::track::Road, v2: f64, curvature_1pm: f64) -> f64 {
+        v2 * curvature_1pm * road.cos_bank() - self.weight_n / self.mass_kg * road.lateral_gravity()
+    }
+
     /// Aerodynamic drag at speed² `v2`, N.
     #[inline]
     pub fn drag_n(&self, v2: f64) -> f64 {
@@ -105,28 +159,52 @@ impl Equations {
     /// Rolling resistance at speed² `v2`, N: C_rr (m g + k_L v²).
     #[inline]
     pub fn rolling_n(&self, v2: f64) -> f64 {
-        self.spec.rolling_resistance * (self.weight_n + self.k_lift * v2).max(0.0)
+        self.rolling_on(v2, &self.flat())
+    }
+
+    /// Rolling resistance on `g`, N: C_rr times the whole normal load.
+    #[inline]
+    pub fn rolling_on(&self, v2: f64, g: &Ground) -> f64 {
+        self.spec.rolling_resistance * (g.weight_n + self.k_lift * v2 + g.k_normal * v2).max(0.0)
     }
 
     /// Front and rear axle loads at speed² `v2` and forward acceleration `a_x`, N (each
     /// floored at 0).
     #[inline]
     pub fn axle_loads_n(&self, v2: f64, a_x: f64) -> [f64; 2] {
+        self.axle_loads_on(v2, a_x, &self.flat())
+    }
+
+    /// [`Equations::axle_loads_n`] on `g`: its weight and curvature split as the weight,
+    /// the grade pitching the car as m g sin θ at the CoG.
+    #[inline]
+    pub fn axle_loads_on(&self, v2: f64, a_x: f64, g: &Ground) -> [f64; 2] {
         let s = &self.spec;
-        let pitch = (self.mass_kg * a_x * s.cg_height_m + self.drag_n(v2) * s.drag_height_m)
+        let pitch = (self.mass_kg * (a_x + g.a_x_gravity) * s.cg_height_m
+            + self.drag_n(v2) * s.drag_height_m)
             / s.wheelbase_m;
         let down = self.k_lift * v2;
-        let front = s.front_weight_fraction * self.weight_n + s.front_downforce_fraction * down;
-        let rear = (1.0 - s.front_weight_fraction) * self.weight_n
-            + (1.0 - s.front_downforce_fraction) * down;
+        let pressed = g.k_normal * v2;
+        let front = s.front_weight_fraction * g.weight_n
+            + s.front_downforce_fraction * down
+            + s.front_weight_fraction * pressed;
+        let rear = (1.0 - s.front_weight_fraction) * g.weight_n
+            + (1.0 - s.front_downforce_fraction) * down
+            + (1.0 - s.front_weight_fraction) * pressed;
         [(front - pitch).max(0.0), (rear + pitch).max(0.0)]
     }
 
     /// Both axles at (v², a_x, a_y).
     #[inline]
     pub fn forces(&self, v2: f64, a_x: f64, a_y: f64) -> AxleForces {
+        self.forces_on(v2, a_x, a_y, &self.flat())
+    }
+
+    /// Both axles at (v², a_x, a_y) on `g` (a_y in the road's plane).
+    #[inline]
+    pub fn forces_on(&self, v2: f64, a_x: f64, a_y: f64, g: &Ground) -> AxleForces {
         let s = &self.spec;
-        let fz = self.axle_loads_n(v2, a_x);
+        let fz = self.axle_loads_on(v2, a_x, g);
         let m_ay_h = self.mass_kg * a_y * s.cg_height_m;
         let transfer = [
             s.roll_stiffness_front_fraction * m_ay_h / s.track_front_m,
@@ -144,6 +222,7 @@ impl Equations {
         };
         for i in 0..2 {
             let (fx_pot, fy_pot) = tires[i].potentials(fz[i], transfer[i]);
+            let (fx_pot, fy_pot) = (fx_pot * g.grip_factor, fy_pot * g.grip_factor);
             let (avail, ok) = tires[i].available(fx_pot, fy_pot, share[i]);
             out.fx_avail_n[i] = avail;
             out.lateral_ok[i] = ok;
@@ -192,9 +271,14 @@ impl Equations {
     /// [`Equations::traction_accel_mps2`] starting from `guess` (a neighbouring
     /// solution: the table's previous column), which saves most of the iterations.
     pub fn traction_accel_near_mps2(&self, v2: f64, a_y: f64, guess: Option<f64>) -> f64 {
-        let resist = self.resist_n(v2);
+        self.traction_accel_on(v2, a_y, guess, &self.flat())
+    }
+
+    /// [`Equations::traction_accel_near_mps2`] on `g`: the tyres also carry the grade.
+    pub fn traction_accel_on(&self, v2: f64, a_y: f64, guess: Option<f64>, g: &Ground) -> f64 {
+        let resist = self.drag_n(v2) + self.rolling_on(v2, g) + g.grade_n(self.mass_kg);
         let m = self.mass_kg;
-        let surplus = |a: f64| self.traction_n(v2, a, a_y) - resist - m * a;
+        let surplus = |a: f64| self.driven_n(&self.forces_on(v2, a, a_y, g)) - resist - m * a;
         match guess {
             Some(g) if g > 0.0 => first_root_near(surplus, m, g),
             _ if surplus(0.0) >= 0.0 => first_root(surplus, m),
@@ -211,9 +295,18 @@ impl Equations {
     /// [`Equations::brake_accel_mps2`] starting from `guess` (≤ 0, a neighbouring
     /// solution).
     pub fn brake_accel_near_mps2(&self, v2: f64, a_y: f64, guess: Option<f64>) -> f64 {
-        let resist = self.resist_n(v2);
+        self.brake_accel_on(v2, a_y, guess, &self.flat())
+    }
+
+    /// [`Equations::brake_accel_near_mps2`] on `g`: the grade helps uphill.
+    pub fn brake_accel_on(&self, v2: f64, a_y: f64, guess: Option<f64>, g: &Ground) -> f64 {
+        let resist = self.drag_n(v2) + self.rolling_on(v2, g) + g.grade_n(self.mass_kg);
         let m = self.mass_kg;
-        let h = |x: f64| self.brake_n(v2, -x, a_y) + resist - m * x;
+        let bias = self.spec.brake_bias;
+        let h = |x: f64| {
+            let [front, rear] = self.forces_on(v2, -x, a_y, g).fx_avail_n;
+            bias_split(bias, front, rear) + resist - m * x
+        };
         match guess {
             Some(g) if g < 0.0 => -first_root_near(h, m, -g),
             _ => -first_root(h, m),
@@ -223,11 +316,16 @@ impl Equations {
     /// Whether at speed² `v2` the car holds lateral acceleration `a_y` with a_x = 0: both
     /// axles carry their share and the driven axle(s) still cover drag and rolling.
     pub fn holds(&self, v2: f64, a_y: f64) -> bool {
-        let f = self.forces(v2, 0.0, a_y);
+        self.holds_on(v2, a_y, &self.flat())
+    }
+
+    /// [`Equations::holds`] on `g`: the driven axle(s) also cover the grade.
+    pub fn holds_on(&self, v2: f64, a_y: f64, g: &Ground) -> bool {
+        let f = self.forces_on(v2, 0.0, a_y, g);
         if !(f.lateral_ok[0] && f.lateral_ok[1]) {
             return false;
         }
-        self.driven_n(&f) >= self.resist_n(v2)
+        self.driven_n(&f) >= self.drag_n(v2) + self.rolling_on(v2, g) + g.grade_n(self.mass_kg)
     }
 
     /// Largest lateral acceleration held at speed² `v2` with a_x = 0, m/s² (0 where even
