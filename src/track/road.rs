@@ -3,7 +3,7 @@
 //!
 //! Every element carries a [`Road`]; a flat track's is [`Road::FLAT`], with which every
 //! force is computed exactly as on a plane (same arithmetic, same bits). The vehicle
-//! models resolve gravity and the turn in the road's plane from it (MODEL.md §9).
+//! models resolve gravity and the turn in the road's plane from it (README: the road).
 //!
 //! Conventions: the grade θ is positive uphill in the driving direction. The bank φ is
 //! positive where the road falls toward the driver's left (a left turn, positive

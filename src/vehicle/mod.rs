@@ -108,7 +108,7 @@ macro_rules! with_vehicle {
 /// What the solver needs to know about a car. Speeds in m/s, forces in N; `curvature_1pm`
 /// is 1/R in 1/m, positive turning left (0 on a straight; its sign matters only on a banked
 /// road). `road` is the element's [`Road`]: its grade, banking, vertical curvature and grip
-/// (MODEL.md §9); on [`Road::FLAT`] every force is the plane's.
+/// (README: the road); on [`Road::FLAT`] every force is the plane's.
 pub trait VehicleModel {
     /// Mass with driver, kg.
     fn mass_kg(&self) -> f64;
@@ -385,8 +385,8 @@ impl VehicleModel for Vehicle {
     }
 }
 
-/// The apex speed of a single mass on a road (MODEL.md §9), m/s: with u = v², the highest
-/// u reached from standstill at which (A + B u)² ≥ (C u − D)² + (E u + F)² — the grip
+/// The apex speed of a single mass on a road (README: the road), m/s: with u = v², the
+/// highest u reached from standstill at which (A + B u)² ≥ (C u − D)² + (E u + F)² — the grip
 /// circle μ N = A + B u holding the turn's lateral force C u − D and the drag plus the
 /// grade's pull E u + F at a_x = 0. `f64::INFINITY` where it holds at every speed. Where
 /// it cannot hold at standstill (a bank steeper than the grip) but does at speed, the top

@@ -56,7 +56,7 @@ impl PointMass {
     }
 
     /// F_t² − F_c² at speed² `v2` on `road`, N² (negative where turning needs more than
-    /// the tyres have). In the road's plane (MODEL.md §9): the tyres carry
+    /// the tyres have). In the road's plane (README: the road): the tyres carry
     /// N = m g cos θ cos φ + (m (κ sin φ + κ_v) + k_L) v² with μ times the grip factor, and
     /// turn with F_y = m κ cos φ v² − m g cos θ sin φ; on the flat, μ (m g + k_L v²) and
     /// m κ v².
@@ -132,8 +132,9 @@ impl VehicleModel for PointMass {
             }
             return (self.mu * self.mass_kg * self.gravity_mps2 / denominator).sqrt();
         }
-        // On a road (MODEL.md §9), with u = v²: (A + B u)² = (C u − D)² + (E u + F)², the
-        // grip circle against the turn and the drag plus the grade at a_x = 0.
+        // On a road (README: the road), with u = v²: (A + B u)² = (C u − D)² +
+        // (E u + F)², the grip circle against the turn and the drag plus the grade at
+        // a_x = 0.
         let mu = self.mu * road.grip_factor();
         let a = mu * self.weight_n * road.normal_gravity();
         let b = mu * (self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm));

@@ -124,7 +124,7 @@ impl AxleModel {
         (traction, motor)
     }
 
-    /// The apex speed on a road that is not flat (MODEL.md §9): the first speed, scanning
+    /// The apex speed on a road that is not flat (README: the road): the first speed, scanning
     /// up from walking pace and bisecting, at which the car no longer holds the turn with
     /// a_x = 0 (both axles their in-plane lateral share, the driven axle(s) and the motor
     /// the drag, rolling and grade); ∞ when it holds up to the rpm limit.
@@ -347,6 +347,7 @@ impl VehicleModel for AxleModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::track::Road;
     use crate::vehicle::PointMass;
 
     /// my20 with a neutral axle key set: the axle model's machinery on a car that is a
@@ -464,5 +465,114 @@ mod tests {
             worst_t < 6e-5 && worst_b < 6e-4 && worst_lat < 1e-5,
             "traction {worst_t:e}, brake {worst_b:e}, lateral {worst_lat:e}"
         );
+    }
+
+    /// Roads of every kind: a climb, a descent, banked into and off-camber, a crest, a dip,
+    /// a grip patch, and all at once.
+    fn roads() -> Vec<Road> {
+        let deg = f64::to_radians;
+        vec![
+            Road::new(0.06f64.atan(), 0.0, 0.0, 1.0),
+            Road::new(-0.08f64.atan(), 0.0, 0.0, 1.0),
+            Road::new(0.0, deg(8.0), 0.0, 1.0),
+            Road::new(0.0, deg(-8.0), 0.0, 1.0),
+            Road::new(0.0, 0.0, -1.0 / 150.0, 1.0),
+            Road::new(0.0, 0.0, 1.0 / 150.0, 1.0),
+            Road::new(0.0, 0.0, 0.0, 0.7),
+            Road::new(0.04f64.atan(), deg(5.0), -1.0 / 300.0, 0.9),
+        ]
+    }
+
+    #[test]
+    fn on_a_road_a_single_mass_car_solved_from_the_equations_is_the_closed_form() {
+        let (axle, point) = (AxleModel::new(&neutral()), PointMass::new(&neutral()));
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+        for road in roads() {
+            for r in [6.0, 15.0, 40.0, -9.0, f64::INFINITY] {
+                let k = 1.0 / r;
+                let (va, vp) = (
+                    axle.element_cap_mps(k, &road),
+                    point.element_cap_mps(k, &road),
+                );
+                assert!(
+                    (va.is_infinite() && vp.is_infinite()) || rel(va, vp) < 1e-9,
+                    "R={r} {road:?}: cap {va} vs {vp}"
+                );
+                for v in [3.0, 9.0, 14.0, 21.0] {
+                    if v >= vp.min(point.speed_cap_mps()) {
+                        continue;
+                    }
+                    let (fa, fp) = (
+                        axle.accel_force_n(v, k, &road),
+                        point.accel_force_n(v, k, &road),
+                    );
+                    assert!(
+                        rel(fa, fp) < 1e-9,
+                        "R={r} v={v} {road:?}: drive {fa} vs {fp}"
+                    );
+                    let (ba, bp) = (
+                        axle.brake_force_n(v, k, &road),
+                        point.brake_force_n(v, k, &road),
+                    );
+                    assert!(
+                        rel(ba, bp) < 1e-9,
+                        "R={r} v={v} {road:?}: brake {ba} vs {bp}"
+                    );
+                    let (ca, cp) = (axle.coast_force_n(v, &road), point.coast_force_n(v, &road));
+                    assert!(rel(ca, cp) < 1e-12, "v={v} {road:?}: coast {ca} vs {cp}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_nearly_flat_road_solved_from_the_equations_agrees_with_the_table() {
+        // The exact path and the table's interpolation of the plane, within the table's
+        // accuracy (the_table_interpolates_the_exact_limits_closely).
+        let axle = AxleModel::new(&rwd());
+        let road = Road::new(1e-12, 0.0, 0.0, 1.0);
+        assert!(!road.is_flat());
+        let flat = Road::FLAT;
+        for r in [8.0, 20.0, 60.0] {
+            let k = 1.0 / r;
+            let (a, b) = (
+                axle.element_cap_mps(k, &road),
+                axle.element_cap_mps(k, &flat),
+            );
+            assert!((a - b).abs() < 1e-4 * b, "R={r}: {a} vs {b}");
+            for v in [5.0, 10.0] {
+                if v >= b {
+                    continue;
+                }
+                let scale = axle.brake_force_n(v, 0.0, &flat);
+                let (x, y) = (
+                    axle.accel_force_n(v, k, &road),
+                    axle.accel_force_n(v, k, &flat),
+                );
+                assert!((x - y).abs() < 6e-4 * scale, "R={r} v={v}: {x} vs {y}");
+                let (x, y) = (
+                    axle.brake_force_n(v, k, &road),
+                    axle.brake_force_n(v, k, &flat),
+                );
+                assert!((x - y).abs() < 6e-4 * scale, "R={r} v={v}: {x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_climb_moves_load_to_the_rear_as_an_acceleration_of_g_sin_theta_does() {
+        // Standing on a 10 % grade: the rear axle gains m g sin θ h / l (pitch), and both
+        // lose to cos θ.
+        let car = rwd();
+        let axle = AxleModel::new(&car);
+        let theta = 0.1f64.atan();
+        let road = Road::new(theta, 0.0, 0.0, 1.0);
+        let (m, g) = (car.mass_kg, car.gravity_mps2);
+        let (h, l, wf) = (0.3, 1.55, 0.46);
+        let (front, rear) = axle.axle_loads_n(0.0, 0.0, 0.0, &road);
+        let pitch = m * g * theta.sin() * h / l;
+        let w = m * g * theta.cos();
+        assert!((front - (wf * w - pitch)).abs() < 1e-9 * w, "{front}");
+        assert!((rear - ((1.0 - wf) * w + pitch)).abs() < 1e-9 * w, "{rear}");
     }
 }

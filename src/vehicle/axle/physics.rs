@@ -22,7 +22,7 @@ pub struct Equations {
     pub(super) spec: AxleSpec,
 }
 
-/// What the road does to the loads (MODEL.md §9), in the road's plane: gravity into the
+/// What the road does to the loads (README: the road), in the road's plane: gravity into the
 /// road, the normal force its curvature adds at the CoG, gravity's pull along it, and the
 /// grip factor. [`Equations::flat`] is the plane's, with which every load is computed
 /// exactly as without it.
@@ -319,13 +319,20 @@ impl Equations {
         self.holds_on(v2, a_y, &self.flat())
     }
 
-    /// [`Equations::holds`] on `g`: the driven axle(s) also cover the grade.
+    /// [`Equations::holds`] on `g`: the driven axle(s) also cover the grade, and where a
+    /// descent pulls harder than drag and rolling hold back, the brakes (by the bias) hold
+    /// the rest.
     pub fn holds_on(&self, v2: f64, a_y: f64, g: &Ground) -> bool {
         let f = self.forces_on(v2, 0.0, a_y, g);
         if !(f.lateral_ok[0] && f.lateral_ok[1]) {
             return false;
         }
-        self.driven_n(&f) >= self.drag_n(v2) + self.rolling_on(v2, g) + g.grade_n(self.mass_kg)
+        let need = self.drag_n(v2) + self.rolling_on(v2, g) + g.grade_n(self.mass_kg);
+        if need >= 0.0 {
+            self.driven_n(&f) >= need
+        } else {
+            bias_split(self.spec.brake_bias, f.fx_avail_n[0], f.fx_avail_n[1]) >= -need
+        }
     }
 
     /// Largest lateral acceleration held at speed² `v2` with a_x = 0, m/s² (0 where even
