@@ -215,6 +215,39 @@ fn main() {
             },
         );
     }
+    // The autocross on a road (issue 17): a rolling grade of ±4 % (a 120 m wave, its
+    // vertical curvature with it), banked 3° into every turn, grip 0.95 on the second half.
+    let hilly = {
+        let mut t = autocross.clone();
+        let wave_1pm = std::f64::consts::TAU / 120.0;
+        let half_m = 0.5 * t.length_m();
+        for el in &mut t.elements {
+            let s = el.end_distance_m;
+            let grade = 0.04 * (wave_1pm * s).sin();
+            let kv = 0.04 * wave_1pm * (wave_1pm * s).cos();
+            let bank = 3f64.to_radians() * el.curvature_1pm.signum();
+            let grip = if s > half_m { 0.95 } else { 1.0 };
+            el.road = lapsim::track::Road::new(grade.atan(), bank, kv, grip);
+        }
+        t
+    };
+    case(
+        "solve: autocross on a road, my20",
+        format!("{n} elements"),
+        &mut || solve_only(&hilly, &vehicle),
+    );
+    let ev_model = lapsim::vehicle::AxleModel::new(&ev_rwd);
+    case(
+        "axle model: solve autocross on a road, ev_rwd",
+        format!("{n} elements"),
+        &mut || {
+            let mut segments = lapsim::segment::split(&hilly, &Default::default());
+            lapsim::vision::mark_apexes(&hilly, &mut segments);
+            black_box(
+                solver::solve(&hilly, &segments, &ev_model, &SolverOptions::default()).unwrap(),
+            );
+        },
+    );
     // 1000 variants of CoG height and aero balance, each a new g-g-v table.
     let layouts: Vec<[lapsim::car::Override; 2]> = (0..1000)
         .map(|i| {

@@ -175,6 +175,11 @@ pub fn solve<V: VehicleModel + ?Sized>(
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
     node_cap: Vec<f64>,
+    /// The elements' curvatures side by side, then their speed limits (the node caps of a
+    /// flat track are computed from them, vectorised).
+    curvature: Vec<f64>,
+    /// Whether the track being solved is flat (then `curvature` holds its curvatures).
+    flat: bool,
     profile: Profile,
 }
 
@@ -222,6 +227,32 @@ impl Workspace {
     ) -> Result<&Profile> {
         check_segments(track, segments)?;
         opts.validate()?;
+        // One pass gathers the curvatures and finds whether the track is flat.
+        let mut curvature = std::mem::take(&mut self.curvature);
+        curvature.clear();
+        let mut flat = true;
+        curvature.extend(track.elements.iter().map(|e| {
+            flat &= e.road.is_flat_bits();
+            e.curvature_1pm
+        }));
+        self.curvature = curvature;
+        self.flat = flat;
+        if flat {
+            // The plane's forces, compiled with the road known flat.
+            let plane = crate::vehicle::OnPlane(vehicle);
+            return self.solve_on(track, segments, &plane, opts, entry_mps);
+        }
+        self.solve_on(track, segments, vehicle, opts, entry_mps)
+    }
+
+    fn solve_on<V: VehicleModel + ?Sized>(
+        &mut self,
+        track: &Track,
+        segments: &[Segment],
+        vehicle: &V,
+        opts: &SolverOptions,
+        entry_mps: Option<f64>,
+    ) -> Result<&Profile> {
         let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self);
         match (entry_mps, opts.start, track.closed) {
             (Some(v), _, _) => s.solve_open(segments, v),
@@ -275,6 +306,16 @@ struct Solver<'a, V: ?Sized> {
     /// Changes of speed over the last steps each way: the next steps' first guesses.
     guess_accel: Predictor,
     guess_decel: Predictor,
+}
+
+/// Each flat element's curvature replaced by its speed limit, in place. A function of its
+/// own so that the buffer is known to alias nothing (the vehicle's numbers stay in
+/// registers and the loop is vectorised).
+#[inline]
+fn flat_element_caps<V: VehicleModel + ?Sized>(vehicle: &V, curvature_to_cap: &mut [f64]) {
+    for x in curvature_to_cap.iter_mut() {
+        *x = vehicle.element_cap_mps(*x, &crate::track::Road::FLAT);
+    }
 }
 
 /// What a distance step needs besides its element: copied out of the [`Solver`] so that
@@ -370,12 +411,23 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         let mut node_cap = std::mem::take(&mut ws.node_cap);
         node_cap.clear();
         let mut before = vehicle.speed_cap_mps();
-        node_cap.extend(track.elements.iter().map(|el| {
-            let here = vehicle.element_cap_mps(el.curvature_1pm, &el.road);
-            let cap = before.min(here);
-            before = here;
-            cap
-        }));
+        let flat = ws.flat && ws.curvature.len() == n;
+        if flat {
+            // Each element's cap (a map, vectorised), then each node the lower of its two.
+            flat_element_caps(vehicle, &mut ws.curvature);
+            node_cap.extend(ws.curvature.iter().map(|&here| {
+                let cap = before.min(here);
+                before = here;
+                cap
+            }));
+        } else {
+            node_cap.extend(track.elements.iter().map(|el| {
+                let here = vehicle.element_cap_mps(el.curvature_1pm, &el.road);
+                let cap = before.min(here);
+                before = here;
+                cap
+            }));
+        }
         node_cap.push(before.min(vehicle.speed_cap_mps()));
         if track.closed {
             let wrap = node_cap[0].min(node_cap[n]);

@@ -197,7 +197,10 @@ impl Track {
     /// Whether every element lies on the plane ([`Road::is_flat`]): no grade, banking,
     /// vertical curvature or grip factor anywhere.
     pub fn is_flat(&self) -> bool {
-        self.elements.iter().all(|e| e.road.is_flat())
+        // Branch-free (every solve asks): the common answer is yes.
+        self.elements
+            .iter()
+            .fold(true, |flat, e| flat & e.road.is_flat_bits())
     }
 
     /// Total length, m.

@@ -82,6 +82,14 @@ impl Road {
             && self.grip_factor == 1.0
     }
 
+    /// [`Road::is_flat`] without branches (a −0 angle counts as not flat), for scans.
+    #[inline(always)]
+    pub(crate) fn is_flat_bits(&self) -> bool {
+        (self.sin_grade.to_bits() | self.sin_bank.to_bits() | self.vertical_curvature_1pm.to_bits())
+            == 0
+            && self.grip_factor.to_bits() == 1f64.to_bits()
+    }
+
     /// Grade angle θ, rad (positive uphill).
     pub fn grade_rad(&self) -> f64 {
         self.sin_grade.atan2(self.cos_grade)

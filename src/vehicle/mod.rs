@@ -144,6 +144,7 @@ pub trait VehicleModel {
 
     /// Longitudinal tyre force for an acceleration `a_long_mps2` at `v_mps` on `road`:
     /// m·a + drag + m g sin θ, N (positive drives, negative brakes).
+    #[inline]
     fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
         self.mass_kg() * a_long_mps2 + self.drag_n(v_mps) + self.grade_force_n(road)
     }
@@ -152,6 +153,7 @@ pub trait VehicleModel {
     fn grade_force_n(&self, road: &Road) -> f64;
 
     /// Speed limit of an element of this curvature: the lower of the apex speed and the cap.
+    #[inline]
     fn element_cap_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
         self.apex_speed_mps(curvature_1pm, road)
             .min(self.speed_cap_mps())
@@ -159,6 +161,7 @@ pub trait VehicleModel {
 
     /// Net longitudinal force with no drive and no brake (coasting, and during a gear
     /// shift): −(drag + rolling resistance + the grade's pull), N.
+    #[inline]
     fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
         -self.drag_n(v_mps) - self.grade_force_n(road)
     }
@@ -309,66 +312,91 @@ pub struct Operating {
 /// Every method by the model inside (a branch per call: for convenience, not hot loops;
 /// those use [`with_vehicle!`]).
 impl VehicleModel for Vehicle {
+    #[inline]
     fn mass_kg(&self) -> f64 {
         with_vehicle!(self, |v| v.mass_kg())
     }
+    #[inline]
     fn drag_n(&self, v_mps: f64) -> f64 {
         with_vehicle!(self, |v| v.drag_n(v_mps))
     }
+    #[inline]
     fn grip_n(&self, v_mps: f64) -> f64 {
         with_vehicle!(self, |v| v.grip_n(v_mps))
     }
+    #[inline]
     fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.accel_force_n(v_mps, curvature_1pm, road))
     }
+    #[inline]
     fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.brake_force_n(v_mps, curvature_1pm, road))
     }
+    #[inline]
     fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.apex_speed_mps(curvature_1pm, road))
     }
+    #[inline]
     fn grade_force_n(&self, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.grade_force_n(road))
     }
+    #[inline]
     fn speed_cap_mps(&self) -> f64 {
         with_vehicle!(self, |v| v.speed_cap_mps())
     }
+    #[inline]
+    fn element_cap_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.element_cap_mps(curvature_1pm, road))
+    }
+    #[inline]
     fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64 {
         with_vehicle!(self, |v| v.motor_power_w(v_mps, tyre_force_n))
     }
+    #[inline]
     fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.tyre_force_n(v_mps, a_long_mps2, road))
     }
+    #[inline]
     fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
         with_vehicle!(self, |v| v.coast_force_n(v_mps, road))
     }
+    #[inline]
     fn upshift_speeds_mps(&self) -> &[f64] {
         with_vehicle!(self, |v| v.upshift_speeds_mps())
     }
+    #[inline]
     fn shift_time_s(&self) -> f64 {
         with_vehicle!(self, |v| v.shift_time_s())
     }
+    #[inline]
     fn lateral_limit_mps2(&self, v_mps: f64) -> f64 {
         with_vehicle!(self, |v| v.lateral_limit_mps2(v_mps))
     }
+    #[inline]
     fn accel_limits_mps2(&self, v_mps: f64, a_y_mps2: f64) -> (f64, f64) {
         with_vehicle!(self, |v| v.accel_limits_mps2(v_mps, a_y_mps2))
     }
+    #[inline]
     fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
         with_vehicle!(self, |v| v.drive_limit(v_mps, curvature_1pm, road))
     }
+    #[inline]
     fn brake_limit(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> Limit {
         with_vehicle!(self, |v| v.brake_limit(v_mps, curvature_1pm, road))
     }
+    #[inline]
     fn gear_and_rpm(&self, v_mps: f64) -> (usize, f64) {
         with_vehicle!(self, |v| v.gear_and_rpm(v_mps))
     }
+    #[inline]
     fn held_gear_and_rpm(&self, v_mps: f64, band: usize) -> (usize, f64) {
         with_vehicle!(self, |v| v.held_gear_and_rpm(v_mps, band))
     }
+    #[inline]
     fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64) {
         with_vehicle!(self, |v| v.axle_loads_n(v_mps, a_x_mps2, a_y_mps2, road))
     }
+    #[inline]
     fn operating(
         &self,
         v_ave_mps: f64,
@@ -382,6 +410,109 @@ impl VehicleModel for Vehicle {
             curvature_1pm,
             road
         ))
+    }
+}
+
+/// `V` on a level track: every method with the road taken as [`Road::FLAT`] whatever it is
+/// given. The solver drives a flat track through it, so that the models' flat paths are
+/// compiled with the road known (its trigonometry folded away): a flat track costs what it
+/// cost before roads existed.
+pub struct OnPlane<'a, V: ?Sized>(pub &'a V);
+
+impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
+    #[inline(always)]
+    fn mass_kg(&self) -> f64 {
+        self.0.mass_kg()
+    }
+    #[inline(always)]
+    fn drag_n(&self, v_mps: f64) -> f64 {
+        self.0.drag_n(v_mps)
+    }
+    #[inline(always)]
+    fn grip_n(&self, v_mps: f64) -> f64 {
+        self.0.grip_n(v_mps)
+    }
+    #[inline(always)]
+    fn accel_force_n(&self, v_mps: f64, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0.accel_force_n(v_mps, curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn brake_force_n(&self, v_mps: f64, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0.brake_force_n(v_mps, curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn apex_speed_mps(&self, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0.apex_speed_mps(curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn grade_force_n(&self, _road: &Road) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn speed_cap_mps(&self) -> f64 {
+        self.0.speed_cap_mps()
+    }
+    #[inline(always)]
+    fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64 {
+        self.0.motor_power_w(v_mps, tyre_force_n)
+    }
+    #[inline(always)]
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, _road: &Road) -> f64 {
+        self.0.tyre_force_n(v_mps, a_long_mps2, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn element_cap_mps(&self, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0.element_cap_mps(curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn coast_force_n(&self, v_mps: f64, _road: &Road) -> f64 {
+        self.0.coast_force_n(v_mps, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn upshift_speeds_mps(&self) -> &[f64] {
+        self.0.upshift_speeds_mps()
+    }
+    #[inline(always)]
+    fn shift_time_s(&self) -> f64 {
+        self.0.shift_time_s()
+    }
+    #[inline(always)]
+    fn lateral_limit_mps2(&self, v_mps: f64) -> f64 {
+        self.0.lateral_limit_mps2(v_mps)
+    }
+    #[inline(always)]
+    fn accel_limits_mps2(&self, v_mps: f64, a_y_mps2: f64) -> (f64, f64) {
+        self.0.accel_limits_mps2(v_mps, a_y_mps2)
+    }
+    #[inline(always)]
+    fn drive_limit(&self, v_mps: f64, curvature_1pm: f64, _road: &Road) -> Limit {
+        self.0.drive_limit(v_mps, curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn brake_limit(&self, v_mps: f64, curvature_1pm: f64, _road: &Road) -> Limit {
+        self.0.brake_limit(v_mps, curvature_1pm, &Road::FLAT)
+    }
+    #[inline(always)]
+    fn gear_and_rpm(&self, v_mps: f64) -> (usize, f64) {
+        self.0.gear_and_rpm(v_mps)
+    }
+    #[inline(always)]
+    fn held_gear_and_rpm(&self, v_mps: f64, band: usize) -> (usize, f64) {
+        self.0.held_gear_and_rpm(v_mps, band)
+    }
+    #[inline(always)]
+    fn axle_loads_n(&self, v_mps: f64, a_x_mps2: f64, a_y_mps2: f64, _road: &Road) -> (f64, f64) {
+        self.0.axle_loads_n(v_mps, a_x_mps2, a_y_mps2, &Road::FLAT)
+    }
+    fn operating(
+        &self,
+        v_ave_mps: f64,
+        a_long_mps2: f64,
+        curvature_1pm: f64,
+        _road: &Road,
+    ) -> Operating {
+        self.0
+            .operating(v_ave_mps, a_long_mps2, curvature_1pm, &Road::FLAT)
     }
 }
 

@@ -62,6 +62,12 @@ impl PointMass {
     /// m κ v².
     #[inline]
     fn spare_grip2(&self, v2: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        if road.is_flat() {
+            // The same arithmetic without the road's identities (×1, +0).
+            let total = (self.mu * (self.weight_n + self.k_lift * v2)).max(0.0);
+            let lateral = self.mass_kg * curvature_1pm * v2;
+            return total * total - lateral * lateral;
+        }
         let k_normal = self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm);
         let normal_n = self.weight_n * road.normal_gravity() + k_normal * v2;
         let total = (self.mu * road.grip_factor() * normal_n).max(0.0);
@@ -89,7 +95,11 @@ impl VehicleModel for PointMass {
 
     #[inline]
     fn grade_force_n(&self, road: &Road) -> f64 {
-        self.weight_n * road.sin_grade()
+        if road.sin_grade() == 0.0 {
+            0.0
+        } else {
+            self.weight_n * road.sin_grade()
+        }
     }
 
     #[inline]

@@ -220,7 +220,11 @@ impl VehicleModel for AxleModel {
 
     #[inline]
     fn grade_force_n(&self, road: &Road) -> f64 {
-        self.eq.weight_n * road.sin_grade()
+        if road.sin_grade() == 0.0 {
+            0.0
+        } else {
+            self.eq.weight_n * road.sin_grade()
+        }
     }
 
     #[inline(always)]
