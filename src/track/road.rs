@@ -155,10 +155,20 @@ impl Road {
 
     /// The normal acceleration per speed² that a turn of `curvature_1pm` (signed) and the
     /// vertical curvature add, 1/m: v² times this presses the car into the road
-    /// (κ sin φ + κ_v; 0 on the flat).
+    /// (κ sin φ + κ_v cos φ; 0 on the flat). The turn's acceleration is horizontal and the
+    /// vertical curvature's is in the vertical plane: the bank tilts the road's normal
+    /// away from both.
     #[inline(always)]
     pub fn normal_curvature_1pm(&self, curvature_1pm: f64) -> f64 {
-        curvature_1pm * self.sin_bank + self.vertical_curvature_1pm
+        curvature_1pm * self.sin_bank + self.vertical_curvature_1pm * self.cos_bank
+    }
+
+    /// The lateral acceleration per speed² (toward the left, in the road's plane) that the
+    /// tyres must give for a turn of `curvature_1pm` (signed), 1/m: κ cos φ − κ_v sin φ
+    /// (κ on the flat).
+    #[inline(always)]
+    pub fn lateral_curvature_1pm(&self, curvature_1pm: f64) -> f64 {
+        curvature_1pm * self.cos_bank - self.vertical_curvature_1pm * self.sin_bank
     }
 }
 

@@ -57,9 +57,9 @@ impl PointMass {
 
     /// F_t² − F_c² at speed² `v2` on `road`, N² (negative where turning needs more than
     /// the tyres have). In the road's plane (README: the road): the tyres carry
-    /// N = m g cos θ cos φ + (m (κ sin φ + κ_v) + k_L) v² with μ times the grip factor, and
-    /// turn with F_y = m κ cos φ v² − m g cos θ sin φ; on the flat, μ (m g + k_L v²) and
-    /// m κ v².
+    /// N = m g cos θ cos φ + (m (κ sin φ + κ_v cos φ) + k_L) v² with μ times the grip
+    /// factor, and turn with F_y = m (κ cos φ − κ_v sin φ) v² − m g cos θ sin φ; on the
+    /// flat, μ (m g + k_L v²) and m κ v².
     #[inline]
     fn spare_grip2(&self, v2: f64, curvature_1pm: f64, road: &Road) -> f64 {
         if road.is_flat() {
@@ -71,7 +71,7 @@ impl PointMass {
         let k_normal = self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm);
         let normal_n = self.weight_n * road.normal_gravity() + k_normal * v2;
         let total = (self.mu * road.grip_factor() * normal_n).max(0.0);
-        let lateral = self.mass_kg * curvature_1pm * road.cos_bank() * v2
+        let lateral = self.mass_kg * road.lateral_curvature_1pm(curvature_1pm) * v2
             - self.weight_n * road.lateral_gravity();
         total * total - lateral * lateral
     }
@@ -148,7 +148,7 @@ impl VehicleModel for PointMass {
         let mu = self.mu * road.grip_factor();
         let a = mu * self.weight_n * road.normal_gravity();
         let b = mu * (self.k_lift + self.mass_kg * road.normal_curvature_1pm(curvature_1pm));
-        let c = self.mass_kg * curvature_1pm * road.cos_bank();
+        let c = self.mass_kg * road.lateral_curvature_1pm(curvature_1pm);
         let d = self.weight_n * road.lateral_gravity();
         let (e, f) = (self.k_drag, self.grade_force_n(road));
         super::first_infeasible_speed(a, b, c, d, e, f)
@@ -187,11 +187,13 @@ impl VehicleModel for PointMass {
     }
 
     fn axle_loads_n(&self, v_mps: f64, _a_x_mps2: f64, a_y_mps2: f64, road: &Road) -> (f64, f64) {
-        // a_y = v²κ: the turn's share into a banked road is a_y sin φ.
+        // a_y = v²κ: the turn's share into a banked road is a_y sin φ, the dip's v²κ_v cos φ.
         let v2 = v_mps * v_mps;
         let normal = self.weight_n * road.normal_gravity()
             + self.k_lift * v2
-            + self.mass_kg * (a_y_mps2 * road.sin_bank() + v2 * road.vertical_curvature_1pm());
+            + self.mass_kg
+                * (a_y_mps2 * road.sin_bank()
+                    + v2 * road.vertical_curvature_1pm() * road.cos_bank());
         let front = self.front_weight_fraction * normal;
         (front, normal - front)
     }

@@ -30,7 +30,7 @@ pub struct Equations {
 pub struct Ground {
     /// m g cos θ cos φ, N.
     pub weight_n: f64,
-    /// m (κ sin φ + κ_v), N/(m/s)²: the turn on a bank and the vertical curvature press
+    /// m (κ sin φ + κ_v cos φ), N/(m/s)²: the turn on a bank and the vertical curvature press
     /// the car into the road at its CoG (split between the axles as its weight).
     pub k_normal: f64,
     /// g sin θ, m/s²: the grade's pull, carried by the tyres and pitching the car as an
@@ -144,10 +144,11 @@ impl Equations {
     }
 
     /// The in-plane lateral acceleration the tyres give on `road` at speed² `v2` turning
-    /// at `curvature_1pm` (signed): v² κ cos φ − g cos θ sin φ, m/s².
+    /// at `curvature_1pm` (signed): v² (κ cos φ − κ_v sin φ) − g cos θ sin φ, m/s².
     #[inline]
     pub fn lateral_on(&self, road: &crate::track::Road, v2: f64, curvature_1pm: f64) -> f64 {
-        v2 * curvature_1pm * road.cos_bank() - self.weight_n / self.mass_kg * road.lateral_gravity()
+        v2 * road.lateral_curvature_1pm(curvature_1pm)
+            - self.weight_n / self.mass_kg * road.lateral_gravity()
     }
 
     /// Aerodynamic drag at speed² `v2`, N.
