@@ -128,3 +128,43 @@ pub fn shared_data(rel_path: &str) -> PathBuf {
     );
     p
 }
+
+/// Which road terms [`random_roads`] combines on one stretch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RoadMix {
+    /// Grade, grip and either banking or vertical curvature on each stretch, never both
+    /// (where the two meet, the library and the tests' derivation differ: road_physics.rs).
+    BankOrDip,
+    /// Every term on every stretch.
+    All,
+}
+
+/// Random roads along `track` (issue 17): stretches of 10–60 m, each with a grade of
+/// ±8 %, a bank of ±10°, a vertical curvature of ±1/200 m and a grip factor of 0.7–1.1
+/// (`mix` says whether the bank and the vertical curvature meet). Heights follow the grade
+/// (z_end = Σ length · sin θ); each stretch is its own sector. No element is left flat.
+pub fn random_roads(rng: &mut Rng, track: &mut Track, mix: RoadMix) {
+    let (mut left_m, mut z_m, mut sector) = (0.0, 0.0, 0u32);
+    let mut road = lapsim::track::Road::FLAT;
+    let mut grade = 0.0;
+    for e in &mut track.elements {
+        if left_m <= 0.0 {
+            left_m = rng.range(10.0, 60.0);
+            grade = rng.range(-0.08, 0.08).atan();
+            let mut bank = rng.range(-10.0, 10.0).to_radians();
+            let mut kv = rng.range(-1.0, 1.0) / 200.0;
+            if mix == RoadMix::BankOrDip {
+                if rng.below(2) == 0 {
+                    bank = 0.0
+                } else {
+                    kv = 0.0
+                }
+            }
+            road = lapsim::track::Road::new(grade, bank, kv, rng.range(0.7, 1.1));
+            sector += 1;
+        }
+        left_m -= e.length_m;
+        z_m += e.length_m * grade.sin();
+        e.road = road.at(z_m, sector - 1);
+    }
+}

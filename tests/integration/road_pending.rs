@@ -1,0 +1,114 @@
+//! Checks of the road physics (issue 17) that the library does not pass yet: not in the
+//! suite until the lead enables them (`mod road_pending;` in tests/integration/main.rs).
+//! Each says what the independent derivation gives and where the library differs.
+
+use crate::common::{my20, RoadMix};
+use crate::road_physics::axle_against_single_mass;
+use lapsim::solver::{SolverOptions, Start};
+use lapsim::track::{Road, Track};
+use lapsim::RunOptions;
+use nalgebra::Point2;
+
+/// Where banking and vertical curvature meet. The path's acceleration at a_x = 0 is
+/// v² (k h + κ_v u) (h horizontal to the left, u the upward normal of the tangent in the
+/// vertical plane, κ_v = dθ/ds); the banked road's normal n = sin φ h + cos φ u and lateral
+/// l = cos φ h − sin φ u give
+///     N   = m g cos θ cos φ + m v² (k sin φ + κ_v cos φ) + k_L v²
+///     F_y = m v² (k cos φ − κ_v sin φ) − m g cos θ sin φ.
+/// The library has κ_v where this has κ_v cos φ, and no −κ_v sin φ in F_y: it puts the
+/// dip's acceleration along the road's normal instead of the vertical.
+#[test]
+fn the_envelope_agrees_where_banking_and_vertical_curvature_meet() {
+    crate::envelope::assert_agree_in_three_dimensions(RoadMix::All);
+}
+
+/// A left turn banked into by φ = 10° in a dip (κ_v = +1/100 m), R = 20 m, no aero, no
+/// drag: |F_y| = μ N with the forces above gives
+///     v² = g (sin φ + μ cos φ) / (k cos φ − κ_v sin φ − μ (k sin φ + κ_v cos φ))
+/// = 24.67 m/s (the library's form, without the κ_v terms of φ, gives 23.90 m/s).
+#[test]
+fn a_banked_dip_is_driven_at_the_speed_its_geometry_gives() {
+    let mut car = my20();
+    (car.aero.cda_m2, car.aero.cla_m2) = (0.0, 0.0);
+    let (mu, g) = (car.tire.mu.unwrap(), car.gravity_mps2);
+    let (r, phi, kv) = (20.0, 10f64.to_radians(), 0.01);
+    let n = (2.0 * std::f64::consts::PI * r / 0.5).round() as usize;
+    let points: Vec<Point2<f64>> = (0..n)
+        .map(|i| {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let mut track = Track::from_points("banked dip", &points, true).unwrap();
+    for e in &mut track.elements {
+        e.road = Road::new(0.0, phi, kv, 1.0);
+    }
+    let k = track.elements[0].curvature_1pm;
+    let (s, c) = phi.sin_cos();
+    let exact = (g * (s + mu * c) / (k * c - kv * s - mu * (k * s + kv * c))).sqrt();
+    let opts = RunOptions {
+        solver: SolverOptions {
+            start: Start::Flying,
+            tolerance_mps: 1e-9,
+        },
+        ..Default::default()
+    };
+    let lap = lapsim::simulate(&car, &track, &opts).unwrap();
+    let v = lap.elements[0].v_ave_mps;
+    assert!(
+        crate::common::rel(v, exact) < 1e-6,
+        "{v} m/s vs {exact} m/s"
+    );
+}
+
+/// The axle model's apex on a road that is not flat (`road_apex_mps`, `holds_on`) asks
+/// the driven axle for the drag, rolling and grade only when they need drive: on a
+/// downhill where gravity's pull outgrows drag, holding a_x = 0 needs the tyres to brake,
+/// which takes grip the lateral force then cannot have. The single mass counts it
+/// ((E u + F)² in its apex); the axle model lets the car hold a speed it cannot.
+#[test]
+fn the_axle_model_holds_a_downhill_apex_as_the_single_mass_does() {
+    let (node, lap) = axle_against_single_mass(false);
+    assert!(node.0 < 1e-6, "{}", node.1);
+    assert!(lap.0 < 1e-6, "{}", lap.1);
+}
+
+/// The same on a closed form: a no-aero axle car (neutral keys) descending a helix of
+/// R = 20 m at 8 % must brake m g sin θ while turning, so
+/// v² = g √(μ² cos² θ − sin² θ) / k, as it is climbing (road_physics.rs checks the climb).
+#[test]
+fn the_axle_model_descends_a_helix_at_the_closed_form_speed() {
+    let mut neutral = crate::axle_envelope::car("tests/data/axle_my20_neutral.toml");
+    (neutral.aero.cda_m2, neutral.aero.cla_m2) = (0.0, 0.0);
+    let axle = lapsim::vehicle::AxleModel::new(&neutral);
+    let (mu, g) = (neutral.tire.mu.unwrap(), neutral.gravity_mps2);
+    let theta = -0.08f64.atan();
+    let r = 20.0;
+    let n = (2.0 * std::f64::consts::PI * r / 0.5).round() as usize;
+    let points: Vec<Point2<f64>> = (0..n)
+        .map(|i| {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let mut track = Track::from_points("helix", &points, true).unwrap();
+    for e in &mut track.elements {
+        e.road = Road::new(theta, 0.0, 0.0, 1.0);
+    }
+    let k = track.elements[0].curvature_1pm;
+    let (s, c) = theta.sin_cos();
+    let exact = (g * (mu * mu * c * c - s * s).sqrt() / k).sqrt();
+    let opts = RunOptions {
+        solver: SolverOptions {
+            start: Start::Flying,
+            tolerance_mps: 1e-9,
+        },
+        ..Default::default()
+    };
+    let lap = lapsim::simulate_with(&axle, &track, &opts).unwrap();
+    let v = lap.elements[0].v_ave_mps;
+    assert!(
+        crate::common::rel(v, exact) < 1e-6,
+        "{v} m/s vs {exact} m/s"
+    );
+}
