@@ -641,7 +641,8 @@ fn a_grip_patch_on_a_circle_scales_the_apex_speed_as_the_closed_forms_say() {
 
 /// The friction circle in the road's plane at every element, from the test's own
 /// physics: F_x = m a + k_D v² + m g sin θ and (N, F_y) of `Physics::plane`, at v_ave;
-/// |(F_x, F_y)| ≤ μ f N, no element faster than its limit, speeds continuous.
+/// |(F_x, F_y)| ≤ μ f N, no element faster than its limit nor driving harder than the
+/// motor, the power never above the car's, speeds continuous.
 fn assert_grip_kept(label: &str, car: &CarSpec, track: &Track, lap: &Lap) {
     let p = Physics::new(car);
     for w in lap.elements.windows(2) {
@@ -658,6 +659,12 @@ fn assert_grip_kept(label: &str, car: &CarSpec, track: &Track, lap: &Lap) {
             "{label}: element {} uses {} N of {grip} N",
             r.element,
             fx.hypot(fy)
+        );
+        assert!(
+            r.power_kw <= car.powertrain.max_power_kw * (1.0 + 1e-12),
+            "{label}: element {} draws {} kW",
+            r.element,
+            r.power_kw
         );
         let limit = p.limit_on(e.curvature_1pm, &gr);
         assert!(
@@ -912,6 +919,106 @@ fn a_rear_driven_car_climbing_a_steep_grade_carries_more_load_on_the_rear() {
             r.fz_front_n,
             r.fz_rear_n
         );
+    }
+}
+
+#[test]
+fn the_axle_model_corners_on_a_banked_circle_and_in_a_dip_as_each_axle_allows() {
+    // The test EV (rear drive, linear tyres, load transfer) without aero or rolling, on a
+    // circle of curvature k with bank φ and vertical curvature κ_v (never both), a_x = 0.
+    // Every force acts at the CoG, so the normal force N and the in-plane lateral force
+    // F_y = m a (Physics::plane) split as on the plane:
+    //     N = m g cos φ + m v² (k sin φ + κ_v),   a = k v² cos φ − g sin φ,
+    //     W_f = w_f N, W_r = (1 − w_f) N,   ΔF_i = c_i a (F_y at CoG height h:
+    //     c_f = λ m h / t_f, c_r = (1 − λ) m h / t_r),
+    // each axle's lateral potential b W_i + d (W_i²/2 + 2 ΔF_i²) (μ_y = b + d F per
+    // wheel, as in axle_closed_forms.rs) must carry its share s_i m |a| (s_f = w_f), with
+    // no wheel lifted. The corner speed is the first v from rest where an axle cannot,
+    // found by bisection; no drive is needed (no drag, no rolling, no grade).
+    let mut car = car_file("tests/data/axle_ev_rwd.toml");
+    (car.aero.cda_m2, car.aero.cla_m2) = (0.0, 0.0);
+    car.powertrain.rolling_resistance = Some(0.0);
+    let ch = car.chassis.clone().unwrap();
+    let (m, g) = (car.mass_kg, car.gravity_mps2);
+    let (h, wf) = (ch.cg_height_m.unwrap(), ch.front_weight_fraction.unwrap());
+    let lam = ch.roll_stiffness_front_fraction.unwrap();
+    let (tf, tr) = (ch.track_front_m.unwrap(), ch.track_rear_m.unwrap());
+    let t = &car.tire;
+    let (mu_y, fz0, d) = (t.mu_y.unwrap(), t.fz0_n.unwrap(), t.dmu_y_dfz_1pn.unwrap());
+    let b = mu_y - d * fz0;
+    let r_m = 20.0;
+    let mut speeds = Vec::new();
+    for (label, left, phi, kv) in [
+        ("flat", true, 0.0, 0.0),
+        ("banked into", true, 10f64.to_radians(), 0.0),
+        ("off-camber", false, 10f64.to_radians(), 0.0),
+        ("dip", true, 0.0, 0.01),
+        ("crest", true, 0.0, -0.01),
+    ] {
+        let mut track = circle(r_m, left);
+        pave(&mut track, |_| (0.0, phi, kv, 1.0));
+        let k = track.elements[0].curvature_1pm;
+        let holds = |v: f64| {
+            let v2 = v * v;
+            let n = m * g * phi.cos() + m * v2 * (k * phi.sin() + kv);
+            let a = k * v2 * phi.cos() - g * phi.sin();
+            [(wf, lam * m * h / tf), (1.0 - wf, (1.0 - lam) * m * h / tr)]
+                .iter()
+                .all(|&(share, c)| {
+                    let w = share * n;
+                    let dz = c * a;
+                    let potential = b * w + d * (0.5 * w * w + 2.0 * dz * dz);
+                    dz.abs() <= 0.5 * w && share * m * a.abs() <= potential
+                })
+        };
+        let mut v = 0.0;
+        while holds(v + 0.05) {
+            v += 0.05;
+        }
+        let exact = bisect(v, v + 0.05, holds);
+        let axle = AxleModel::new(&car);
+        let lap = lapsim::simulate_with(&axle, &track, &opts(Start::Flying, 1e-9)).unwrap();
+        assert_steady(&format!("axle car, {label}"), &lap, exact, 1e-6);
+        speeds.push(exact);
+    }
+    assert!(
+        speeds[1] > speeds[0]
+            && speeds[2] < speeds[0]
+            && speeds[3] > speeds[0]
+            && speeds[4] < speeds[0],
+        "{speeds:?}"
+    );
+}
+
+#[test]
+fn a_crest_sharp_enough_to_lift_the_car_caps_its_speed_at_root_g_over_kappa_v() {
+    // No aero: N = m (g + κ_v v²) vanishes at v² = g / |κ_v| (22.14 m/s over a 50 m
+    // crest); with no grip there the car can neither turn, brake nor drive, and with no
+    // drag it holds that speed. Before the crest it brakes on the flat at μ g.
+    let car = no_aero();
+    let (mu, g) = (car.tire.mu.unwrap(), car.gravity_mps2);
+    let kv = -1.0 / 50.0;
+    let mut track = build(vec![Piece::Straight { length_m: 250.0 }], 0.5);
+    let on_crest = |i: usize| (300..360).contains(&i);
+    pave(&mut track, |i| {
+        (0.0, 0.0, if on_crest(i) { kv } else { 0.0 }, 1.0)
+    });
+    let lap = run(&car, &track, Start::Standing, 1e-9);
+    let lift = (g / -kv).sqrt();
+    for r in lap.elements.iter().filter(|r| on_crest(r.element)) {
+        assert!(
+            rel(r.v_ave_mps, lift) < 1e-9,
+            "element {}: {} vs {lift} m/s",
+            r.element,
+            r.v_ave_mps
+        );
+    }
+    let v = nodes(&lap);
+    let s_crest = track.elements[299].end_distance_m;
+    for (j, &v_j) in v.iter().enumerate().take(300).skip(270) {
+        let s = s_crest - track.elements[j - 1].end_distance_m;
+        let exact = (lift * lift + 2.0 * mu * g * s).sqrt();
+        assert!(rel(v_j, exact) < 1e-9, "{s} m before: {v_j} vs {exact}");
     }
 }
 
