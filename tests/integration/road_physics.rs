@@ -395,7 +395,7 @@ fn a_banked_circle_is_driven_at_the_hand_derived_speed_and_off_camber_is_slower(
         assert_steady(label, &lap, exact, 1e-9);
         speeds.push(exact);
     }
-    // 10° into a 20 m turn: 18.29 m/s against 15.96 m/s flat and 13.96 m/s off-camber.
+    // 10° into a 20 m turn: 19.38 m/s against 15.96 m/s flat and 13.39 m/s off-camber.
     assert!(
         speeds[0] > flat + 2.0 && speeds[1] < flat - 1.5,
         "{speeds:?} vs {flat}"
@@ -475,7 +475,7 @@ fn braking_over_a_crest_takes_the_longer_distance_the_closed_form_gives() {
     //     g + κ_v w(s) = (g + κ_v w_end) e^{2 μ κ_v s},
     // and the distance from v1 down to v2 is ln((g + κ_v v1²)/(g + κ_v v2²)) / (2 μ κ_v)
     // (flat: (v1² − v2²)/(2 μ g)). Over κ_v = −1/200 m from 25 m/s to the 11.29 m/s of a
-    // flat 10 m turn: 23.6 m against 19.5 m on the flat.
+    // flat 10 m turn: 24.4 m against 19.5 m on the flat.
     let car = no_aero();
     let (mu, g) = (car.tire.mu.unwrap(), car.gravity_mps2);
     let kv = -1.0 / 200.0;
@@ -571,7 +571,7 @@ fn a_dip_loads_the_tyres_and_a_crest_unloads_them_on_a_circle() {
         assert_steady(&format!("κ_v = {kv}"), &lap, exact, 1e-9);
         speeds.push(exact);
     }
-    // 13.92, 15.96 and 18.75 m/s.
+    // 14.22, 15.96 and 18.56 m/s.
     assert!(
         speeds[0] < speeds[1] - 1.5 && speeds[2] > speeds[1] + 2.0,
         "{speeds:?}"
@@ -1019,6 +1019,60 @@ fn a_crest_sharp_enough_to_lift_the_car_caps_its_speed_at_root_g_over_kappa_v() 
         let s = s_crest - track.elements[j - 1].end_distance_m;
         let exact = (lift * lift + 2.0 * mu * g * s).sqrt();
         assert!(rel(v_j, exact) < 1e-9, "{s} m before: {v_j} vs {exact}");
+    }
+}
+
+#[test]
+fn a_rear_driven_launch_up_a_grade_is_traction_limited_with_its_load_transfer() {
+    // Constant μ, no aero, no rolling. The rear tyres give μ F_zr = m a + m g sin θ with
+    //     F_zr = (1 − w_f) m g cos θ + m (a + g sin θ) h / l,
+    // so  a + g sin θ = μ (1 − w_f) g cos θ / (1 − μ h / l): the tyres push as hard as on
+    // the flat but for cos θ (the load the grade moves back is the load the car's own
+    // acceleration would have moved), and the grade takes its whole g sin θ:
+    // a = a_flat cos θ − g sin θ. From rest v = √(2 a s) at every node until power binds
+    // (η P = m (a + g sin θ) v).
+    let mut c = car_file("tests/data/axle_ev_rwd.toml");
+    (c.aero.cda_m2, c.aero.cla_m2) = (0.0, 0.0);
+    c.powertrain.rolling_resistance = Some(0.0);
+    c.tire.model = Some(lapsim::car::TireModelKind::Constant);
+    c.tire.mu = Some(1.4);
+    c.powertrain.torque_curve_nm = vec![[0.0, 400.0], [6500.0, 400.0]];
+    let ch = c.chassis.clone().unwrap();
+    let (mu, g, m) = (1.4, c.gravity_mps2, c.mass_kg);
+    let (h, l, wf) = (
+        ch.cg_height_m.unwrap(),
+        ch.wheelbase_m.unwrap(),
+        ch.front_weight_fraction.unwrap(),
+    );
+    let p = &c.powertrain;
+    let motor_force = 400.0 * p.gear_ratio.unwrap() * p.efficiency / c.tire.radius_m;
+    for grade_pct in [0.0f64, 10.0, 20.0] {
+        let theta = (grade_pct / 100.0).atan();
+        let tyres = mu * (1.0 - wf) * g * theta.cos() / (1.0 - mu * h / l);
+        let a = tyres - g * theta.sin();
+        // The motor (even through the rotating inertia) could push harder: the tyres limit.
+        let inertia = p.rotating_inertia_kgm2.unwrap() / (c.tire.radius_m * c.tire.radius_m);
+        assert!((motor_force - m * g * theta.sin()) / (m + inertia) > 1.2 * a);
+        let v_power = p.max_power_kw * 1000.0 * p.efficiency / (m * tyres);
+        let mut track = build(vec![Piece::Straight { length_m: 75.0 }], 0.5);
+        pave(&mut track, |_| (theta, 0.0, 0.0, 1.0));
+        let lap = lapsim::simulate_with(&AxleModel::new(&c), &track, &opts(Start::Standing, 1e-9))
+            .unwrap();
+        let mut checked = 0;
+        for r in &lap.elements {
+            let exact = (2.0 * a * r.distance_m).sqrt();
+            if exact > 0.9 * v_power {
+                break;
+            }
+            assert!(
+                rel(r.v_out_mps, exact) < 1e-6,
+                "{grade_pct} %: {} m: {} vs {exact} m/s (a = {a} m/s²)",
+                r.distance_m,
+                r.v_out_mps
+            );
+            checked += 1;
+        }
+        assert!(checked > 30, "{grade_pct} %: {checked}");
     }
 }
 
