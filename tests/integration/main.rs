@@ -66,6 +66,7 @@ mod raster;
 /// The README's example commands print what it shows.
 mod readme;
 /// The road under the car (issue 17): grade, banking, crests, grip patches by hand.
+mod road_combined;
 mod road_physics;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;

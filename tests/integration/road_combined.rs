@@ -1,6 +1,7 @@
-//! Checks of the road physics (issue 17) that the library does not pass yet: not in the
-//! suite until the lead enables them (`mod road_pending;` in tests/integration/main.rs).
-//! Each says what the independent derivation gives and where the library differs.
+//! The road physics (issue 17) where its terms combine: a bank with vertical curvature, and
+//! the axle model on a descent. Both were wrong in the first version of the road physics
+//! (a banked dip 3.1 % slow; a downhill apex that ignored the braking it needs), found by
+//! these independent derivations.
 
 use crate::common::{my20, RoadMix};
 use crate::road_physics::axle_against_single_mass;
@@ -15,8 +16,7 @@ use nalgebra::Point2;
 /// l = cos φ h − sin φ u give
 ///     N   = m g cos θ cos φ + m v² (k sin φ + κ_v cos φ) + k_L v²
 ///     F_y = m v² (k cos φ − κ_v sin φ) − m g cos θ sin φ.
-/// The library has κ_v where this has κ_v cos φ, and no −κ_v sin φ in F_y: it puts the
-/// dip's acceleration along the road's normal instead of the vertical.
+/// (The first version had κ_v where this has κ_v cos φ, and no −κ_v sin φ in F_y.)
 #[test]
 fn the_envelope_agrees_where_banking_and_vertical_curvature_meet() {
     crate::envelope::assert_agree_in_three_dimensions(RoadMix::All);
@@ -25,7 +25,7 @@ fn the_envelope_agrees_where_banking_and_vertical_curvature_meet() {
 /// A left turn banked into by φ = 10° in a dip (κ_v = +1/100 m), R = 20 m, no aero, no
 /// drag: |F_y| = μ N with the forces above gives
 ///     v² = g (sin φ + μ cos φ) / (k cos φ − κ_v sin φ − μ (k sin φ + κ_v cos φ))
-/// = 24.67 m/s (the library's form, without the κ_v terms of φ, gives 23.90 m/s).
+/// = 24.67 m/s (without the κ_v terms of φ it would be 23.90 m/s).
 #[test]
 fn a_banked_dip_is_driven_at_the_speed_its_geometry_gives() {
     let mut car = my20();
@@ -61,11 +61,11 @@ fn a_banked_dip_is_driven_at_the_speed_its_geometry_gives() {
     );
 }
 
-/// The axle model's apex on a road that is not flat (`road_apex_mps`, `holds_on`) asks
-/// the driven axle for the drag, rolling and grade only when they need drive: on a
+/// The axle model's apex on a road that is not flat (`road_apex_mps`, `holds_on`): on a
 /// downhill where gravity's pull outgrows drag, holding a_x = 0 needs the tyres to brake,
 /// which takes grip the lateral force then cannot have. The single mass counts it
-/// ((E u + F)² in its apex); the axle model lets the car hold a speed it cannot.
+/// ((E u + F)² in its apex); so must the axle model (the first version asked the driven
+/// axle for drive only, and let the car hold a speed it cannot).
 #[test]
 fn the_axle_model_holds_a_downhill_apex_as_the_single_mass_does() {
     let (node, lap) = axle_against_single_mass(false);
