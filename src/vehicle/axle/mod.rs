@@ -124,8 +124,8 @@ impl AxleModel {
         (traction, motor)
     }
 
-    /// The apex speed on a road that is not flat (README: the road): the first speed, scanning
-    /// up from walking pace and bisecting, at which the car no longer holds the turn with
+    /// The apex speed on a road that is not flat (README: the road): the first speed, bracketed
+    /// and bisected, at which the car no longer holds the turn with
     /// a_x = 0 (both axles their in-plane lateral share, the driven axle(s) and the motor
     /// the drag, rolling and grade); ∞ when it holds up to the rpm limit.
     fn road_apex_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
@@ -139,26 +139,62 @@ impl AxleModel {
                 && self.gearbox.drive_force_n(v) >= resist
         };
         let cap = self.gearbox.speed_cap_mps();
-        let mut v = 0.25;
-        let mut held = holds(v);
-        let mut was_held = held;
-        while v < cap {
-            let next = (v * 1.25).min(cap);
-            let now = holds(next);
-            if held && !now {
-                let (mut lo, mut hi) = (v, next);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    if holds(mid) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
+        let bisect = |mut lo: f64, mut hi: f64| {
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if holds(mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo <= 1e-12 * hi {
+                    break;
+                }
+            }
+            lo
+        };
+        const WALK_MPS: f64 = 0.25;
+        const STEP: f64 = 1.25;
+        if holds(WALK_MPS) {
+            // Held from standstill up to one speed: bracket it from the plane's apex speed
+            // for this turn, which a road moves by a few per cent (a third of the holds a
+            // scan from walking pace takes).
+            let guess = self
+                .table
+                .apex_speed_mps(curvature_1pm)
+                .min(self.motor_top_mps);
+            let guess = guess.clamp(WALK_MPS, cap);
+            let (mut lo, mut hi) = (guess, guess);
+            if holds(guess) {
+                loop {
+                    if lo >= cap {
+                        return f64::INFINITY;
                     }
-                    if hi - lo <= 1e-12 * hi {
+                    hi = (lo * STEP).min(cap);
+                    if !holds(hi) {
                         break;
                     }
+                    lo = hi;
                 }
-                return lo;
+            } else {
+                lo = (hi / STEP).max(WALK_MPS);
+                while !holds(lo) {
+                    hi = lo;
+                    lo = (lo / STEP).max(WALK_MPS);
+                }
+            }
+            return bisect(lo, hi);
+        }
+        // Not held at walking pace (a bank steeper than the grip): the first band of speeds
+        // that is held, scanned up from there.
+        let mut v = WALK_MPS;
+        let mut held = false;
+        let mut was_held = false;
+        while v < cap {
+            let next = (v * STEP).min(cap);
+            let now = holds(next);
+            if held && !now {
+                return bisect(v, next);
             }
             was_held |= now;
             held = now;
