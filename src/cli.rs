@@ -306,6 +306,15 @@ pub struct TrackArgs {
     /// GPS logs: which lap, from 1 [default: the first complete lap].
     #[arg(long, value_name = "N", help_heading = "Track import")]
     pub lap: Option<usize>,
+    /// Sectors by distance: where each begins, m along the track, increasing and within
+    /// the lap, e.g. 0,300,600 (a first sector from 0 is implied); replaces the track's own.
+    #[arg(
+        long,
+        value_name = "M,M,…",
+        allow_hyphen_values = true,
+        help_heading = "Track import"
+    )]
+    pub sectors: Option<String>,
 }
 
 /// `--smoothing`: the estimator, or a Gaussian width.
@@ -353,6 +362,46 @@ pub fn check_element_length(l: f64) -> Result<f64> {
 }
 
 impl TrackArgs {
+    /// `--sectors` as distances, m (`None` without the flag); a list that is not numbers
+    /// is refused naming the flag.
+    pub fn sector_starts(&self) -> Result<Option<Vec<f64>>> {
+        let Some(text) = &self.sectors else {
+            return Ok(None);
+        };
+        let bad = |what: &str| {
+            Error::Usage {
+            flag: "sectors",
+            message: format!(
+                "expected distances in m along the track separated by commas, e.g. 0,300,600 (got {what})"
+            ),
+        }
+        };
+        text.split(',')
+            .map(|p| {
+                let p = p.trim();
+                match p.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(bad(&format!("'{p}' in '{text}'"))),
+                }
+            })
+            .collect::<Result<Vec<f64>>>()
+            .map(Some)
+    }
+
+    /// `track` with the `--sectors` lines set (as loaded without the flag); distances
+    /// that do not fit the track are refused naming the flag.
+    pub fn with_sectors(&self, track: lapsim::track::Track) -> Result<lapsim::track::Track> {
+        match self.sector_starts()? {
+            None => Ok(track),
+            Some(starts) => track
+                .with_sector_starts(&starts)
+                .map_err(|message| Error::Usage {
+                    flag: "sectors",
+                    message,
+                }),
+        }
+    }
+
     /// Track-loading options, checked.
     pub fn options(&self) -> Result<TrackOptions> {
         let l = check_element_length(self.element_length)?;

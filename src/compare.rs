@@ -200,6 +200,72 @@ pub fn compare(lap: &Lap, log: &SpeedLog) -> Option<Comparison> {
     })
 }
 
+/// The time gained or lost in one sector of the lap against the log.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SectorDelta {
+    /// The sector's number as users count, from 1.
+    pub sector: u32,
+    /// Its name: `S1`, `S2`, …
+    pub name: String,
+    /// Where it begins on the lap, m.
+    pub start_m: f64,
+    /// Where it ends, m.
+    pub end_m: f64,
+    /// Simulated time through the part of it the log covers, s.
+    pub time_sim_s: f64,
+    /// Logged time through the same stretch, s.
+    pub time_log_s: f64,
+    /// Simulated less logged, s: positive where the simulation is slower (loses time on
+    /// the driver), negative where it gains.
+    pub delta_s: f64,
+}
+
+/// The time delta of `c`'s trace at `distance_m` (linear between samples, held beyond
+/// the first and last).
+fn delta_at(c: &Comparison, distance_m: f64) -> f64 {
+    let t = &c.trace;
+    let i = t.partition_point(|p| p[0] < distance_m);
+    if i == 0 {
+        return t[0][3];
+    }
+    let Some(b) = t.get(i) else {
+        return t[t.len() - 1][3];
+    };
+    let a = &t[i - 1];
+    let f = ((distance_m - a[0]) / (b[0] - a[0]).max(1e-12)).clamp(0.0, 1.0);
+    a[3] + f * (b[3] - a[3])
+}
+
+/// The time gained or lost in each sector of `lap` against the log `c` compared it with,
+/// over the stretch the log covers (a sector's boundaries are held to it): the time delta
+/// at its end less that at its start, so that the sectors' deltas sum to the lap's
+/// (`lap_time_sim_s − lap_time_log_s`). Empty for a lap of one sector.
+pub fn sector_deltas(lap: &Lap, c: &Comparison) -> Vec<SectorDelta> {
+    let sectors = lap.sectors();
+    if sectors.len() < 2 || c.trace.is_empty() {
+        return Vec::new();
+    }
+    let (d0, d1) = (c.trace[0][0], c.trace[c.trace.len() - 1][0]);
+    let held = |d: f64| d.clamp(d0, d1);
+    sectors
+        .iter()
+        .map(|s| {
+            let (a, b) = (held(s.start_m), held(s.end_m));
+            let time_sim_s = sim_at(lap, b).1 - sim_at(lap, a).1;
+            let delta_s = delta_at(c, b) - delta_at(c, a);
+            SectorDelta {
+                sector: s.sector,
+                name: s.name.clone(),
+                start_m: s.start_m,
+                end_m: s.end_m,
+                time_sim_s,
+                time_log_s: time_sim_s - delta_s,
+                delta_s,
+            }
+        })
+        .collect()
+}
+
 /// Bounds of the fitted factors: grip (μ) and motor power, as fractions of the car file's.
 pub const GRIP_FACTOR_RANGE: (f64, f64) = (0.5, 1.2);
 /// See [`GRIP_FACTOR_RANGE`].

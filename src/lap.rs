@@ -53,6 +53,16 @@ pub struct ElementResult {
     pub fz_front_n: f64,
     /// Normal load on the rear axle, N.
     pub fz_rear_n: f64,
+    /// Height of the element's end above the start, m.
+    pub z_m: f64,
+    /// Grade, % (100 tan θ, positive uphill).
+    pub grade_pct: f64,
+    /// Bank, degrees (positive where the road falls to the left).
+    pub bank_deg: f64,
+    /// The factor on the tyres' μ.
+    pub grip_factor: f64,
+    /// Sector, from 0 ([`crate::track::Road::sector`]; `velocity.csv` counts from 1).
+    pub sector: u32,
 }
 
 /// The headline numbers of a lap.
@@ -140,6 +150,11 @@ fn rows<'a, V: VehicleModel + ?Sized>(
             limit: op.limit,
             fz_front_n: op.fz_front_n,
             fz_rear_n: op.fz_rear_n,
+            z_m: el.road.z_end_m,
+            grade_pct: el.road.grade_pct(),
+            bank_deg: el.road.bank_rad().to_degrees(),
+            grip_factor: el.road.grip_factor(),
+            sector: el.road.sector,
         }
     })
 }
@@ -244,6 +259,10 @@ impl Lap {
                 ("motor speed", r.motor_rpm),
                 ("front axle load", r.fz_front_n),
                 ("rear axle load", r.fz_rear_n),
+                ("height", r.z_m),
+                ("grade", r.grade_pct),
+                ("bank", r.bank_deg),
+                ("grip factor", r.grip_factor),
             ] {
                 if !v.is_finite() {
                     return Err(not_computed(&format!("{what} at element {}", r.element), v));
@@ -271,6 +290,60 @@ impl Lap {
             segments,
             stats: profile.stats,
         }
+    }
+}
+
+/// The time through one sector of a lap: a run of elements in the same sector.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SectorTime {
+    /// The sector's number as users count, from 1 (`sector` in `velocity.csv`).
+    pub sector: u32,
+    /// Its name: `S1`, `S2`, …
+    pub name: String,
+    /// Where it begins (the start of its first element), m.
+    pub start_m: f64,
+    /// Where it ends (the end of its last element), m.
+    pub end_m: f64,
+    /// Time through it: the time at its end less the time at its start, s.
+    pub time_s: f64,
+    /// Lowest element-average speed in it, m/s (as the summary's `min_speed_mps`).
+    pub min_speed_mps: f64,
+    /// Highest speed in it, m/s.
+    pub max_speed_mps: f64,
+}
+
+impl Lap {
+    /// The lap's sectors in driving order, one per run of elements in the same
+    /// [`ElementResult::sector`] (a lap of one sector: one, the whole lap). Their times
+    /// are differences of the elements' cumulative times at their boundaries, so they sum
+    /// to the lap time.
+    pub fn sectors(&self) -> Vec<SectorTime> {
+        let mut out: Vec<SectorTime> = Vec::new();
+        let (mut t0, mut d0) = (0.0, 0.0);
+        for (i, r) in self.elements.iter().enumerate() {
+            let new = i == 0 || self.elements[i - 1].sector != r.sector;
+            if new {
+                if i > 0 {
+                    let p = &self.elements[i - 1];
+                    (t0, d0) = (p.time_s, p.distance_m);
+                }
+                out.push(SectorTime {
+                    sector: r.sector + 1,
+                    name: format!("S{}", r.sector + 1),
+                    start_m: d0,
+                    end_m: d0,
+                    time_s: 0.0,
+                    min_speed_mps: f64::INFINITY,
+                    max_speed_mps: 0.0,
+                });
+            }
+            let s = out.last_mut().expect("pushed above");
+            s.end_m = r.distance_m;
+            s.time_s = r.time_s - t0;
+            s.min_speed_mps = s.min_speed_mps.min(r.v_ave_mps);
+            s.max_speed_mps = s.max_speed_mps.max(r.v_in_mps).max(r.v_out_mps);
+        }
+        out
     }
 }
 

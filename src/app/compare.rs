@@ -26,6 +26,9 @@ struct Json<'a> {
     log: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     fit: Option<FitJson>,
+    /// Time gained or lost per sector (absent on a track of one sector).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    sectors: Vec<compare::SectorDelta>,
 }
 
 #[derive(Serialize)]
@@ -72,6 +75,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     };
     let cmp = compare::compare(&lap, &log).ok_or_else(no_overlap)?;
     check_finite(&cmp, &log_path)?;
+    let sectors = compare::sector_deltas(&lap, &cmp);
     let fitted = if args.fit || args.fit_save.is_some() {
         Some(compare::fit(&course, car, &log)?.ok_or_else(no_overlap)?)
     } else {
@@ -101,7 +105,10 @@ pub fn run(args: &CompareArgs) -> Result<()> {
                 Some(&shifted),
             )?,
         ));
-        files.push(("compare_delta.png", plot::delta_png(&cmp, &title)?));
+        files.push((
+            "compare_delta.png",
+            plot::delta_png(&cmp, &title, &plot::sector_starts_m(&lap))?,
+        ));
     }
     if let (Some(path), Some(f)) = (&args.fit_save, &fitted) {
         output::write_file(
@@ -133,10 +140,11 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             lap_time_sim_s: f.after.lap_time_sim_s,
             lap_time_error_s: f.after.lap_time_sim_s - f.after.lap_time_log_s,
         }),
+        sectors,
     };
     print_stdout(&match args.output.format {
         Format::Json => serde_json::to_string_pretty(&json).expect("comparison JSON") + "\n",
-        Format::Text => text(&cmp, fitted.as_ref(), &title),
+        Format::Text => text(&cmp, fitted.as_ref(), &title, &json.sectors),
     })
 }
 
@@ -159,7 +167,12 @@ fn check_finite(c: &Comparison, log: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-fn text(c: &Comparison, fit: Option<&Fit>, title: &str) -> String {
+fn text(
+    c: &Comparison,
+    fit: Option<&Fit>,
+    title: &str,
+    sectors: &[compare::SectorDelta],
+) -> String {
     let correlation = match c.correlation {
         Ok(r) => format!(
             "{:>9.4}   (95 % bounds {:.4} – {:.4})",
@@ -180,6 +193,18 @@ fn text(c: &Comparison, fit: Option<&Fit>, title: &str) -> String {
         c.lap_time_log_s,
         c.lap_time_sim_s - c.lap_time_log_s
     );
+    for (i, d) in sectors.iter().enumerate() {
+        s.push_str(&format!(
+            "{label:<17}{name:<4}{t:>+9.3} s   ({sim:.3} s simulated, {log:.3} s logged; {a:.1} to {b:.1} m)\n",
+            label = if i == 0 { "sectors" } else { "" },
+            name = d.name,
+            t = d.delta_s,
+            sim = d.time_sim_s,
+            log = d.time_log_s,
+            a = d.start_m,
+            b = d.end_m,
+        ));
+    }
     if let Some(f) = fit {
         let pinned = |ok: bool| {
             if ok {

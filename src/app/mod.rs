@@ -47,7 +47,7 @@ pub fn load(case: &CaseArgs) -> Result<Loaded> {
     note(&track.built.notes);
     let log = track.built.log;
     let fit = track.built.fit;
-    let track = track.built.track;
+    let track = case.track.with_sectors(track.built.track)?;
     let opts = case.run_options(track.closed)?;
     Ok(Loaded {
         car,
@@ -68,7 +68,7 @@ pub fn load_track_at(case: &CaseArgs, element_length_m: f64) -> Result<Track> {
     };
     let loaded =
         lapsim::input::tracks::load(&resolve(&case.track.track, "tracks", true), &track_opts)?;
-    Ok(loaded.built.track)
+    case.track.with_sectors(loaded.built.track)
 }
 
 /// A lap's error with the car and track files it was run on, so that "the car cannot

@@ -56,6 +56,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         }),
         vehicle_model: lapsim::vehicle::Vehicle::name_for(&car),
         accumulator: refined.stint.as_ref().map(output::summary::PackUse::of),
+        road: l.track.road_summary(),
     };
     let json = output::summary::json_text(&lap, &info);
     let mut files = vec![

@@ -33,6 +33,21 @@ struct Summary<'a> {
     /// How much the default car's lap time could move from the geometry, s (auto only).
     lap_time_geometry_s: Option<f64>,
     notes: &'a [String],
+    /// Climb, grades, banking, grip range and the number of sectors.
+    road: lapsim::track::sectors::RoadSummary,
+    /// The sectors in driving order: where each begins and ends, m.
+    sectors: Vec<Sector>,
+}
+
+/// One sector of the track.
+#[derive(Debug, Serialize)]
+struct Sector {
+    /// From 1.
+    sector: u32,
+    /// `S1`, `S2`, …
+    name: String,
+    start_m: f64,
+    end_m: f64,
 }
 
 /// Load, summarise, write the files.
@@ -41,7 +56,18 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
     super::check_default(&args.track.track, crate::cli::DEFAULT_TRACK, "track")?;
     let loaded = lapsim::input::tracks::load(&super::shipped(&args.track.track, "tracks"), &opts)?;
     note(&loaded.built.notes);
-    let track = &loaded.built.track;
+    let track = &args.track.with_sectors(loaded.built.track.clone())?;
+    let starts = track.sector_starts_m();
+    let sectors: Vec<Sector> = starts
+        .iter()
+        .enumerate()
+        .map(|(i, &(sector, start_m))| Sector {
+            sector: sector + 1,
+            name: format!("S{}", sector + 1),
+            start_m,
+            end_m: starts.get(i + 1).map_or(track.length_m(), |s| s.1),
+        })
+        .collect();
     let segments = lapsim::segment::split(track, &Default::default()).len();
     let (tightest, at) = track
         .elements
@@ -69,6 +95,8 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
             .and_then(|f| f.curvature_from.clone()),
         lap_time_geometry_s: geometry_error(&loaded),
         notes: &loaded.built.notes,
+        road: track.road_summary(),
+        sectors,
     };
     let mut files = vec![("track.csv", output::csv::track_csv(track))];
     if !args.output.no_plots {
@@ -84,7 +112,7 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
         Format::Text => {
             let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             format!(
-                "track         {} ({})\nlength        {:.1} m\nlayout        {}\nelements      {} of {:.3} m\nsegments      {}\ntightest      R {} at {:.1} m\nsmoothing     {}\n{}wrote         {}\n",
+                "track         {} ({})\nlength        {:.1} m\nlayout        {}\nelements      {} of {:.3} m\nsegments      {}\ntightest      R {} at {:.1} m\nsmoothing     {}\n{}{}wrote         {}\n",
                 summary.track,
                 summary.file,
                 summary.length_m,
@@ -110,11 +138,30 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
                     "geometry      ±{g:.3} s lap time ({}, from the geometry's uncertainty)\n",
                     crate::cli::DEFAULT_CAR
                 )),
+                road_text(&summary),
                 files.join(", ")
             )
         }
     };
     print_stdout(&text)
+}
+
+/// The road's lines of the text summary: climb, grades, banking and grip (not on a level
+/// road at the tyres' grip), and the sectors (where there is more than one).
+fn road_text(s: &Summary) -> String {
+    let mut text = String::new();
+    if let Some(road) = s.road.text() {
+        text.push_str(&format!("road          {road}\n"));
+    }
+    if s.sectors.len() > 1 {
+        let list: Vec<String> = s
+            .sectors
+            .iter()
+            .map(|x| format!("{} {:.1}–{:.1} m", x.name, x.start_m, x.end_m))
+            .collect();
+        text.push_str(&format!("sectors       {}\n", list.join(", ")));
+    }
+    text
 }
 
 /// The geometry error bar with the default car, where the estimator ran and the car

@@ -9,7 +9,7 @@ use crate::track::Track;
 pub const TRACK_COLUMNS: [&str; 4] = ["x_m", "y_m", "distance_m", "radius_m"];
 
 /// Column names, in order. Scripts depend on them: never reorder, only append.
-pub const VELOCITY_COLUMNS: [&str; 27] = [
+pub const VELOCITY_COLUMNS: [&str; 32] = [
     "element",
     "segment",
     "mode",
@@ -37,7 +37,23 @@ pub const VELOCITY_COLUMNS: [&str; 27] = [
     "battery_power_kw",
     "regen_kw",
     "pack_temperature_c",
+    "z_m",
+    "grade_pct",
+    "bank_deg",
+    "grip_factor",
+    "sector",
 ];
+
+/// The road's columns at the end of a velocity CSV row (issue 17), each with its
+/// decimals: height, grade, bank and grip factor (the sector, an integer, follows them).
+fn road_fields(r: &crate::lap::ElementResult) -> [(f64, usize); 4] {
+    [
+        (r.z_m, 4),
+        (r.grade_pct, 4),
+        (r.bank_deg, 4),
+        (r.grip_factor, 4),
+    ]
+}
 
 /// The accumulator's columns at the end of a velocity CSV row (issue 18), each with its
 /// decimals: the state of charge to 1e-8 (an element moves it by about 1e-4), so that
@@ -109,12 +125,12 @@ fn operating_fields(r: &crate::lap::ElementResult) -> OperatingFields {
     }
 }
 
-/// The velocity CSV of a lap without an accumulator: its last five cells empty.
+/// The velocity CSV of a lap without an accumulator: its six pack cells empty.
 pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
     velocity_csv_with(lap, None)
 }
 
-/// The velocity CSV of a lap, with the accumulator along it in the last five columns where
+/// The velocity CSV of a lap, with the accumulator along it in its six columns where
 /// the car has one (`pack`: a row per element, [`crate::stint::Stint::pack`]); without,
 /// those cells are empty. Every field is a number or a mode or limit name, so none needs
 /// quoting: the rows are written directly.
@@ -161,6 +177,12 @@ pub fn velocity_csv_with(lap: &Lap, pack: Option<&[PackRow]>) -> Vec<u8> {
             }
             None => out.extend_from_slice(b",,,,,,"),
         }
+        for (v, decimals) in road_fields(r) {
+            out.push(b',');
+            push_num(&mut out, v, decimals);
+        }
+        out.push(b',');
+        push_digits(&mut out, u64::from(r.sector) + 1, 0);
         out.push(b'\n');
     }
     out
@@ -303,6 +325,12 @@ mod tests {
                     }
                 }
             }
+            for (v, decimals) in road_fields(r) {
+                w.write_field(num(&mut buf, v, decimals))
+                    .expect("in-memory CSV");
+            }
+            w.write_field((r.sector + 1).to_string())
+                .expect("in-memory CSV");
             w.write_record(None::<&[u8]>).expect("in-memory CSV");
         }
         w.into_inner().expect("in-memory CSV")

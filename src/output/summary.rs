@@ -1,7 +1,8 @@
 //! The run summary: a JSON object (stdout with `--format json`, and `summary.json`) and a
 //! short readable text. Pure: values in, text out.
 
-use crate::lap::{Lap, Summary};
+use crate::lap::{Lap, SectorTime, Summary};
+use crate::track::sectors::RoadSummary;
 use serde::Serialize;
 
 /// What was run, beside the lap's numbers.
@@ -35,6 +36,9 @@ pub struct RunInfo {
     pub vehicle_model: &'static str,
     /// An electric car's accumulator over the lap (`None` without one).
     pub accumulator: Option<PackUse>,
+    /// What the road does along the track: climb, grades, banking, grip
+    /// ([`crate::track::Track::road_summary`]).
+    pub road: RoadSummary,
 }
 
 /// An electric car's accumulator over a run of one lap (a one-lap stint,
@@ -141,6 +145,11 @@ pub struct SummaryJson<'a> {
     /// without one).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub accumulator: Option<PackUse>,
+    /// Climb, grades, banking, grip range and the number of sectors.
+    pub road: RoadSummary,
+    /// The sectors in driving order with their times ([`Lap::sectors`]; one, the whole
+    /// lap, on a track without sectors).
+    pub sectors: Vec<SectorTime>,
 }
 
 /// The summary object of a run.
@@ -163,6 +172,8 @@ pub fn summary_json<'a>(lap: &'a Lap, info: &'a RunInfo) -> SummaryJson<'a> {
         fuel_l: info.fuel.map(|f| f.fuel_l),
         co2_kg: info.fuel.map(|f| f.co2_kg),
         accumulator: info.accumulator,
+        road: info.road,
+        sectors: lap.sectors(),
     }
 }
 
@@ -255,8 +266,34 @@ pub fn text(lap: &Lap, info: &RunInfo) -> String {
             "geometry      ±{g:.3} s   (how far the lap time could move from the track's estimated shape)\n"
         ));
     }
+    if let Some(road) = info.road.text() {
+        text.push_str(&format!("road          {road}\n"));
+    }
+    text.push_str(&sector_table(&lap.sectors()));
     if !info.overrides.is_empty() {
         text.push_str(&format!("overrides     {}\n", info.overrides.join(", ")));
+    }
+    text
+}
+
+/// The sector lines of a run's summary: each sector's time, where it lies and its speeds;
+/// nothing for a lap of one sector.
+pub fn sector_table(sectors: &[SectorTime]) -> String {
+    if sectors.len() < 2 {
+        return String::new();
+    }
+    let mut text = String::new();
+    for (i, s) in sectors.iter().enumerate() {
+        text.push_str(&format!(
+            "{label:<14}{name:<4}{t:>9.3} s   {a:7.1} to {b:7.1} m   speed {lo:.2} to {hi:.2} m/s\n",
+            label = if i == 0 { "sectors" } else { "" },
+            name = s.name,
+            t = s.time_s,
+            a = s.start_m,
+            b = s.end_m,
+            lo = s.min_speed_mps,
+            hi = s.max_speed_mps,
+        ));
     }
     text
 }

@@ -12,6 +12,7 @@ pub mod gps;
 pub mod raster;
 pub mod resample;
 mod road;
+pub mod sectors;
 pub mod smooth;
 pub mod source;
 

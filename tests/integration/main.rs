@@ -65,6 +65,8 @@ mod properties;
 mod raster;
 /// The README's example commands print what it shows.
 mod readme;
+/// The road's outputs (issue 17): velocity.csv's road columns, sectors, elevation.png.
+mod road_outputs;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.

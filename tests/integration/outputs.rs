@@ -123,6 +123,12 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_and_pack_one
         "battery_power_kw",
         "regen_kw",
         "pack_temperature_c",
+        // The road's (issue 17).
+        "z_m",
+        "grade_pct",
+        "bank_deg",
+        "grip_factor",
+        "sector",
     ];
     let expected: Vec<&str> = first.iter().chain(&appended).copied().collect();
     assert_eq!(VELOCITY_COLUMNS.to_vec(), expected);
@@ -145,9 +151,9 @@ fn velocity_csv_keeps_its_sixteen_columns_and_appends_the_operating_and_pack_one
         / car.powertrain.gear_ratio.unwrap();
     let mut limits = std::collections::BTreeSet::new();
     for row in &rows {
-        assert_eq!(row.len(), 27);
+        assert_eq!(row.len(), 32);
         assert!(
-            row[21..].iter().all(String::is_empty),
+            row[21..27].iter().all(String::is_empty),
             "my20 has no accumulator"
         );
         assert!(num(&row[16]) >= 1.0, "gear {}", row[16]);

@@ -6,8 +6,10 @@ use crate::compare::Comparison;
 use crate::error::Result;
 use plotters::prelude::*;
 
-/// Simulated minus logged time against distance; below zero the model is ahead.
-pub fn delta_png(cmp: &Comparison, title: &str) -> Result<Vec<u8>> {
+/// Simulated minus logged time against distance; below zero the model is ahead. The
+/// `sectors` (where each begins, m, and its name: [`super::sector_starts_m`]) are drawn
+/// as lines.
+pub fn delta_png(cmp: &Comparison, title: &str, sectors: &[(f64, String)]) -> Result<Vec<u8>> {
     render(|root| {
         let trace = &cmp.trace;
         let (d0, d1) = (
@@ -34,6 +36,12 @@ pub fn delta_png(cmp: &Comparison, title: &str) -> Result<Vec<u8>> {
             .build_cartesian_2d(d0..d1, (lo - pad)..(hi + pad))
             .map_err(err)?;
         super::mesh(&mut chart, "Distance [m]", "Time delta [s]")?;
+        let inside: Vec<(f64, String)> = sectors
+            .iter()
+            .filter(|(x, _)| (d0..=d1).contains(x))
+            .cloned()
+            .collect();
+        super::sector_lines(&mut chart, &inside, d0, (lo - pad, hi + pad))?;
         chart
             .draw_series([PathElement::new(
                 vec![(d0, 0.0), (d1, 0.0)],

@@ -7,6 +7,7 @@
 //! live here.
 
 mod delta;
+mod elevation;
 mod energy;
 mod gg;
 mod import;
@@ -14,6 +15,7 @@ mod track_map;
 mod velocity;
 
 pub use delta::delta_png;
+pub use elevation::elevation_png;
 pub use energy::{endurance_energy_png, EnergyRun};
 pub use gg::{gg_png, ggv_png};
 pub use import::{points_overlay_png, smoothing_png};
@@ -56,9 +58,12 @@ pub(super) const PALETTE: [RGBColor; 10] = [
 ];
 /// A logged speed beside the simulated one.
 const LOGGED: RGBColor = RGBColor(240, 140, 0);
+/// Sector lines and their names.
+pub(super) const SECTOR: RGBColor = RGBColor(120, 50, 160);
 
-/// The plots of a run: (file name, PNG bytes), in a fixed order; a logged speed, where
-/// known, is overlaid on the velocity plots. `title` names car and course; `timing`
+/// The plots of a run: (file name, PNG bytes), in a fixed order (`elevation.png` last,
+/// only for a track with height); a logged speed, where known, is overlaid on the
+/// velocity plots. `title` names car and course; `timing`
 /// says what time the plotted lap stands for, after the title of the velocity and speed
 /// plots: [`lap_timing`] for a lap, or what an event scores and which part of its run
 /// is shown (an acceleration run is timed from the line, not from staging).
@@ -70,7 +75,7 @@ pub fn all(
     log: Option<&SpeedLog>,
 ) -> Result<Vec<(&'static str, Vec<u8>)>> {
     let velocity = |axis| velocity_png(lap, title, timing, axis, log);
-    Ok(vec![
+    let mut files = vec![
         ("velocity_distance.png", velocity(VelocityAxis::Distance)?),
         ("velocity_time.png", velocity(VelocityAxis::Time)?),
         ("velocity_element.png", velocity(VelocityAxis::Element)?),
@@ -79,7 +84,70 @@ pub fn all(
             track_speed_png(lap, track, title, timing)?,
         ),
         ("segments.png", segments_png(lap, track, title)?),
-    ])
+    ];
+    // Height and speed along the lap, for a track that is not level (none for a flat one:
+    // the default run stays as fast as it was).
+    if track.has_height() {
+        files.push(("elevation.png", elevation_png(lap, title, timing)?));
+    }
+    Ok(files)
+}
+
+/// Where each sector of `lap` begins, as (node index: the start of that element, name
+/// `S1`, `S2`, …); empty for a lap of one sector (no lines are drawn for it).
+pub fn sector_nodes(lap: &Lap) -> Vec<(usize, String)> {
+    let mut out: Vec<(usize, String)> = Vec::new();
+    for (i, r) in lap.elements.iter().enumerate() {
+        if i == 0 || lap.elements[i - 1].sector != r.sector {
+            out.push((i, format!("S{}", r.sector + 1)));
+        }
+    }
+    if out.len() < 2 {
+        out.clear();
+    }
+    out
+}
+
+/// Where each sector of `lap` begins on the distance axis, m, with its name; empty for a
+/// lap of one sector.
+pub fn sector_starts_m(lap: &Lap) -> Vec<(f64, String)> {
+    sector_nodes(lap)
+        .into_iter()
+        .map(|(i, name)| (VelocityAxis::Distance.node(lap, i), name))
+        .collect()
+}
+
+/// The sector lines of a chart: a vertical line at each `x` from `y0` to `y1` (none at
+/// the chart's left edge, `x_min`), its name beside its top, and one legend entry.
+fn sector_lines<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    marks: &[(f64, String)],
+    x_min: f64,
+    (y0, y1): (f64, f64),
+) -> Result<(), String> {
+    if marks.is_empty() {
+        return Ok(());
+    }
+    let lines = marks
+        .iter()
+        .filter(|(x, _)| *x > x_min)
+        .map(|(x, _)| PathElement::new(vec![(*x, y0), (*x, y1)], SECTOR.stroke_width(2)));
+    chart
+        .draw_series(lines)
+        .map_err(err)?
+        .label("sector line")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], SECTOR.stroke_width(2)));
+    let style = font(TICK_PX)
+        .color(&SECTOR)
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Top,
+        ));
+    let names = marks
+        .iter()
+        .map(|(x, name)| Text::new(format!(" {name}"), (*x, y1), style.clone()));
+    chart.draw_series(names).map_err(err)?;
+    Ok(())
 }
 
 /// The timing phrase of a plotted lap that is the whole of what is timed: `lap 49.045 s`.

@@ -245,10 +245,103 @@ fn mark_start(chart: &mut MapChart, track: &Track) -> Result<(), String> {
     Ok(())
 }
 
+/// The sector lines across the track, each named beside it (`S2`, `S3`, …: the first
+/// starts at the start mark); nothing on a track of one sector.
+fn mark_sectors(chart: &mut MapChart, track: &Track) -> Result<(), String> {
+    let starts = track.sector_starts_m();
+    if starts.len() < 2 {
+        return Ok(());
+    }
+    let xr = chart.x_range();
+    let plot_w = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
+    let half_m = 16.0 * (xr.end - xr.start) / plot_w;
+    let mut first = 0;
+    for (sector, _) in starts.iter().skip(1) {
+        let Some(e) =
+            (first..track.elements.len()).find(|&e| track.elements[e].road.sector == *sector)
+        else {
+            continue;
+        };
+        first = e;
+        let (a, b) = (track.element_start(e), track.elements[e].end);
+        let d = (b - a) / (b - a).norm().max(1e-12);
+        let n = nalgebra::Vector2::new(-d.y, d.x) * half_m;
+        let (p, q) = (a + n, a - n);
+        chart
+            .draw_series([PathElement::new(
+                vec![(p.x, p.y), (q.x, q.y)],
+                super::SECTOR.stroke_width(4),
+            )])
+            .map_err(err)?;
+        // The name beyond the line's left end, clear of the track.
+        let style = font(AXIS_PX)
+            .color(&super::SECTOR)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let t = a + n * 2.2;
+        chart
+            .draw_series([Text::new(format!("S{}", sector + 1), (t.x, t.y), style)])
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The highest and lowest points of a track with height, each marked (a triangle up,
+/// one down) and labelled with its height above the start.
+fn mark_heights(chart: &mut MapChart, track: &Track) -> Result<(), String> {
+    if !track.has_height() {
+        return Ok(());
+    }
+    let by_z = |a: &&crate::track::Element, b: &&crate::track::Element| {
+        a.road.z_end_m.total_cmp(&b.road.z_end_m)
+    };
+    let (Some(hi), Some(lo)) = (
+        track.elements.iter().max_by(by_z),
+        track.elements.iter().min_by(by_z),
+    ) else {
+        return Ok(());
+    };
+    let plot_x = chart.plotting_area().get_pixel_range().0;
+    for (e, up) in [(hi, true), (lo, false)] {
+        // A high or low point at the start's own height is the start mark's.
+        if e.road.z_end_m.abs() < 0.05 {
+            continue;
+        }
+        let at = (e.end.x, e.end.y);
+        let tri = if up {
+            vec![(0, -12), (-10, 8), (10, 8)]
+        } else {
+            vec![(0, 12), (-10, -8), (10, -8)]
+        };
+        // The label above a high point, below a low one, on the side with room.
+        let right = chart.backend_coord(&at).0 + LABEL_ROOM_PX <= plot_x.end;
+        let hpos = if right { HPos::Left } else { HPos::Right };
+        let vpos = if up { VPos::Bottom } else { VPos::Top };
+        let offset = (if right { 12 } else { -12 }, if up { -12 } else { 12 });
+        let style = font(TICK_PX).pos(Pos::new(hpos, vpos));
+        let text = format!(
+            "{} {:+.1} m",
+            if up { "high" } else { "low" },
+            e.road.z_end_m
+        );
+        chart
+            .draw_series([EmptyElement::at(at)
+                + Polygon::new(tri, BLACK.filled())
+                + Text::new(text, offset, style)])
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
 /// The track coloured by average speed per element, with a colour bar in m/s; titled
-/// "`title` — speed on track, `timing`" (see [`super::all`]).
+/// "`title` — speed on track, `timing`" (see [`super::all`]). The sector lines are
+/// drawn across it, and on a track with height its climb is in the title and its highest
+/// and lowest points are marked.
 pub fn track_speed_png(lap: &Lap, track: &Track, title: &str, timing: &str) -> Result<Vec<u8>> {
-    let caption = format!("{title} — speed on track, {timing}");
+    let climb = match track.has_height() {
+        true => format!(", climb {:.1} m", track.road_summary().climb_m),
+        false => String::new(),
+    };
+    let caption = format!("{title} — speed on track, {timing}{climb}");
     let w = fitted_width(track, BAR_PX, &caption);
     render_map(w, |root| {
         let (map, bar) = root.split_horizontally(w - BAR_PX);
@@ -264,6 +357,8 @@ pub fn track_speed_png(lap: &Lap, track: &Track, title: &str, timing: &str) -> R
             )
             .map_err(err)?;
         direction_arrows(&mut chart, track)?;
+        mark_sectors(&mut chart, track)?;
+        mark_heights(&mut chart, track)?;
         mark_start(&mut chart, track)?;
         colour_bar(&bar, lo, hi)
     })

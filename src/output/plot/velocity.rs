@@ -1,5 +1,6 @@
 //! Speed against distance, time or element number (thesis §2.7.1, fig. 3-2 to 3-9), with
-//! the segment boundaries and the apexes marked.
+//! the segment boundaries and the apexes marked, and the sector lines where the lap has
+//! more than one sector.
 
 use super::{err, font, legend, render, Area, APEX, BOUNDARY, LINE, LOGGED};
 use crate::error::Result;
@@ -28,7 +29,7 @@ impl VelocityAxis {
     }
 
     /// Where node `i` (the start of element `i`, or the end of the lap) lies on the axis.
-    fn node(self, lap: &Lap, i: usize) -> f64 {
+    pub(super) fn node(self, lap: &Lap, i: usize) -> f64 {
         let before = |get: fn(&crate::lap::ElementResult) -> f64| {
             if i == 0 {
                 0.0
@@ -123,6 +124,11 @@ fn draw(
         .map_err(err)?
         .label("segment boundary")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BOUNDARY.stroke_width(2)));
+    let sectors: Vec<(f64, String)> = super::sector_nodes(lap)
+        .into_iter()
+        .map(|(i, name)| (axis.node(lap, i), name))
+        .collect();
+    super::sector_lines(&mut chart, &sectors, 0.0, (0.0, v_max))?;
     let speed: Vec<(f64, f64)> = std::iter::once((0.0, lap.elements[0].v_in_mps))
         .chain(
             lap.elements
