@@ -44,7 +44,8 @@ pub enum Command {
     Sensitivity(SensitivityArgs),
     /// Run regression cases from a file; exit 1 when a lap time moved (for CI).
     Check(CheckArgs),
-    /// Import a track and check it: write track.csv (x_m, y_m, distance_m, radius_m) and,
+    /// Import a track and check it: write track.csv (x_m, y_m, distance_m, radius_m and the
+    /// road's z_m, grade_pct, bank_deg, grip_factor, sector) and,
     /// for a course map, the extraction plots; print length, layout and tightest radius.
     Track(TrackCmdArgs),
     /// Compare a simulated lap with a logged one: correlation, RMSE, lap times; --fit

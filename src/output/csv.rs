@@ -5,8 +5,19 @@ use crate::lap::Lap;
 use crate::stint::PackRow;
 use crate::track::Track;
 
-/// Columns of `track.csv` (`lapsim track`), in order.
-pub const TRACK_COLUMNS: [&str; 4] = ["x_m", "y_m", "distance_m", "radius_m"];
+/// Columns of `track.csv` (`lapsim track`), in order: the point's, then the road's
+/// (issue 17) as in `velocity.csv`. Never reorder, only append.
+pub const TRACK_COLUMNS: [&str; 9] = [
+    "x_m",
+    "y_m",
+    "distance_m",
+    "radius_m",
+    "z_m",
+    "grade_pct",
+    "bank_deg",
+    "grip_factor",
+    "sector",
+];
 
 /// Column names, in order. Scripts depend on them: never reorder, only append.
 pub const VELOCITY_COLUMNS: [&str; 32] = [
@@ -241,7 +252,9 @@ fn push_digits(buf: &mut Vec<u8>, m: u64, decimals: usize) {
 
 /// The processed centre line: one row per point, from the start (a circuit's first point
 /// is not repeated), with the distance from the start and the radius there (the radius of
-/// the element ending at the point; the start takes the first element's).
+/// the element ending at the point; the start takes the first element's), and the road:
+/// the height of the point above the start, and the grade, bank, grip factor and sector
+/// (from 1) of the element ending there (the start: the first element's).
 pub fn track_csv(track: &Track) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::with_capacity(track.elements.len() * 48));
     let mut buf = Vec::with_capacity(32);
@@ -249,16 +262,28 @@ pub fn track_csv(track: &Track) -> Vec<u8> {
     let n = track.elements.len();
     let rows = if track.closed { n } else { n + 1 };
     for k in 0..rows {
-        let (p, d, r) = if k == 0 {
-            (track.start, 0.0, track.elements[0].radius_m())
+        let (p, d, e, z) = if k == 0 {
+            (track.start, 0.0, &track.elements[0], 0.0)
         } else {
             let e = &track.elements[k - 1];
-            (e.end, e.end_distance_m, e.radius_m())
+            (e.end, e.end_distance_m, e, e.road.z_end_m)
         };
-        for (v, decimals) in [(p.x, 4), (p.y, 4), (d, 4), (r, 4)] {
+        let road = &e.road;
+        for (v, decimals) in [
+            (p.x, 4),
+            (p.y, 4),
+            (d, 4),
+            (e.radius_m(), 4),
+            (z, 4),
+            (road.grade_pct(), 4),
+            (road.bank_rad().to_degrees(), 4),
+            (road.grip_factor(), 4),
+        ] {
             w.write_field(num(&mut buf, v, decimals))
                 .expect("in-memory CSV");
         }
+        w.write_field((road.sector + 1).to_string())
+            .expect("in-memory CSV");
         w.write_record(None::<&[u8]>).expect("in-memory CSV");
     }
     w.into_inner().expect("in-memory CSV")

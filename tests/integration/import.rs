@@ -43,7 +43,10 @@ fn track_writes_the_points_csv_and_a_summary() {
     let tightest = json["tightest_radius_m"].as_f64().unwrap();
     let csv = std::fs::read_to_string(out.join("track.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), "x_m,y_m,distance_m,radius_m");
+    assert_eq!(
+        lines.next().unwrap(),
+        "x_m,y_m,distance_m,radius_m,z_m,grade_pct,bank_deg,grip_factor,sector"
+    );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();

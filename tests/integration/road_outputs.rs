@@ -367,6 +367,20 @@ fn lapsim_track_reports_the_sectors_and_a_level_road() {
     assert_eq!(sectors[1]["end_m"], json["length_m"]);
     let s1 = sectors[1]["start_m"].as_f64().unwrap();
     assert!((400.0..401.0).contains(&s1), "{s1}");
+    // track.csv: the point's columns, then the road's, level, with the sector of the
+    // element ending at each point (the start: the first's).
+    let (header, rows) = read_csv(&out.join("track.csv"));
+    assert_eq!(header[..4], ["x_m", "y_m", "distance_m", "radius_m"]);
+    assert_eq!(header[4..], ROAD_COLUMNS);
+    for row in &rows {
+        assert_eq!(
+            [num(&row[4]), num(&row[5]), num(&row[6]), num(&row[7])],
+            [0.0, 0.0, 0.0, 1.0]
+        );
+        let d = num(&row[2]);
+        let expect = if d <= s1 + 1e-3 { "1" } else { "2" };
+        assert_eq!(row[8], expect, "at {d} m");
+    }
     let road = &json["road"];
     for key in ["climb_m", "steepest_grade_pct", "max_bank_deg"] {
         assert_eq!(road[key], 0.0, "{key}");

@@ -36,10 +36,12 @@ pub fn delta_png(cmp: &Comparison, title: &str, sectors: &[(f64, String)]) -> Re
             .build_cartesian_2d(d0..d1, (lo - pad)..(hi + pad))
             .map_err(err)?;
         super::mesh(&mut chart, "Distance [m]", "Time delta [s]")?;
+        // The sectors the trace reaches; one begun before its first sample is named at
+        // the left edge.
         let inside: Vec<(f64, String)> = sectors
             .iter()
-            .filter(|(x, _)| (d0..=d1).contains(x))
-            .cloned()
+            .filter(|(x, _)| *x <= d1)
+            .map(|(x, name)| (x.max(d0), name.clone()))
             .collect();
         super::sector_lines(&mut chart, &inside, d0, (lo - pad, hi + pad))?;
         chart

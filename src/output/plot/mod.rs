@@ -255,12 +255,15 @@ fn mesh<'a, DB: DrawingBackend + 'a>(
         .map_err(err)
 }
 
-/// A tick label: whole numbers without decimals (element 200, 100 m), others with one.
+/// A tick label: whole numbers without decimals (element 200, 100 m), tenths with one,
+/// others with two (a time delta's 0.05 s steps are not all labelled 0.1).
 fn tick(v: &f64) -> String {
     if (v - v.round()).abs() < 1e-9 {
         format!("{v:.0}")
-    } else {
+    } else if (10.0 * v - (10.0 * v).round()).abs() < 1e-9 {
         format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
     }
 }
 
