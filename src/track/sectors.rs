@@ -184,23 +184,27 @@ impl RoadSummary {
         if level {
             return None;
         }
-        let grip = if self.min_grip_factor == self.max_grip_factor {
-            format!("grip factor {:.2}", self.min_grip_factor)
-        } else {
-            format!(
-                "grip factor {:.2} to {:.2}",
-                self.min_grip_factor, self.max_grip_factor
-            )
-        };
-        Some(format!(
-            "climb {:.1} m (heights {:+.1} to {:+.1} m), grades {:+.1} to {:+.1} %, bank up to {:.1}°, {grip}",
-            self.climb_m,
-            self.min_z_m,
-            self.max_z_m,
-            self.min_grade_pct,
-            self.max_grade_pct,
-            self.max_bank_deg.abs(),
-        ))
+        let mut parts: Vec<String> = Vec::new();
+        if self.climb_m != 0.0 || self.descent_m != 0.0 || self.steepest_grade_pct != 0.0 {
+            parts.push(format!(
+                "climb {:.1} m (heights {:+.1} to {:+.1} m), grades {:+.1} to {:+.1} %",
+                self.climb_m, self.min_z_m, self.max_z_m, self.min_grade_pct, self.max_grade_pct
+            ));
+        }
+        if self.max_bank_deg != 0.0 {
+            parts.push(format!("bank up to {:.1}°", self.max_bank_deg.abs()));
+        }
+        if self.min_grip_factor != 1.0 || self.max_grip_factor != 1.0 {
+            parts.push(if self.min_grip_factor == self.max_grip_factor {
+                format!("grip factor {:.2}", self.min_grip_factor)
+            } else {
+                format!(
+                    "grip factor {:.2} to {:.2}",
+                    self.min_grip_factor, self.max_grip_factor
+                )
+            });
+        }
+        Some(parts.join(", "))
     }
 }
 
@@ -276,7 +280,17 @@ mod tests {
         assert!((r.max_grade_pct - 5.0).abs() < 1e-9 && (r.min_grade_pct + 5.0).abs() < 1e-9);
         assert!((r.max_bank_deg - 0.1f64.to_degrees()).abs() < 1e-9);
         assert_eq!((r.min_grip_factor, r.max_grip_factor), (0.8, 1.0));
-        assert!(r.text().unwrap().contains("climb 2.0 m"));
+        assert_eq!(
+            r.text().unwrap(),
+            "climb 2.0 m (heights -1.0 to +2.0 m), grades -5.0 to +5.0 %, bank up to 5.7°, grip factor 0.80 to 1.00"
+        );
+        // Only what is not neutral is said.
+        let mut grip = straight();
+        grip.elements[10].road = Road::new(0.0, 0.0, 0.0, 0.9);
+        assert_eq!(
+            grip.road_summary().text().unwrap(),
+            "grip factor 0.90 to 1.00"
+        );
         let flat = straight();
         assert!(!flat.has_height());
         assert_eq!(flat.road_summary().text(), None);

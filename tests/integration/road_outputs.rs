@@ -404,3 +404,74 @@ fn lapsim_track_reports_the_sectors_and_a_level_road() {
         "a level road has no road line: {text}"
     );
 }
+
+/// The speed cap of the rpm limit: v = rpm/60 · 2π r / G.
+fn cap_mps(car: &lapsim::car::CarSpec) -> f64 {
+    car.powertrain.max_rpm / 60.0 * std::f64::consts::TAU * car.tire.radius_m
+        / car.powertrain.gear_ratio.unwrap()
+}
+
+#[test]
+fn a_sector_driven_at_the_rpm_cap_takes_its_length_over_the_cap_speed() {
+    // On the 1000 m straight the car reaches its rpm cap in under 100 m and holds it: the
+    // second half is driven at the cap, so its sector time is 500 m / v_cap, by hand.
+    let car = my20();
+    let track = shipped("top_speed")
+        .with_sector_starts(&[0.0, 500.0])
+        .unwrap();
+    let lap = lapsim::simulate(&car, &track, &RunOptions::default()).unwrap();
+    let s = &lap.sectors()[1];
+    assert_eq!(s.name, "S2");
+    assert!((s.start_m - 500.0).abs() < 1e-6 && (s.end_m - 1000.0).abs() < 1e-6);
+    let v = cap_mps(&car);
+    assert!((s.min_speed_mps - v).abs() < 1e-6 && (s.max_speed_mps - v).abs() < 1e-6);
+    let expect_s = (s.end_m - s.start_m) / v;
+    assert!(
+        (s.time_s - expect_s).abs() < 1e-6,
+        "{} vs {expect_s}",
+        s.time_s
+    );
+    let s1 = &lap.sectors()[0];
+    assert!(s1.time_s > 500.0 / v, "the first sector starts from rest");
+}
+
+#[test]
+fn the_run_summary_has_a_road_line_and_the_json_its_climb_on_a_hill() {
+    let car = my20();
+    let track = hill();
+    let lap = lapsim::simulate(&car, &track, &RunOptions::default()).unwrap();
+    let info = lapsim::output::summary::RunInfo {
+        car: car.name.clone(),
+        track: track.name.clone(),
+        start: "standing",
+        closed: false,
+        element_length_m: 0.5,
+        tolerance_mps: 1e-3,
+        overrides: vec![],
+        lap_time_error_s: 0.0,
+        lap_tolerance_s: None,
+        lap_time_geometry_s: None,
+        fuel: None,
+        vehicle_model: "single_mass",
+        accumulator: None,
+        road: track.road_summary(),
+    };
+    let text = lapsim::output::summary::text(&lap, &info);
+    // 500 m up at 3 % and back down: 500 sin(atan 0.03) = 14.99 m of climb.
+    assert!(
+        text.contains(
+            "road          climb 15.0 m (heights +0.0 to +15.0 m), grades -3.0 to +3.0 %"
+        ),
+        "{text}"
+    );
+    assert!(!text.contains("sectors"), "one sector: no table\n{text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&lapsim::output::summary::json_text(&lap, &info)).unwrap();
+    let climb = json["road"]["climb_m"].as_f64().unwrap();
+    assert!(
+        (climb - 500.0 * 0.03f64.atan().sin()).abs() < 0.03,
+        "{climb}"
+    );
+    assert!((json["road"]["descent_m"].as_f64().unwrap() - climb).abs() < 0.03);
+    assert_eq!(json["sectors"].as_array().unwrap().len(), 1);
+}
