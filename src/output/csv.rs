@@ -5,11 +5,22 @@ use crate::lap::Lap;
 use crate::stint::PackRow;
 use crate::track::Track;
 
-/// Columns of `track.csv` (`lapsim track`), in order.
-pub const TRACK_COLUMNS: [&str; 4] = ["x_m", "y_m", "distance_m", "radius_m"];
+/// Columns of `track.csv` (`lapsim track`), in order: the point's, then the road's
+/// (issue 17) as in `velocity.csv`. Never reorder, only append.
+pub const TRACK_COLUMNS: [&str; 9] = [
+    "x_m",
+    "y_m",
+    "distance_m",
+    "radius_m",
+    "z_m",
+    "grade_pct",
+    "bank_deg",
+    "grip_factor",
+    "sector",
+];
 
 /// Column names, in order. Scripts depend on them: never reorder, only append.
-pub const VELOCITY_COLUMNS: [&str; 27] = [
+pub const VELOCITY_COLUMNS: [&str; 32] = [
     "element",
     "segment",
     "mode",
@@ -37,7 +48,23 @@ pub const VELOCITY_COLUMNS: [&str; 27] = [
     "battery_power_kw",
     "regen_kw",
     "pack_temperature_c",
+    "z_m",
+    "grade_pct",
+    "bank_deg",
+    "grip_factor",
+    "sector",
 ];
+
+/// The road's columns at the end of a velocity CSV row (issue 17), each with its
+/// decimals: height, grade, bank and grip factor (the sector, an integer, follows them).
+fn road_fields(r: &crate::lap::ElementResult) -> [(f64, usize); 4] {
+    [
+        (r.z_m, 4),
+        (r.grade_pct, 4),
+        (r.bank_deg, 4),
+        (r.grip_factor, 4),
+    ]
+}
 
 /// The accumulator's columns at the end of a velocity CSV row (issue 18), each with its
 /// decimals: the state of charge to 1e-8 (an element moves it by about 1e-4), so that
@@ -109,12 +136,12 @@ fn operating_fields(r: &crate::lap::ElementResult) -> OperatingFields {
     }
 }
 
-/// The velocity CSV of a lap without an accumulator: its last five cells empty.
+/// The velocity CSV of a lap without an accumulator: its six pack cells empty.
 pub fn velocity_csv(lap: &Lap) -> Vec<u8> {
     velocity_csv_with(lap, None)
 }
 
-/// The velocity CSV of a lap, with the accumulator along it in the last five columns where
+/// The velocity CSV of a lap, with the accumulator along it in its six columns where
 /// the car has one (`pack`: a row per element, [`crate::stint::Stint::pack`]); without,
 /// those cells are empty. Every field is a number or a mode or limit name, so none needs
 /// quoting: the rows are written directly.
@@ -161,6 +188,12 @@ pub fn velocity_csv_with(lap: &Lap, pack: Option<&[PackRow]>) -> Vec<u8> {
             }
             None => out.extend_from_slice(b",,,,,,"),
         }
+        for (v, decimals) in road_fields(r) {
+            out.push(b',');
+            push_num(&mut out, v, decimals);
+        }
+        out.push(b',');
+        push_digits(&mut out, u64::from(r.sector) + 1, 0);
         out.push(b'\n');
     }
     out
@@ -219,7 +252,9 @@ fn push_digits(buf: &mut Vec<u8>, m: u64, decimals: usize) {
 
 /// The processed centre line: one row per point, from the start (a circuit's first point
 /// is not repeated), with the distance from the start and the radius there (the radius of
-/// the element ending at the point; the start takes the first element's).
+/// the element ending at the point; the start takes the first element's), and the road:
+/// the height of the point above the start, and the grade, bank, grip factor and sector
+/// (from 1) of the element ending there (the start: the first element's).
 pub fn track_csv(track: &Track) -> Vec<u8> {
     let mut w = ::csv::Writer::from_writer(Vec::with_capacity(track.elements.len() * 48));
     let mut buf = Vec::with_capacity(32);
@@ -227,16 +262,28 @@ pub fn track_csv(track: &Track) -> Vec<u8> {
     let n = track.elements.len();
     let rows = if track.closed { n } else { n + 1 };
     for k in 0..rows {
-        let (p, d, r) = if k == 0 {
-            (track.start, 0.0, track.elements[0].radius_m())
+        let (p, d, e, z) = if k == 0 {
+            (track.start, 0.0, &track.elements[0], 0.0)
         } else {
             let e = &track.elements[k - 1];
-            (e.end, e.end_distance_m, e.radius_m())
+            (e.end, e.end_distance_m, e, e.road.z_end_m)
         };
-        for (v, decimals) in [(p.x, 4), (p.y, 4), (d, 4), (r, 4)] {
+        let road = &e.road;
+        for (v, decimals) in [
+            (p.x, 4),
+            (p.y, 4),
+            (d, 4),
+            (e.radius_m(), 4),
+            (z, 4),
+            (road.grade_pct(), 4),
+            (road.bank_rad().to_degrees(), 4),
+            (road.grip_factor(), 4),
+        ] {
             w.write_field(num(&mut buf, v, decimals))
                 .expect("in-memory CSV");
         }
+        w.write_field((road.sector + 1).to_string())
+            .expect("in-memory CSV");
         w.write_record(None::<&[u8]>).expect("in-memory CSV");
     }
     w.into_inner().expect("in-memory CSV")
@@ -303,6 +350,12 @@ mod tests {
                     }
                 }
             }
+            for (v, decimals) in road_fields(r) {
+                w.write_field(num(&mut buf, v, decimals))
+                    .expect("in-memory CSV");
+            }
+            w.write_field((r.sector + 1).to_string())
+                .expect("in-memory CSV");
             w.write_record(None::<&[u8]>).expect("in-memory CSV");
         }
         w.into_inner().expect("in-memory CSV")

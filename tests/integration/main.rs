@@ -68,6 +68,8 @@ mod readme;
 /// The road under the car (issue 17): grade, banking, crests, grip patches by hand.
 mod road_combined;
 mod road_physics;
+/// The road's outputs (issue 17): velocity.csv's road columns, sectors, elevation.png.
+mod road_outputs;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.
