@@ -174,6 +174,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         log: None,
         notes,
         position_noise_m: None,
+        surface: None,
     })
 }
 

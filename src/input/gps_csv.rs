@@ -9,9 +9,33 @@ use super::ImportOptions;
 use crate::error::{Error, Result};
 use crate::logged::SpeedLog;
 use crate::track::gps::{self, LapSplit, LatLon, GATE_HALF_WIDTH_M};
-use crate::track::source::{ChannelKind, CurvatureChannel, Geometry, TrackSource};
+use crate::track::source::{
+    ChannelKind, CurvatureChannel, Geometry, RoadSample, SurfaceSource, TrackSource,
+};
 use nalgebra::Point2;
 use std::path::{Path, PathBuf};
+
+/// Altitude column names, best first (lower case; `(ft)` or `_ft` in feet, else metres).
+const ALTITUDE: [&str; 18] = [
+    "alt",
+    "altitude",
+    "gps altitude",
+    "height_m",
+    "alt_m",
+    "altitude_m",
+    "elevation",
+    "elevation_m",
+    "z_m",
+    "alt (m)",
+    "altitude (m)",
+    "altitude [m]",
+    "gps altitude (m)",
+    "gps altitude [m]",
+    "gps_altitude_m",
+    "alt_ft",
+    "altitude (ft)",
+    "gps altitude (ft)",
+];
 
 /// Latitude column names, best first (lower case).
 const LAT: [&str; 10] = [
@@ -257,6 +281,8 @@ struct Sample {
     speed_mps: Option<f64>,
     /// The curvature channel, SI.
     channel: Option<f64>,
+    /// Height, bank, grip and sector, where the log has them.
+    road: RoadSample,
 }
 
 /// Read a GPS log: fixes projected to metres, rows without a fix, glitches and standstill
@@ -329,6 +355,14 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
     } else {
         format!("latitude {lat_name} and longitude {lon_name} read as degrees")
     });
+    let road_cols = {
+        let mut c = table.road_columns(&ALTITUDE, false);
+        // Only the road's bank: a logger's `bank` is the car's roll.
+        c.bank_deg = table.column(&["bank_deg"]);
+        c
+    };
+    let mut labels = super::xy_csv::SectorLabels::default();
+    let mut no_altitude = 0usize;
     let mut samples: Vec<Sample> = Vec::with_capacity(raw.len());
     for &(line, lat, lon, row) in &raw {
         let fix = LatLon {
@@ -363,12 +397,26 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
                 .filter(|v| v.is_finite())
                 .map(|v| v * c.factor)
         });
+        let road = if road_cols.any() {
+            // A fix without its altitude (an empty cell) has no height.
+            let mut cols = road_cols;
+            if let Some((c, _)) = cols.z {
+                if row.cells.get(c).is_none_or(|v| v.is_empty()) {
+                    cols.z = None;
+                    no_altitude += 1;
+                }
+            }
+            table.road_sample(row, &cols, &mut labels, Point2::origin())?
+        } else {
+            RoadSample::default()
+        };
         samples.push(Sample {
             line,
             fix,
             time_s,
             speed_mps,
             channel,
+            road,
         });
     }
     if let Some((line, what)) = &first_no_fix {
@@ -394,6 +442,18 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
         notes.push(format!(
             "time column {} is not a time in every row: not used",
             table.column_name(c)
+        ));
+    }
+    if let Some((c, f)) = road_cols.z {
+        notes.push(format!(
+            "heights from column {} in {}{}",
+            table.column_name(c),
+            if f == 1.0 { "m" } else { "ft" },
+            if no_altitude > 0 {
+                format!(" ({no_altitude} fixes without one)")
+            } else {
+                String::new()
+            }
         ));
     }
     let points = gps::project(&samples.iter().map(|s| s.fix).collect::<Vec<_>>());
@@ -535,6 +595,14 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
         }),
         speed_mps: speed_mps.map(|v| keep.iter().map(|&i| v[i]).collect()),
         time_s: time_s.map(|t| keep.iter().map(|&i| t[i]).collect()),
+        road: road_cols.any().then(|| {
+            keep.iter()
+                .map(|&i| RoadSample {
+                    at: points[i],
+                    ..samples[i].road
+                })
+                .collect()
+        }),
         points_m: moving_pts,
         split,
         notes,
@@ -579,6 +647,8 @@ pub struct GpsLog {
     pub split: LapSplit,
     /// What was assumed and dropped so far.
     pub notes: Vec<String>,
+    /// Height, bank, grip and sector at each moving sample, where the log has them.
+    pub road: Option<Vec<RoadSample>>,
 }
 
 /// A curvature channel of a GPS log, at each moving sample.
@@ -621,6 +691,7 @@ impl GpsLog {
             channel,
             split,
             mut notes,
+            road,
         } = self;
         let fail = |message: String| Error::Track {
             source_name: path.display().to_string(),
@@ -796,6 +867,16 @@ impl GpsLog {
                 Geometry::Laps(laps)
             }
         };
+        // The road, from every pass of the line the geometry uses.
+        let surface = road.map(|r| {
+            let mut passes = vec![r[range.clone()].to_vec()];
+            if closed == Some(true) {
+                for &(_, a, b) in &other_spans {
+                    passes.push(r[a..b].to_vec());
+                }
+            }
+            SurfaceSource::Points(passes)
+        });
         Ok(TrackSource {
             name,
             geometry,
@@ -803,6 +884,7 @@ impl GpsLog {
             log,
             notes,
             position_noise_m: None,
+            surface,
         })
     }
 }

@@ -163,6 +163,7 @@ pub fn from_bytes(
         log: None,
         notes: notes.clone(),
         position_noise_m: Some(found.position_noise_px * m_per_px),
+        surface: None,
     };
     let mut m_per_px = match scale {
         Scale::MetresPerPixel(m) => m,

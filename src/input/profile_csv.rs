@@ -7,7 +7,8 @@
 use super::xy_csv::Table;
 use super::ImportOptions;
 use crate::error::{Error, Result};
-use crate::track::source::{Geometry, TrackSource};
+use crate::track::source::{Geometry, SurfaceSource, TrackSource};
+use crate::track::surface::{steps_from_samples, Surface};
 use crate::track::MAX_ELEMENTS;
 use std::path::Path;
 
@@ -25,6 +26,16 @@ const CURVATURE: [&str; 5] = [
     "kappa",
     "kappa_radpm",
     "curvature [1/m]",
+];
+
+/// Column names of heights in curvature tables, m.
+const ELEVATION: [&str; 6] = [
+    "elevation_m",
+    "elevation",
+    "z_m",
+    "height_m",
+    "elevation [m]",
+    "z",
 ];
 
 /// A profile closes on itself when its heading turns by ±360° within this, rad, and
@@ -70,8 +81,17 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         }
     };
     let (mut distance_m, mut curvature_1pm) = (Vec::new(), Vec::new());
+    let road = table.road_columns(&ELEVATION, false);
+    let mut labels = super::xy_csv::SectorLabels::default();
+    let mut samples = Vec::new();
     for row in &table.rows {
         let d = table.number(row, d_col)?;
+        if road.any() {
+            samples.push((
+                d,
+                table.road_sample(row, &road, &mut labels, nalgebra::Point2::origin())?,
+            ));
+        }
         let k = table.number(row, k_col)?;
         if let Some(&last) = distance_m.last() {
             if d <= last {
@@ -121,6 +141,30 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         circuit_m: last_m + steps[steps.len() / 2],
     };
     check_length(path, None, lengths.open_m)?;
+    let surface = road.any().then(|| {
+        let pick =
+            |f: &dyn Fn(&crate::track::source::RoadSample) -> Option<f64>| -> Vec<(f64, f64)> {
+                samples
+                    .iter()
+                    .filter_map(|(d, r)| f(r).map(|v| (*d, v)))
+                    .collect()
+            };
+        let sectors: Vec<(f64, u32)> = samples
+            .iter()
+            .filter_map(|(d, r)| r.sector.map(|k| (*d, k)))
+            .collect();
+        let heights = pick(&|r| r.z_m);
+        SurfaceSource::Distance(Surface {
+            heights: if heights.is_empty() {
+                Vec::new()
+            } else {
+                vec![heights]
+            },
+            bank_deg: pick(&|r| r.bank_deg),
+            grip: steps_from_samples(&pick(&|r| r.grip_factor)),
+            sectors: steps_from_samples(&sectors),
+        })
+    });
     Ok(profile_source(
         table.name(),
         distance_m,
@@ -128,6 +172,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         lengths,
         opts.closed,
         notes,
+        surface,
     ))
 }
 
@@ -164,6 +209,7 @@ pub(crate) fn profile_source(
     lengths: Lengths,
     closed: Option<bool>,
     mut notes: Vec<String>,
+    surface: Option<SurfaceSource>,
 ) -> TrackSource {
     let unsigned = curvature_1pm.iter().all(|&k| k >= 0.0);
     let closed = closed.unwrap_or_else(|| {
@@ -197,6 +243,7 @@ pub(crate) fn profile_source(
         log: None,
         notes,
         position_noise_m: None,
+        surface,
     }
 }
 

@@ -6,7 +6,8 @@ use super::profile_csv::{check_length, profile_source, Lengths};
 use super::xy_csv::Table;
 use super::ImportOptions;
 use crate::error::{Error, Result};
-use crate::track::source::TrackSource;
+use crate::track::source::{SurfaceSource, TrackSource};
+use crate::track::surface::Surface;
 use std::path::Path;
 
 const TYPE: [&str; 4] = ["type", "segment", "kind", "section"];
@@ -66,6 +67,10 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
     let radius_col = table.column(&RADIUS);
     let (mut distance_m, mut curvature_1pm) = (Vec::new(), Vec::new());
     let mut start_m = 0.0;
+    let road = table.road_columns(&[], true);
+    let mut labels = super::xy_csv::SectorLabels::default();
+    let mut surface = Surface::default();
+    let mut heights = vec![(0.0, 0.0)];
     for row in &table.rows {
         let kind = match row.cells.get(type_col).map(|c| c.to_ascii_lowercase()) {
             Some(t) if t == "straight" => SegmentKind::Straight,
@@ -96,6 +101,29 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         };
         check_length(path, Some(row.line), start_m + length)?;
         let edge = EDGE_M.min(0.25 * length);
+        if road.any() {
+            let r = table.road_sample(row, &road, &mut labels, nalgebra::Point2::origin())?;
+            if let Some(c) = road.grade_pct {
+                let z0 = heights[heights.len() - 1].1;
+                heights.push((
+                    start_m + length,
+                    z0 + table.grade_pct(row, c)? / 100.0 * length,
+                ));
+            }
+            if let Some(b) = r.bank_deg {
+                // On a turn, positive banks into it.
+                let b = if kind == SegmentKind::Right { -b } else { b };
+                surface
+                    .bank_deg
+                    .extend([(start_m + edge, b), (start_m + length - edge, b)]);
+            }
+            if let Some(g) = r.grip_factor {
+                surface.grip.push((start_m, g));
+            }
+            if let Some(k) = r.sector {
+                surface.sectors.push((start_m, k));
+            }
+        }
         distance_m.extend([start_m + edge, start_m + length - edge]);
         curvature_1pm.extend([curvature, curvature]);
         start_m += length;
@@ -111,6 +139,9 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         open_m: start_m,
         circuit_m: start_m,
     };
+    if heights.len() > 1 {
+        surface.heights = vec![heights];
+    }
     Ok(profile_source(
         table.name(),
         distance_m,
@@ -118,5 +149,6 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         lengths,
         opts.closed,
         Vec::new(),
+        road.any().then_some(SurfaceSource::Distance(surface)),
     ))
 }

@@ -1,35 +1,151 @@
-//! Generated-track files (the thesis' debugging map creator): TOML pieces → [`Track`].
+//! Generated-track files (the thesis' debugging map creator): TOML pieces → [`Track`],
+//! with what lies under each piece (`grade_pct`, `grade_end_pct`, `z_m`, `bank_deg`,
+//! `grip_factor`) and `[[sector]]` lines (issue 17).
 
 use super::text::{invalid, parse_toml, read_text};
 use super::TrackOptions;
+use crate::car::InvalidKey;
 use crate::error::{Error, Result};
-use crate::track::generate::TrackSpec;
+use crate::track::generate::{PieceRoad, SectorSpec, TrackSpec, ROAD_KEYS};
+use crate::track::surface::{Surface, SurfaceFit};
 use crate::track::Track;
+use serde::Deserialize;
 use std::path::Path;
+
+/// A generated track read: the track (with its road), the road as a surface by distance
+/// (for a rebuild), and what [`Track::with_surface`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    /// The track.
+    pub track: Track,
+    /// What lies along it, `None`: a level track.
+    pub surface: Option<Surface>,
+    /// What the road came to.
+    pub fit: Option<SurfaceFit>,
+}
 
 /// Read a track TOML and build its elements at the requested element length.
 pub fn load(path: &Path, opts: &TrackOptions) -> Result<Track> {
-    parse(path, &read_text(path)?, opts)
+    Ok(load_generated(path, opts)?.track)
+}
+
+/// [`load`], with the road beside the track.
+pub fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Generated> {
+    parse_generated(path, &read_text(path)?, opts)
 }
 
 /// [`load`] from the file's text; `path` is used in messages only.
 pub fn parse(path: &Path, text: &str, opts: &TrackOptions) -> Result<Track> {
-    let spec: TrackSpec = parse_toml(path, text)?;
-    spec.validate().map_err(|bad| invalid(path, text, bad))?;
-    if spec.points_m.is_none() {
-        // Pieces: elements cut at the joins, from the exact geometry.
-        return spec
-            .track(opts.element_length_m)
-            .map_err(|bad| invalid(path, text, bad));
+    Ok(parse_generated(path, text, opts)?.track)
+}
+
+/// The spec, the road keys of each piece and the sectors: the road keys are taken out of
+/// the pieces before the shape is read (whose unknown keys are still refused).
+fn read_spec(path: &Path, text: &str) -> Result<(TrackSpec, Vec<PieceRoad>, Vec<SectorSpec>)> {
+    let mut table: toml::Table = parse_toml(path, text)?;
+    let mut roads = Vec::new();
+    let mut any = false;
+    if let Some(toml::Value::Array(pieces)) = table.get_mut("piece") {
+        for (i, p) in pieces.iter_mut().enumerate() {
+            let mut road = toml::Table::new();
+            if let toml::Value::Table(t) = p {
+                for k in ROAD_KEYS {
+                    if let Some(v) = t.remove(k) {
+                        road.insert(k.to_string(), v);
+                        any = true;
+                    }
+                }
+            }
+            let r = PieceRoad::deserialize(toml::Value::Table(road)).map_err(|e| {
+                invalid(
+                    path,
+                    text,
+                    InvalidKey {
+                        key: format!("piece[{}]", i + 1),
+                        message: super::text::plain(e.message()),
+                    },
+                )
+            })?;
+            roads.push(r);
+        }
     }
-    let points = spec
-        .points(opts.element_length_m)
+    let sectors = match table.remove("sector") {
+        Some(v) => {
+            any = true;
+            Vec::<SectorSpec>::deserialize(v).map_err(|e| {
+                invalid(
+                    path,
+                    text,
+                    InvalidKey {
+                        key: "sector".into(),
+                        message: format!(
+                            "{} (expected [[sector]] tables with start_m and an optional name)",
+                            super::text::plain(e.message())
+                        ),
+                    },
+                )
+            })?
+        }
+        None => Vec::new(),
+    };
+    let spec: TrackSpec = if any {
+        TrackSpec::deserialize(toml::Value::Table(table)).map_err(|e| Error::Parse {
+            path: path.into(),
+            line: None,
+            message: super::text::plain(e.message()),
+        })?
+    } else {
+        parse_toml(path, text)?
+    };
+    if !any {
+        roads.clear();
+    }
+    Ok((spec, roads, sectors))
+}
+
+/// [`load_generated`] from the file's text.
+pub fn parse_generated(path: &Path, text: &str, opts: &TrackOptions) -> Result<Generated> {
+    let (spec, roads, sectors) = read_spec(path, text)?;
+    spec.validate().map_err(|bad| invalid(path, text, bad))?;
+    let surface = spec
+        .surface(&roads, &sectors, opts.element_length_m)
         .map_err(|bad| invalid(path, text, bad))?;
-    Track::from_points(&spec.name, &points, spec.closed).map_err(|e| match e {
+    let track = if spec.points_m.is_none() {
+        // Pieces: elements cut at the joins, from the exact geometry.
+        spec.track(opts.element_length_m)
+            .map_err(|bad| invalid(path, text, bad))?
+    } else {
+        let points = spec
+            .points(opts.element_length_m)
+            .map_err(|bad| invalid(path, text, bad))?;
+        Track::from_points(&spec.name, &points, spec.closed).map_err(|e| named(path, e))?
+    };
+    let Some(surface) = surface else {
+        return Ok(Generated {
+            track,
+            surface: None,
+            fit: None,
+        });
+    };
+    let (track, fit) = track
+        .with_surface(&surface)
+        .map_err(|message| Error::Track {
+            source_name: path.display().to_string(),
+            message,
+        })?;
+    Ok(Generated {
+        track,
+        surface: Some(surface),
+        fit,
+    })
+}
+
+fn named(path: &Path, e: Error) -> Error {
+    match e {
         Error::Track { message, .. } => Error::Track {
             source_name: path.display().to_string(),
             message,
         },
         other => other,
-    })
+    }
 }

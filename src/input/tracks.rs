@@ -190,7 +190,8 @@ pub fn load(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
 /// A generated track: used as sampled from its exact geometry, unless it is to be
 /// smoothed, reversed or closed differently, when it goes through the common build.
 fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
-    let track = track_toml::load(path, opts).map_err(|e| sidecar_hint(path, e))?;
+    let generated = track_toml::load_generated(path, opts).map_err(|e| sidecar_hint(path, e))?;
+    let track = generated.track;
     let points = track.points();
     let mut source = TrackSource {
         name: track.name.clone(),
@@ -199,6 +200,7 @@ fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
         log: None,
         notes: Vec::new(),
         position_noise_m: None,
+        surface: generated.surface.map(source::SurfaceSource::Distance),
     };
     let mut processing = processing(opts, &sidecar::Found::default())?;
     // Exact geometry: auto has nothing to take out.
@@ -217,9 +219,10 @@ fn load_generated(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
             built: Built {
                 track,
                 points_m: points,
-                notes: Vec::new(),
+                notes: generated.fit.iter().map(|f| f.note()).collect(),
                 log: None,
                 fit: None,
+                surface: generated.fit,
             },
             map: None,
         });
@@ -376,6 +379,18 @@ fn check_smoothing(s: f64) -> std::result::Result<f64, String> {
 
 /// The same line driven the other way: a circuit keeps its start point.
 pub fn reversed(mut source: TrackSource) -> TrackSource {
+    if let Some(surface) = &source.surface {
+        let length_m = match &source.geometry {
+            source::Geometry::Points(p) => crate::track::resample::length_m(
+                p,
+                source.closed == Some(true) || source::detect_closed(p),
+            ),
+            source::Geometry::Curvature { length_m, .. } => *length_m,
+            // Samples at points are placed where they lie: the length does not matter.
+            _ => 0.0,
+        };
+        source.surface = Some(surface.reversed(length_m));
+    }
     match &mut source.geometry {
         source::Geometry::Points(p) => {
             p.reverse();

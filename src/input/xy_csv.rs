@@ -5,7 +5,7 @@
 
 use super::ImportOptions;
 use crate::error::{Error, Result};
-use crate::track::source::{Geometry, TrackSource};
+use crate::track::source::{Geometry, RoadSample, SurfaceSource, TrackSource};
 use crate::track::MAX_COORDINATE_M;
 use nalgebra::Point2;
 use std::path::{Path, PathBuf};
@@ -41,12 +41,19 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
             (0, 1)
         }
     };
+    let road = table.road_columns(&Z, false);
+    let mut labels = SectorLabels::default();
     let mut points = Vec::with_capacity(table.rows.len());
+    let mut samples = Vec::new();
     for row in &table.rows {
-        points.push(Point2::new(
+        let p = Point2::new(
             table.coordinate_m(row, x_col)?,
             table.coordinate_m(row, y_col)?,
-        ));
+        );
+        points.push(p);
+        if road.any() {
+            samples.push(table.road_sample(row, &road, &mut labels, p)?);
+        }
     }
     Ok(TrackSource {
         name: table.name(),
@@ -55,6 +62,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         log: None,
         notes,
         position_noise_m: None,
+        surface: road.any().then(|| SurfaceSource::Points(vec![samples])),
     })
 }
 
@@ -262,5 +270,163 @@ impl Table {
                 &format!("a coordinate at most {MAX_COORDINATE_M:e} m from the origin"),
             ))
         }
+    }
+}
+
+/// Column names of heights in x/y lines and curvature tables, m.
+pub(crate) const Z: [&str; 6] = ["z_m", "z", "elevation_m", "height_m", "z [m]", "z (m)"];
+/// Column names of bank, degrees (positive: the road falls to the left).
+pub(crate) const BANK: [&str; 3] = ["bank_deg", "bank [deg]", "banking_deg"];
+/// Column names of the grip factor.
+pub(crate) const GRIP: [&str; 2] = ["grip_factor", "grip"];
+/// Column names of the sector.
+pub(crate) const SECTOR: [&str; 2] = ["sector", "sector_id"];
+
+/// The third-dimension columns a table has (each optional), with the factor of the
+/// height column to metres.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct RoadColumns {
+    pub z: Option<(usize, f64)>,
+    pub grade_pct: Option<usize>,
+    pub bank_deg: Option<usize>,
+    pub grip_factor: Option<usize>,
+    pub sector: Option<usize>,
+}
+
+impl RoadColumns {
+    /// Whether the table has any.
+    pub fn any(&self) -> bool {
+        self.z.is_some()
+            || self.grade_pct.is_some()
+            || self.bank_deg.is_some()
+            || self.grip_factor.is_some()
+            || self.sector.is_some()
+    }
+}
+
+/// Sector labels as a table writes them (`1`, `S2`, `sector 3`), numbered from 0 in the
+/// order they first appear.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct SectorLabels(Vec<String>);
+
+impl SectorLabels {
+    /// The number of `label`.
+    pub fn number(&mut self, label: &str) -> u32 {
+        match self.0.iter().position(|l| l == label) {
+            Some(i) => i as u32,
+            None => {
+                self.0.push(label.to_string());
+                (self.0.len() - 1) as u32
+            }
+        }
+    }
+}
+
+impl Table {
+    /// The third-dimension columns among `z_names` (heights, m, or with a unit in the
+    /// name: `(ft)`), `grade_pct` (where `grade` is true), bank, grip and sector.
+    pub(crate) fn road_columns(&self, z_names: &[&str], grade: bool) -> RoadColumns {
+        let z = self.column(z_names).map(|c| {
+            let name = self.lower()[c].clone();
+            let feet = name.contains("(ft)") || name.contains("[ft]") || name.ends_with("_ft");
+            (c, if feet { 0.3048 } else { 1.0 })
+        });
+        RoadColumns {
+            z,
+            grade_pct: if grade {
+                self.column(&["grade_pct", "grade [%]", "grade (%)"])
+            } else {
+                None
+            },
+            bank_deg: self.column(&BANK),
+            grip_factor: self.column(&GRIP),
+            sector: self.column(&SECTOR),
+        }
+    }
+
+    /// The third dimension of `row` at `at`: each present column read and checked (a
+    /// height within 10 km, a grade within ±30 %, a bank within ±45°, a grip factor above
+    /// 0 and at most 2), or an error naming the line, the column and what was expected.
+    pub(crate) fn road_sample(
+        &self,
+        row: &Row,
+        cols: &RoadColumns,
+        labels: &mut SectorLabels,
+        at: Point2<f64>,
+    ) -> Result<RoadSample> {
+        use crate::track::surface::{MAX_BANK_DEG, MAX_GRADE, MAX_GRIP_FACTOR};
+        let within = |col: usize, lo: f64, hi: f64, expected: &str| -> Result<f64> {
+            let v = row
+                .cells
+                .get(col)
+                .and_then(|c| c.parse::<f64>().ok())
+                .filter(|v| v.is_finite() && *v >= lo && *v <= hi);
+            v.ok_or_else(|| self.bad_cell(row, col, expected))
+        };
+        let z_m = match cols.z {
+            Some((c, f)) => {
+                Some(f * within(c, -1.0e4 / f, 1.0e4 / f, "a height within 10 km (m)")?)
+            }
+            None => None,
+        };
+        let bank_deg = match cols.bank_deg {
+            Some(c) => Some(within(
+                c,
+                -MAX_BANK_DEG,
+                MAX_BANK_DEG,
+                &format!("a bank within ±{MAX_BANK_DEG}° (degrees, positive falling to the left)"),
+            )?),
+            None => None,
+        };
+        let grip_factor = match cols.grip_factor {
+            Some(c) => {
+                let g = within(
+                    c,
+                    f64::MIN_POSITIVE,
+                    MAX_GRIP_FACTOR,
+                    &format!("a grip factor above 0 and at most {MAX_GRIP_FACTOR}"),
+                )?;
+                Some(g)
+            }
+            None => None,
+        };
+        let sector = match cols.sector {
+            Some(c) => match row.cells.get(c).map(|s| s.trim()).filter(|s| !s.is_empty()) {
+                Some(label) => Some(labels.number(label)),
+                None => return Err(self.bad_cell(row, c, "a sector (a number or a name)")),
+            },
+            None => None,
+        };
+        if let Some(c) = cols.grade_pct {
+            within(
+                c,
+                -100.0 * MAX_GRADE,
+                100.0 * MAX_GRADE,
+                &format!("a grade within ±{:.0} %", 100.0 * MAX_GRADE),
+            )?;
+        }
+        Ok(RoadSample {
+            at,
+            z_m,
+            bank_deg,
+            grip_factor,
+            sector,
+        })
+    }
+
+    /// A cell of a grade column, %: checked as [`Table::road_sample`] does.
+    pub(crate) fn grade_pct(&self, row: &Row, col: usize) -> Result<f64> {
+        use crate::track::surface::MAX_GRADE;
+        row.cells
+            .get(col)
+            .and_then(|c| c.parse::<f64>().ok())
+            .filter(|v| v.is_finite() && v.abs() <= 100.0 * MAX_GRADE)
+            .ok_or_else(|| {
+                self.bad_cell(
+                    row,
+                    col,
+                    &format!("a grade within ±{:.0} %", 100.0 * MAX_GRADE),
+                )
+            })
     }
 }

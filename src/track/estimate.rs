@@ -477,7 +477,7 @@ fn solve(
 
 /// Solve A x = b for a symmetric positive definite band matrix given by its lower band
 /// (`a[i][k]` = A[i][i − k]), in place, O(n B²).
-fn band_cholesky_solve<const W: usize>(a: &mut [[f64; W]], mut b: Vec<f64>) -> Vec<f64> {
+pub(crate) fn band_cholesky_solve<const W: usize>(a: &mut [[f64; W]], mut b: Vec<f64>) -> Vec<f64> {
     let n = a.len();
     let bw = W - 1;
     for i in 0..n {

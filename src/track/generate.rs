@@ -439,3 +439,196 @@ mod tests {
         assert_eq!(s.points(0.5).unwrap_err().key, "closed");
     }
 }
+
+/// The keys of a `[[piece]]` table that say what lies under it (beside its shape).
+pub const ROAD_KEYS: [&str; 5] = [
+    "grade_pct",
+    "grade_end_pct",
+    "z_m",
+    "bank_deg",
+    "grip_factor",
+];
+
+/// What lies under one generated piece (issue 17): all optional.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PieceRoad {
+    /// Grade at the piece's start, % (positive uphill); constant along it unless
+    /// `grade_end_pct` is given.
+    pub grade_pct: Option<f64>,
+    /// Grade at the piece's end, %: the grade changes linearly along the piece (a vertical
+    /// curve of constant κ_v: a crest or a dip).
+    pub grade_end_pct: Option<f64>,
+    /// Height at the piece's end, m (instead of a grade: the grade that gets there).
+    pub z_m: Option<f64>,
+    /// Bank, degrees: on an arc or a sine turn, positive banks INTO the turn; on a
+    /// straight, positive falls to the left.
+    pub bank_deg: Option<f64>,
+    /// Factor on μ over the piece.
+    pub grip_factor: Option<f64>,
+}
+
+/// A `[[sector]]` table: a sector line at `start_m` (plan-view distance, m).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectorSpec {
+    /// Its name, for the reader.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Where it starts, m from the start line.
+    pub start_m: f64,
+}
+
+impl TrackSpec {
+    /// The road under the pieces (`roads`, one per piece, or none) and the sector lines:
+    /// heights at every element node of [`TrackSpec::track`] (exact: a constant grade is
+    /// linear, a vertical curve quadratic), bank and grip per piece, sectors from their
+    /// starts. `None` when nothing is given. Refuses, by key, a grade beyond ±30 %, a bank
+    /// beyond ±45°, a grip factor outside (0, 2], `z_m` beside a grade, sectors out of the
+    /// track or at one distance, and a circuit that does not end at its start's height
+    /// (within 1 m, spread along the lap).
+    pub fn surface(
+        &self,
+        roads: &[PieceRoad],
+        sectors: &[SectorSpec],
+        element_length_m: f64,
+    ) -> Result<Option<super::surface::Surface>, InvalidKey> {
+        use super::surface::{Surface, MAX_BANK_DEG, MAX_GRADE, MAX_GRIP_FACTOR};
+        let mut surface = Surface::default();
+        let total_m = match &self.points_m {
+            Some(p) => {
+                let pts: Vec<_> = p.iter().map(|&[x, y]| Point2::new(x, y)).collect();
+                super::resample::length_m(&pts, self.closed)
+            }
+            None => self.length_m(),
+        };
+        for (i, r) in roads.iter().enumerate() {
+            let key = |k: &str| format!("piece[{}].{k}", i + 1);
+            let check = |k: &str, v: Option<f64>, lo: f64, hi: f64, what: &str| match v {
+                Some(v) if !(v.is_finite() && v >= lo && v <= hi) => {
+                    Err(bad(key(k), format!("expected {what} (got {v})")))
+                }
+                _ => Ok(()),
+            };
+            let g = 100.0 * MAX_GRADE;
+            let grade_what = format!("a grade within ±{g:.0} %");
+            check("grade_pct", r.grade_pct, -g, g, &grade_what)?;
+            check("grade_end_pct", r.grade_end_pct, -g, g, &grade_what)?;
+            check("z_m", r.z_m, -1.0e4, 1.0e4, "a height within 10 km (m)")?;
+            check(
+                "bank_deg",
+                r.bank_deg,
+                -MAX_BANK_DEG,
+                MAX_BANK_DEG,
+                &format!("a bank within ±{MAX_BANK_DEG}°"),
+            )?;
+            check(
+                "grip_factor",
+                r.grip_factor,
+                f64::MIN_POSITIVE,
+                MAX_GRIP_FACTOR,
+                &format!("a grip factor above 0 and at most {MAX_GRIP_FACTOR}"),
+            )?;
+            if r.z_m.is_some() && (r.grade_pct.is_some() || r.grade_end_pct.is_some()) {
+                return Err(bad(
+                    key("z_m"),
+                    "give a piece's height at its end (z_m) or its grade (grade_pct), not both"
+                        .into(),
+                ));
+            }
+        }
+        let any = |f: &dyn Fn(&PieceRoad) -> bool| roads.iter().any(f);
+        if !roads.is_empty() && self.points_m.is_none() {
+            let heights =
+                any(&|r| r.grade_pct.is_some() || r.grade_end_pct.is_some() || r.z_m.is_some());
+            let banked = any(&|r| r.bank_deg.is_some());
+            let grip = any(&|r| r.grip_factor.is_some());
+            let mut z_nodes = vec![(0.0, 0.0)];
+            let (mut s0, mut z0) = (0.0, 0.0);
+            for (i, piece) in self.piece.iter().enumerate() {
+                let r = roads.get(i).cloned().unwrap_or_default();
+                let len = piece.length_m();
+                let (g0, g1) = match r.z_m {
+                    Some(z) => ((z - z0) / len, (z - z0) / len),
+                    None => {
+                        let g0 = r.grade_pct.unwrap_or(0.0) / 100.0;
+                        (g0, r.grade_end_pct.map_or(g0, |g| g / 100.0))
+                    }
+                };
+                if (g0.abs().max(g1.abs())) > MAX_GRADE {
+                    return Err(bad(
+                        format!("piece[{}].z_m", i + 1),
+                        format!(
+                            "climbs at {:.1} % to get there; expected at most ±{:.0} %",
+                            100.0 * g0,
+                            100.0 * MAX_GRADE
+                        ),
+                    ));
+                }
+                let count = ((len / element_length_m).round() as usize).max(1);
+                let step = len / count as f64;
+                if heights {
+                    for k in 1..=count {
+                        let u = if k == count { len } else { k as f64 * step };
+                        z_nodes.push((s0 + u, z0 + g0 * u + (g1 - g0) * u * u / (2.0 * len)));
+                    }
+                }
+                if banked {
+                    let b = r.bank_deg.unwrap_or(0.0)
+                        * match piece {
+                            Piece::Straight { .. } => 1.0,
+                            Piece::Arc { turn, .. } | Piece::Sine { turn, .. } => turn.sign(),
+                        };
+                    surface.bank_deg.extend([(s0, b), (s0 + len, b)]);
+                }
+                if grip {
+                    surface.grip.push((s0, r.grip_factor.unwrap_or(1.0)));
+                }
+                z0 += g0 * len + 0.5 * (g1 - g0) * len;
+                s0 += len;
+            }
+            if heights {
+                if self.closed && z0.abs() > MAX_CLOSING_GAP_M {
+                    return Err(bad(
+                        "closed".into(),
+                        format!(
+                            "the pieces end {z0:.2} m {} where they began, more than {MAX_CLOSING_GAP_M} m: a circuit must end at its start's height",
+                            if z0 > 0.0 { "above" } else { "below" }
+                        ),
+                    ));
+                }
+                surface.heights = vec![z_nodes];
+            }
+        }
+        let mut starts: Vec<(usize, f64)> = sectors
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (i, s.start_m))
+            .collect();
+        for &(i, s) in &starts {
+            if !(s.is_finite() && s >= 0.0 && s < total_m) {
+                return Err(bad(
+                    format!("sector[{}].start_m", i + 1),
+                    format!("expected a distance from 0 to the track's {total_m:.1} m (got {s})"),
+                ));
+            }
+        }
+        starts.sort_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some(w) = starts.windows(2).find(|w| w[1].1 == w[0].1) {
+            return Err(bad(
+                format!("sector[{}].start_m", w[1].0 + 1),
+                format!("two sectors start at {} m", w[1].1),
+            ));
+        }
+        if !starts.is_empty() {
+            let offset = u32::from(starts[0].1 > 0.0);
+            if offset == 1 {
+                surface.sectors.push((0.0, 0));
+            }
+            for (k, &(_, s)) in starts.iter().enumerate() {
+                surface.sectors.push((s, k as u32 + offset));
+            }
+        }
+        Ok((!surface.is_empty()).then_some(surface))
+    }
+}

@@ -14,6 +14,7 @@ pub mod resample;
 mod road;
 pub mod smooth;
 pub mod source;
+pub mod surface;
 
 use crate::error::{Error, Result};
 use nalgebra::{Point2, Vector2};

@@ -8,6 +8,7 @@
 
 use super::resample::{length_m, resample_spline};
 use super::smooth::gaussian;
+use super::surface::{distances_along, steps_from_samples, Surface, SurfaceFit};
 use super::Track;
 use crate::error::{Error, Result};
 use crate::logged::SpeedLog;
@@ -118,6 +119,102 @@ pub struct TrackSource {
     /// m (a course map's from its scale and line, a log's from its accuracy column);
     /// `None` leaves it to the geometry estimator.
     pub position_noise_m: Option<f64>,
+    /// What lies along the line (heights, bank, grip, sectors), where the source has it;
+    /// `None`: a level road at the tyres' grip, one sector.
+    pub surface: Option<SurfaceSource>,
+}
+
+/// One sample of what lies along the line, at a point of a source's line (an absent
+/// channel is `None`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RoadSample {
+    /// Where it was taken (the source's point), m.
+    pub at: Point2<f64>,
+    /// Height, m.
+    pub z_m: Option<f64>,
+    /// Bank, degrees (positive where the road falls to the left).
+    pub bank_deg: Option<f64>,
+    /// Factor on μ.
+    pub grip_factor: Option<f64>,
+    /// Sector, from 0.
+    pub sector: Option<u32>,
+}
+
+/// What a source says lies along its line.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SurfaceSource {
+    /// Samples at points of the line, per pass (a log's laps; one for other lines): each
+    /// is placed on the built line where it lies ([`distances_along`]). Heights come from
+    /// every pass; bank, grip and sectors from the first.
+    Points(Vec<Vec<RoadSample>>),
+    /// Already by plan-view distance (curvature profiles, segment tables, generated
+    /// tracks).
+    Distance(Surface),
+}
+
+impl SurfaceSource {
+    /// The same road driven the other way along a line of plan length `length_m`.
+    pub fn reversed(&self, length_m: f64) -> SurfaceSource {
+        match self {
+            SurfaceSource::Points(passes) => SurfaceSource::Points(
+                passes
+                    .iter()
+                    .map(|p| {
+                        p.iter()
+                            .rev()
+                            .map(|r| RoadSample {
+                                bank_deg: r.bank_deg.map(|b| -b),
+                                ..*r
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            ),
+            SurfaceSource::Distance(s) => SurfaceSource::Distance(s.reversed(length_m)),
+        }
+    }
+
+    /// The surface along `track` (the built line).
+    pub fn along(&self, track: &Track) -> Surface {
+        match self {
+            SurfaceSource::Distance(s) => s.clone(),
+            SurfaceSource::Points(passes) => {
+                let mut surface = Surface::default();
+                for (k, pass) in passes.iter().enumerate() {
+                    let at: Vec<Point2<f64>> = pass.iter().map(|r| r.at).collect();
+                    let s = distances_along(track, &at);
+                    let placed: Vec<(f64, &RoadSample)> = s
+                        .iter()
+                        .zip(pass)
+                        .filter_map(|(s, r)| s.map(|s| (s, r)))
+                        .collect();
+                    surface.heights.push(
+                        placed
+                            .iter()
+                            .filter_map(|(s, r)| r.z_m.map(|z| (*s, z)))
+                            .collect(),
+                    );
+                    if k == 0 {
+                        surface.bank_deg = placed
+                            .iter()
+                            .filter_map(|(s, r)| r.bank_deg.map(|b| (*s, b)))
+                            .collect();
+                        let grip: Vec<(f64, f64)> = placed
+                            .iter()
+                            .filter_map(|(s, r)| r.grip_factor.map(|g| (*s, g)))
+                            .collect();
+                        surface.grip = steps_from_samples(&grip);
+                        let sectors: Vec<(f64, u32)> = placed
+                            .iter()
+                            .filter_map(|(s, r)| r.sector.map(|g| (*s, g)))
+                            .collect();
+                        surface.sectors = steps_from_samples(&sectors);
+                    }
+                }
+                surface
+            }
+        }
+    }
 }
 
 /// How to turn a [`TrackSource`] into elements.
@@ -221,6 +318,37 @@ pub struct Built {
     pub log: Option<SpeedLog>,
     /// What the geometry estimator chose (`None` when it did not run).
     pub fit: Option<GeometryFit>,
+    /// What the heights' fit chose and the road it found (`None`: the source has no third
+    /// dimension, and the track is level).
+    pub surface: Option<SurfaceFit>,
+}
+
+/// `track` (and the geometry fit's wider twin) with the road `surface` describes; the
+/// fit's line in the notes.
+pub fn with_surface(
+    track: Track,
+    surface: Option<&SurfaceSource>,
+    fit: &mut Option<GeometryFit>,
+    notes: &mut Vec<String>,
+) -> Result<(Track, Option<SurfaceFit>)> {
+    let Some(source) = surface else {
+        return Ok((track, None));
+    };
+    let fail = |message: String| Error::Track {
+        source_name: track.name.clone(),
+        message,
+    };
+    let (built, found) = track.with_surface(&source.along(&track)).map_err(fail)?;
+    if let Some(f) = fit.as_mut() {
+        f.wider = f
+            .wider
+            .take()
+            .and_then(|w| w.with_surface(&source.along(&w)).ok().map(|x| x.0));
+    }
+    if let Some(found) = &found {
+        notes.push(found.note());
+    }
+    Ok((built, found))
 }
 
 /// A line is a circuit when it ends where it began: the gap between its last and first
@@ -507,6 +635,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
         log,
         mut notes,
         position_noise_m,
+        surface,
     } = source;
     let fail = |message: String| Error::Track {
         source_name: name.clone(),
@@ -526,12 +655,16 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             out_notes.push(note);
                         }
                         let points_m = built.0.points();
+                        let mut fit = Some(built.1);
+                        let (track, surface) =
+                            with_surface(built.0, surface.as_ref(), &mut fit, &mut out_notes)?;
                         return Ok(Built {
-                            track: built.0,
+                            track,
                             points_m,
                             notes: out_notes,
                             log,
-                            fit: Some(built.1),
+                            fit,
+                            surface,
                         });
                     }
                     Err(why) => notes.push(format!("{why}: curvature from the positions instead")),
@@ -769,11 +902,13 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     if let Some(note) = super::smooth::spike_note(&track, p.smoothing.gaussian_m()) {
         notes.push(note);
     }
+    let (track, surface) = with_surface(track, surface.as_ref(), &mut fit, &mut notes)?;
     Ok(Built {
         track,
         points_m: points,
         notes,
         log,
         fit,
+        surface,
     })
 }

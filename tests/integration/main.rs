@@ -65,6 +65,7 @@ mod properties;
 mod raster;
 /// The README's example commands print what it shows.
 mod readme;
+mod road_sources;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.

@@ -132,6 +132,7 @@ fn loop_track() -> impl Strategy<Value = Track> {
                 log: None,
                 notes: Vec::new(),
                 position_noise_m: None,
+                surface: None,
             };
             let processing = Processing {
                 element_length_m: 0.5,

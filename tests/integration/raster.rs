@@ -310,6 +310,7 @@ fn to_track(canvas: &Canvas, ex: &Extraction) -> Built {
             log: None,
             notes: ex.notes.clone(),
             position_noise_m: None,
+            surface: None,
         },
         &Processing {
             element_length_m: ELEMENT_M,
@@ -717,6 +718,7 @@ fn raster_tum_race_lines_match_their_csv() {
                 log: None,
                 notes: vec![],
                 position_noise_m: None,
+                surface: None,
             },
             &Processing {
                 element_length_m: ELEMENT_M,
@@ -779,6 +781,7 @@ fn raster_fsae_autocross_map_is_one_course() {
             log: None,
             notes: vec![],
             position_noise_m: None,
+            surface: None,
         },
         &Processing {
             element_length_m: ELEMENT_M,

@@ -1,0 +1,445 @@
+//! The third dimension from the sources (issue 17): grades, banks, grip and sectors read
+//! from generated tracks, x/y lines, curvature tables and GPS logs, and GPS altitude
+//! smoothed into a profile.
+
+use crate::common::{lapsim, my20, rel, temp_dir, Rng};
+use lapsim::input::{load_track, TrackOptions};
+use lapsim::solver::{SolverOptions, Start};
+use lapsim::track::gps::EARTH_RADIUS_M;
+use lapsim::track::Track;
+use lapsim::RunOptions;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+fn write(dir: &str, name: &str, text: &str) -> PathBuf {
+    let p = temp_dir(dir).join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn load(path: &std::path::Path) -> Track {
+    load_track(path, &TrackOptions::default()).unwrap()
+}
+
+fn lap(track: &Track) -> lapsim::lap::Lap {
+    let opts = RunOptions {
+        solver: SolverOptions {
+            start: if track.closed {
+                Start::Flying
+            } else {
+                Start::Standing
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    lapsim::simulate(&my20(), track, &opts).unwrap()
+}
+
+fn lap_time_s(track: &Track) -> f64 {
+    lap(track).summary.lap_time_s
+}
+
+/// A standard normal deviate (sum of twelve uniforms less six).
+fn gauss(rng: &mut Rng) -> f64 {
+    (0..12).map(|_| rng.range(0.0, 1.0)).sum::<f64>() - 6.0
+}
+
+#[test]
+fn a_generated_constant_grade_reads_back_on_every_element_and_climbs_l_sin_theta() {
+    let path = write(
+        "road_grade",
+        "grade.toml",
+        "name = \"grade\"\n[[piece]]\nkind = \"straight\"\nlength_m = 400.0\ngrade_pct = 3.0\n\
+         [[piece]]\nkind = \"arc\"\nradius_m = 30.0\nangle_deg = 90.0\nturn = \"left\"\ngrade_pct = 3.0\n",
+    );
+    let t = load(&path);
+    assert!(!t.is_flat());
+    for e in &t.elements {
+        assert!(
+            (e.road.grade_pct() - 3.0).abs() < 1e-9,
+            "{}",
+            e.road.grade_pct()
+        );
+        assert!(e.road.vertical_curvature_1pm().abs() < 1e-12);
+    }
+    // Climb over the road's length L: L sin θ = L · 0.03 / √(1 + 0.03²).
+    let l = t.length_m();
+    let climb = t.elements.last().unwrap().road.z_end_m;
+    assert!(
+        (climb - l * 0.03 / (1.0f64 + 0.03 * 0.03).sqrt()).abs() < 1e-9,
+        "{climb} over {l}"
+    );
+    // The plan is the pieces' (400 m + 30 π/2 m); the road is longer by 1/cos θ.
+    let plan = 400.0 + 30.0 * std::f64::consts::FRAC_PI_2;
+    assert!(
+        (l - plan * (1.0f64 + 0.03 * 0.03).sqrt()).abs() < 1e-9,
+        "{l}"
+    );
+}
+
+#[test]
+fn a_vertical_curve_piece_has_constant_vertical_curvature() {
+    // Grade from −2 % to +4 % over 120 m plan: z'' = 0.06/120 1/m; κ_v = z''/(1+z'²)^1.5.
+    let path = write(
+        "road_dip",
+        "dip.toml",
+        "name = \"dip\"\n[[piece]]\nkind = \"straight\"\nlength_m = 120.0\ngrade_pct = -2.0\ngrade_end_pct = 4.0\n",
+    );
+    let t = load(&path);
+    let z2 = 0.06 / 120.0;
+    let mut plan = 0.0;
+    for e in &t.elements {
+        let c = e.road.grade_rad().cos();
+        let mid = plan + 0.5 * e.length_m * c;
+        plan += e.length_m * c;
+        if !(5.0..115.0).contains(&mid) {
+            continue;
+        }
+        let g = -0.02 + 0.06 * mid / 120.0;
+        assert!((e.road.grade_pct() - 100.0 * g).abs() < 1e-6);
+        let want = z2 / (1.0 + g * g).powf(1.5);
+        assert!(
+            rel(e.road.vertical_curvature_1pm(), want) < 1e-6,
+            "at {mid}"
+        );
+    }
+}
+
+/// The exact hill: 200 m level, a vertical curve to 3 % over 100 m, 1600 m at 3 %, back
+/// to level over 100 m, 200 m level (plan distances).
+const HILL: &str = "name = \"hill\"\n\
+    [[piece]]\nkind = \"straight\"\nlength_m = 200.0\n\
+    [[piece]]\nkind = \"straight\"\nlength_m = 100.0\ngrade_pct = 0.0\ngrade_end_pct = 3.0\n\
+    [[piece]]\nkind = \"straight\"\nlength_m = 1600.0\ngrade_pct = 3.0\n\
+    [[piece]]\nkind = \"straight\"\nlength_m = 100.0\ngrade_pct = 3.0\ngrade_end_pct = 0.0\n\
+    [[piece]]\nkind = \"straight\"\nlength_m = 200.0\n";
+
+/// The hill's height at plan distance `s`, m (its pieces integrated by hand).
+fn hill_z(s: f64) -> f64 {
+    let g = 0.03;
+    match s {
+        s if s <= 200.0 => 0.0,
+        s if s <= 300.0 => g * (s - 200.0).powi(2) / 200.0,
+        s if s <= 1900.0 => 1.5 + g * (s - 300.0),
+        s if s <= 2000.0 => {
+            let u = s - 1900.0;
+            49.5 + g * u - g * u * u / 200.0
+        }
+        _ => 51.0,
+    }
+}
+
+/// A 10 Hz GPS log of the hill driven at 20 m/s along a heading of 30° north of east at
+/// 42° N, its altitude 250 m + the hill + white noise of `sigma_m`.
+fn hill_log(sigma_m: f64, seed: u64) -> String {
+    let mut rng = Rng::new(seed);
+    let (lat0, lon0, heading) = (42.0f64, -84.0f64, 30f64.to_radians());
+    let mut s = String::from("time_s,lat,lon,GPS Altitude\n");
+    let n = 2200 / 2;
+    for i in 0..=n {
+        let d = 2.0 * i as f64;
+        let (x, y) = (d * heading.cos(), d * heading.sin());
+        let lat = lat0 + (y / EARTH_RADIUS_M).to_degrees();
+        let lon = lon0 + (x / (EARTH_RADIUS_M * lat0.to_radians().cos())).to_degrees();
+        let z = 250.0 + hill_z(d) + sigma_m * gauss(&mut rng);
+        writeln!(s, "{:.1},{lat:.10},{lon:.10},{z:.2}", 0.1 * i as f64).unwrap();
+    }
+    s
+}
+
+#[test]
+fn the_hill_closed_form_is_the_generated_hill() {
+    let t = load(&write("road_hill", "hill.toml", HILL));
+    let mut plan = 0.0;
+    for e in &t.elements {
+        plan += e.length_m * e.road.grade_rad().cos();
+        assert!((e.road.z_end_m - hill_z(plan)).abs() < 1e-6, "at {plan}");
+    }
+}
+
+#[test]
+fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
+    let exact = load(&write("road_hill_exact", "hill.toml", HILL));
+    let exact_s = lap_time_s(&exact);
+    for sigma_m in [1.0, 2.0, 3.0] {
+        for seed in 1..=3u64 {
+            let path = write("road_hill_gps", "hill.csv", &hill_log(sigma_m, seed));
+            let loaded = lapsim::input::tracks::load(&path, &TrackOptions::default()).unwrap();
+            let fit = loaded.built.surface.clone().expect("heights were read");
+            assert!(
+                rel(fit.noise_m, sigma_m) < 0.25,
+                "σ {sigma_m}: estimated {}",
+                fit.noise_m
+            );
+            let t = &loaded.built.track;
+            // On the hill, away from its vertical curves by more than the fit's reach.
+            let mut plan = 0.0;
+            let mut worst: f64 = 0.0;
+            for e in &t.elements {
+                let mid = plan + 0.5 * e.length_m * e.road.grade_rad().cos();
+                plan += e.length_m * e.road.grade_rad().cos();
+                if (700.0..1500.0).contains(&mid) {
+                    worst = worst.max((e.road.grade_pct() - 3.0).abs());
+                }
+            }
+            assert!(
+                worst < 0.3,
+                "σ {sigma_m} seed {seed}: grade off by {worst:.3} %-points"
+            );
+            let got_s = lap_time_s(t);
+            assert!(
+                rel(got_s, exact_s) < 0.005,
+                "σ {sigma_m} seed {seed}: {got_s} s against {exact_s} s"
+            );
+            assert!((fit.climb_m - 51.0).abs() < 5.0, "climb {}", fit.climb_m);
+            eprintln!(
+                "σ {sigma_m} m seed {seed}: noise {:.2} m, bandwidth {:.0} m, worst grade {worst:.3} %-pt, lap {got_s:.3} s vs {exact_s:.3} s ({:+.3} %), climb {:.1} m",
+                fit.noise_m,
+                fit.bandwidth_m,
+                100.0 * (got_s / exact_s - 1.0),
+                fit.climb_m
+            );
+        }
+    }
+}
+
+/// An x/y table of `track`'s points, with `extra` columns (header, value per row).
+fn xy_table(track: &Track, extra: &[(&str, &dyn Fn(usize) -> String)]) -> String {
+    let mut s = String::from("x_m,y_m");
+    for (h, _) in extra {
+        write!(s, ",{h}").unwrap();
+    }
+    s.push('\n');
+    for (i, p) in track.points().iter().enumerate() {
+        write!(s, "{:.6},{:.6}", p.x, p.y).unwrap();
+        for (_, f) in extra {
+            write!(s, ",{}", f(i)).unwrap();
+        }
+        s.push('\n');
+    }
+    s
+}
+
+#[test]
+fn neutral_columns_give_the_level_lap() {
+    let shipped = crate::common::shipped("autocross");
+    // x/y line.
+    let plain = load(&write(
+        "road_neutral_xy0",
+        "a.csv",
+        &xy_table(&shipped, &[]),
+    ));
+    let neutral = load(&write(
+        "road_neutral_xy1",
+        "a.csv",
+        &xy_table(
+            &shipped,
+            &[
+                ("z_m", &|_| "12.5".into()),
+                ("bank_deg", &|_| "0".into()),
+                ("grip_factor", &|_| "1.0".into()),
+                ("sector", &|_| "S1".into()),
+            ],
+        ),
+    ));
+    assert!(neutral.is_flat());
+    assert!(rel(lap_time_s(&neutral), lap_time_s(&plain)) < 1e-9);
+    // Generated pieces.
+    let pieces = "name = \"n\"\n[[piece]]\nkind = \"straight\"\nlength_m = 60.0\n\
+        [[piece]]\nkind = \"arc\"\nradius_m = 12.0\nangle_deg = 120.0\nturn = \"right\"\n";
+    let neutral_pieces = "name = \"n\"\n[[sector]]\nstart_m = 0.0\n[[piece]]\nkind = \"straight\"\nlength_m = 60.0\ngrade_pct = 0.0\ngrip_factor = 1.0\n\
+        [[piece]]\nkind = \"arc\"\nradius_m = 12.0\nangle_deg = 120.0\nturn = \"right\"\nbank_deg = 0.0\nz_m = 0.0\n";
+    let a = load(&write("road_neutral_t0", "a.toml", pieces));
+    let b = load(&write("road_neutral_t1", "b.toml", neutral_pieces));
+    assert_eq!(a.elements, b.elements);
+    assert!(rel(lap_time_s(&b), lap_time_s(&a)) < 1e-9);
+    // Curvature table.
+    let profile = |extra: bool| {
+        let mut s = String::from(if extra {
+            "distance_m,curvature_1pm,elevation_m,bank_deg,grip_factor,sector\n"
+        } else {
+            "distance_m,curvature_1pm\n"
+        });
+        for i in 0..400 {
+            let d = 0.5 * i as f64;
+            let k = if (60.0..120.0).contains(&d) {
+                0.05
+            } else {
+                0.0
+            };
+            write!(s, "{d},{k}").unwrap();
+            if extra {
+                s.push_str(",3.0,0,1,1");
+            }
+            s.push('\n');
+        }
+        s
+    };
+    let p0 = load(&write("road_neutral_p0", "p.csv", &profile(false)));
+    let p1 = load(&write("road_neutral_p1", "p.csv", &profile(true)));
+    assert!(p1.is_flat());
+    assert!(rel(lap_time_s(&p1), lap_time_s(&p0)) < 1e-9);
+}
+
+#[test]
+fn bad_third_dimension_values_exit_2_naming_the_key_or_column() {
+    let shipped = crate::common::shipped("u_turn");
+    let cases: Vec<(&str, String, &str)> = vec![
+        (
+            "t.toml",
+            "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\ngrade_pct = 40.0\n".into(),
+            "piece[1].grade_pct",
+        ),
+        (
+            "t.toml",
+            "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\nbank_deg = 50.0\n".into(),
+            "piece[1].bank_deg",
+        ),
+        (
+            "t.toml",
+            "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\ngrip_factor = 0.0\n".into(),
+            "piece[1].grip_factor",
+        ),
+        (
+            "t.toml",
+            "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\ngrade_pct = 1.0\nbanking = 2.0\n".into(),
+            "banking",
+        ),
+        (
+            "t.toml",
+            "name = \"x\"\n[[sector]]\nstart_m = 80.0\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n".into(),
+            "sector[1].start_m",
+        ),
+        (
+            "a.csv",
+            xy_table(&shipped, &[("bank_deg", &|i| if i == 7 { "60".into() } else { "0".into() })]),
+            "`bank_deg`",
+        ),
+        (
+            "a.csv",
+            xy_table(&shipped, &[("grip_factor", &|i| if i == 3 { "2.5".into() } else { "1".into() })]),
+            "`grip_factor`",
+        ),
+        (
+            "a.csv",
+            xy_table(&shipped, &[("z_m", &|i| if i == 5 { "nan".into() } else { "1".into() })]),
+            "`z_m`",
+        ),
+        (
+            "s.csv",
+            "type,length_m,radius_m,grade_pct\nstraight,50,,35\n".into(),
+            "`grade_pct`",
+        ),
+    ];
+    for (k, (name, text, expected)) in cases.iter().enumerate() {
+        let dir = temp_dir(&format!("road_bad_{k}"));
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = lapsim(&[
+            "track",
+            "--track",
+            path.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name} ({expected}): {err}");
+        assert!(err.contains(expected), "{expected} not in: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    }
+}
+
+#[test]
+fn a_grip_patch_changes_the_lap_only_where_it_is() {
+    // Straight, a left arc, a straight, a right arc, a straight; the patch (factor 0.6)
+    // on the first arc from an x/y line's grip column.
+    let spec = "name = \"g\"\n[[piece]]\nkind = \"straight\"\nlength_m = 80.0\n\
+        [[piece]]\nkind = \"arc\"\nradius_m = 10.0\nangle_deg = 90.0\nturn = \"left\"\n\
+        [[piece]]\nkind = \"straight\"\nlength_m = 40.0\n\
+        [[piece]]\nkind = \"arc\"\nradius_m = 10.0\nangle_deg = 90.0\nturn = \"right\"\n\
+        [[piece]]\nkind = \"straight\"\nlength_m = 80.0\n";
+    let shape = load(&write("road_patch_t", "g.toml", spec));
+    let (arc_from, arc_to) = (80.0, 80.0 + 10.0 * std::f64::consts::FRAC_PI_2);
+    let pts = shape.points();
+    let at: Vec<f64> = std::iter::once(0.0)
+        .chain(shape.elements.iter().map(|e| e.end_distance_m))
+        .collect();
+    let plain = load(&write("road_patch0", "g.csv", &xy_table(&shape, &[])));
+    let patched = load(&write(
+        "road_patch1",
+        "g.csv",
+        &xy_table(
+            &shape,
+            &[("grip_factor", &|i| {
+                if (arc_from..arc_to).contains(&at[i]) {
+                    "0.6".into()
+                } else {
+                    "1".into()
+                }
+            })],
+        ),
+    ));
+    assert_eq!(pts.len(), at.len() - 1 + usize::from(!shape.closed));
+    // The patch covers the arc's length to within an element at each edge.
+    let patch_m: f64 = patched
+        .elements
+        .iter()
+        .filter(|e| e.road.grip_factor() == 0.6)
+        .map(|e| e.length_m)
+        .sum();
+    assert!((patch_m - (arc_to - arc_from)).abs() <= 1.0, "{patch_m}");
+    for (a, b) in plain.elements.iter().zip(&patched.elements) {
+        assert_eq!(a.length_m, b.length_m);
+        assert_eq!(a.curvature_1pm, b.curvature_1pm);
+    }
+    let (l0, l1) = (lap(&plain), lap(&patched));
+    assert!(l1.summary.lap_time_s > l0.summary.lap_time_s + 0.05);
+    // Before the braking for the first arc and after the second arc's apex (each lap's
+    // slowest point there is that arc's own limit) the speeds are the same.
+    for (a, b) in l0.elements.iter().zip(&l1.elements) {
+        let d = a.distance_m;
+        if d < 30.0 || d > arc_to + 40.0 + 10.0 * std::f64::consts::FRAC_PI_2 + 1.0 {
+            assert!(
+                (a.v_ave_mps - b.v_ave_mps).abs() < 1e-6,
+                "at {d:.1} m: {} vs {}",
+                a.v_ave_mps,
+                b.v_ave_mps
+            );
+        }
+        if (arc_from + 2.0..arc_to - 2.0).contains(&d) {
+            assert!(b.v_ave_mps < a.v_ave_mps - 0.1, "at {d:.1} m");
+        }
+    }
+}
+
+#[test]
+fn generated_sectors_and_a_banked_arc_land_on_their_elements() {
+    let path = write(
+        "road_sectors",
+        "s.toml",
+        "name = \"s\"\n[[sector]]\nname = \"S2\"\nstart_m = 50.0\n[[sector]]\nname = \"S3\"\nstart_m = 90.0\n\
+         [[piece]]\nkind = \"straight\"\nlength_m = 60.0\n\
+         [[piece]]\nkind = \"arc\"\nradius_m = 20.0\nangle_deg = 90.0\nturn = \"right\"\nbank_deg = 10.0\n",
+    );
+    let t = load(&path);
+    let mut start = 0.0;
+    for e in &t.elements {
+        let mid = start + 0.5 * e.length_m;
+        start = e.end_distance_m;
+        let want = if mid < 50.0 {
+            0
+        } else if mid < 90.0 {
+            1
+        } else {
+            2
+        };
+        assert_eq!(e.road.sector, want, "at {mid}");
+        // Banked into the right turn: the road falls to the right (negative).
+        if mid > 60.0 {
+            assert!((e.road.bank_rad().to_degrees() + 10.0).abs() < 1e-9);
+        } else {
+            assert_eq!(e.road.bank_rad(), 0.0);
+        }
+    }
+}
