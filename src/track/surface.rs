@@ -47,6 +47,9 @@ pub const MIN_HEIGHT_BANDWIDTH_M: f64 = 5.0;
 /// See [`MIN_HEIGHT_BANDWIDTH_M`].
 pub const MAX_HEIGHT_BANDWIDTH_M: f64 = 400.0;
 
+/// Grid spacing of a height fit, m (at most).
+const GRID_M: f64 = 1.0;
+
 /// The span over which the change of grade gives the vertical curvature, m.
 pub const VERTICAL_SPAN_M: f64 = 5.0;
 
@@ -346,7 +349,8 @@ fn fit_heights(nodes: &[f64], data: &[(f64, f64)], noise_m: f64, lambda: f64) ->
             }
         }
     }
-    let ridge = 1e-12 * a.iter().map(|r| r[0]).fold(0.0, f64::max).max(1e-300);
+    // A whisper of ridge (against the data's weight) keeps a stretch with no data solvable.
+    let ridge = 1e-9 * weight;
     for r in a.iter_mut() {
         r[0] += ridge;
     }
@@ -392,7 +396,30 @@ fn heights_at(
             MAX_HEIGHT_BANDWIDTH_M.max(2.0 * spacing_m),
         );
     let lambda = rho / (noise_m * noise_m) * h.powi(4);
-    let z = fit_heights(nodes, &all, noise_m, lambda);
+    // On an even grid of at most 1 m (a fraction of the bandwidth), then interpolated at
+    // the nodes: the elements' own nodes may be uneven (a corner's join cut close by).
+    // A circuit's profile is periodic: its grid runs three bandwidths on past both ends,
+    // with the data wrapped there, so its start and end are fitted from the same laps.
+    let pad = if closed { (3.0 * h).min(total) } else { 0.0 };
+    let span = total + 2.0 * pad;
+    let cells = (span / GRID_M).ceil().max(8.0) as usize;
+    let grid: Vec<f64> = (0..=cells)
+        .map(|k| span * k as f64 / cells as f64 - pad)
+        .collect();
+    let data: Vec<(f64, f64)> = if closed {
+        let mut d: Vec<(f64, f64)> = all
+            .iter()
+            .flat_map(|&(s, z)| [(s - total, z), (s, z), (s + total, z)])
+            .filter(|&(s, _)| s >= -pad && s <= total + pad)
+            .collect();
+        d.sort_by(|a, b| a.0.total_cmp(&b.0));
+        d
+    } else {
+        all.clone()
+    };
+    let fitted = fit_heights(&grid, &data, noise_m, lambda);
+    let at: Vec<(f64, f64)> = grid.iter().copied().zip(fitted).collect();
+    let z = nodes.iter().map(|&s| interpolate(&at, s, None)).collect();
     Some((z, noise_m, h, samples, used.len()))
 }
 

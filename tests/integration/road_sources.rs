@@ -162,6 +162,13 @@ fn the_hill_closed_form_is_the_generated_hill() {
 fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
     let exact = load(&write("road_hill_exact", "hill.toml", HILL));
     let exact_s = lap_time_s(&exact);
+    // The hill matters: the same straight level is over 1 % faster.
+    let level = load(&write(
+        "road_hill_level",
+        "level.toml",
+        "name = \"level\"\n[[piece]]\nkind = \"straight\"\nlength_m = 2200.0\n",
+    ));
+    assert!(lap_time_s(&level) < 0.99 * exact_s);
     for sigma_m in [1.0, 2.0, 3.0] {
         for seed in 1..=3u64 {
             let path = write("road_hill_gps", "hill.csv", &hill_log(sigma_m, seed));
@@ -441,5 +448,77 @@ fn generated_sectors_and_a_banked_arc_land_on_their_elements() {
         } else {
             assert_eq!(e.road.bank_rad(), 0.0);
         }
+    }
+}
+
+/// A point of an oval of two 200 m straights and two R 30 m half circles, `s` m along it
+/// from the middle of its lower straight (heading east, turning left).
+fn oval(s: f64) -> (f64, f64) {
+    let r = 30.0;
+    let half = std::f64::consts::PI * r;
+    let l = 400.0 + 2.0 * half;
+    let s = s.rem_euclid(l);
+    if s < 100.0 {
+        (s, 0.0)
+    } else if s < 100.0 + half {
+        let a = (s - 100.0) / r;
+        (100.0 + r * a.sin(), r - r * a.cos())
+    } else if s < 300.0 + half {
+        (100.0 - (s - 100.0 - half), 2.0 * r)
+    } else if s < 300.0 + 2.0 * half {
+        let a = (s - 300.0 - half) / r;
+        (-100.0 - r * a.sin(), r + r * a.cos())
+    } else {
+        (-100.0 + (s - 300.0 - 2.0 * half), 0.0)
+    }
+}
+
+#[test]
+fn a_circuit_logged_over_laps_with_drifting_altitude_closes_and_keeps_its_hill() {
+    let r = 30.0;
+    let l = 400.0 + 2.0 * std::f64::consts::PI * r;
+    // The hill: z = 5 sin(2π s / L), climbing 10 m a lap (steepest 5.3 %).
+    let z = |s: f64| 5.0 * (std::f64::consts::TAU * s / l).sin();
+    // The exact circuit: the oval every 0.5 m with its heights.
+    let mut exact = String::from("x_m,y_m,z_m\n");
+    let n = (l / 0.5).round() as usize;
+    for i in 0..n {
+        let s = l * i as f64 / n as f64;
+        let (x, y) = oval(s);
+        writeln!(exact, "{x:.6},{y:.6},{:.6}", z(s)).unwrap();
+    }
+    let exact = load(&write("road_oval_exact", "oval.csv", &exact));
+    assert!(exact.closed);
+    let exact_s = lap_time_s(&exact);
+    let (lat0, lon0) = (42.0f64, -84.0f64);
+    for seed in 1..=2u64 {
+        let mut rng = Rng::new(seed);
+        // 4.2 laps at 15 m/s, 10 Hz; altitude white noise 1.5 m and a drift of 0.5 m a lap.
+        let mut log = String::from("time_s,lat,lon,altitude_m\n");
+        let samples = (4.2 * l / 1.5) as usize;
+        for i in 0..samples {
+            let s = 1.5 * i as f64;
+            let (x, y) = oval(s);
+            let lat = lat0 + (y / EARTH_RADIUS_M).to_degrees();
+            let lon = lon0 + (x / (EARTH_RADIUS_M * lat0.to_radians().cos())).to_degrees();
+            let alt = 180.0 + z(s) + 0.5 * s / l + 1.5 * gauss(&mut rng);
+            writeln!(log, "{:.1},{lat:.10},{lon:.10},{alt:.2}", 0.1 * i as f64).unwrap();
+        }
+        let path = write("road_oval_gps", "oval.csv", &log);
+        let loaded = lapsim::input::tracks::load(&path, &TrackOptions::default()).unwrap();
+        let fit = loaded.built.surface.clone().unwrap();
+        let t = &loaded.built.track;
+        assert!(t.closed);
+        assert!(fit.passes >= 3, "{} passes", fit.passes);
+        assert!(rel(fit.noise_m, 1.5) < 0.25, "noise {}", fit.noise_m);
+        // Closed: the last element ends at the start's height.
+        assert!(t.elements.last().unwrap().road.z_end_m.abs() < 1e-9);
+        assert!((fit.climb_m - 10.0).abs() < 1.5, "climb {}", fit.climb_m);
+        let got_s = lap_time_s(t);
+        assert!(rel(got_s, exact_s) < 0.005, "{got_s} s against {exact_s} s");
+        eprintln!(
+            "oval seed {seed}: {} passes, noise {:.2} m, bandwidth {:.0} m, climb {:.2} m, lap {got_s:.3} s vs {exact_s:.3} s",
+            fit.passes, fit.noise_m, fit.bandwidth_m, fit.climb_m
+        );
     }
 }
