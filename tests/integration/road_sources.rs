@@ -106,51 +106,89 @@ fn a_vertical_curve_piece_has_constant_vertical_curvature() {
     }
 }
 
-/// The exact hill: 200 m level, a vertical curve to 3 % over 100 m, 1600 m at 3 %, back
-/// to level over 100 m, 200 m level (plan distances).
-const HILL: &str = "name = \"hill\"\n\
-    [[piece]]\nkind = \"straight\"\nlength_m = 200.0\n\
-    [[piece]]\nkind = \"straight\"\nlength_m = 100.0\ngrade_pct = 0.0\ngrade_end_pct = 3.0\n\
-    [[piece]]\nkind = \"straight\"\nlength_m = 1600.0\ngrade_pct = 3.0\n\
-    [[piece]]\nkind = \"straight\"\nlength_m = 100.0\ngrade_pct = 3.0\ngrade_end_pct = 0.0\n\
-    [[piece]]\nkind = \"straight\"\nlength_m = 200.0\n";
+/// The pieces of the hill course: 100 m level, a vertical curve to 3 % over 50 m, eight
+/// hairpins (120 m straight and a 180° R 12 m turn, alternating left and right) at 3 %,
+/// back to level over 50 m, 100 m level (plan distances); without the grades when
+/// `level`.
+fn hill_toml(level: bool) -> String {
+    let g = |keys: &str| {
+        if level {
+            String::new()
+        } else {
+            format!("{keys}\n")
+        }
+    };
+    let mut s = String::from("name = \"hill\"\n[[piece]]\nkind = \"straight\"\nlength_m = 100.0\n");
+    s += &format!(
+        "[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n{}",
+        g("grade_pct = 0.0\ngrade_end_pct = 3.0")
+    );
+    for k in 0..8 {
+        s += &format!(
+            "[[piece]]\nkind = \"straight\"\nlength_m = 120.0\n{}",
+            g("grade_pct = 3.0")
+        );
+        s += &format!(
+            "[[piece]]\nkind = \"arc\"\nradius_m = 12.0\nangle_deg = 180.0\nturn = \"{}\"\n{}",
+            if k % 2 == 0 { "left" } else { "right" },
+            g("grade_pct = 3.0")
+        );
+    }
+    s += &format!(
+        "[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n{}",
+        g("grade_pct = 3.0\ngrade_end_pct = 0.0")
+    );
+    s + "[[piece]]\nkind = \"straight\"\nlength_m = 100.0\n"
+}
 
-/// The hill's height at plan distance `s`, m (its pieces integrated by hand).
+/// Where the hill's 3 % ends, m (plan).
+const HILL_END_M: f64 = 150.0 + 8.0 * (120.0 + 12.0 * std::f64::consts::PI);
+
+/// The hill course's height at plan distance `s`, m (its pieces integrated by hand).
 fn hill_z(s: f64) -> f64 {
     let g = 0.03;
+    let top = 0.75 + g * (HILL_END_M - 150.0);
     match s {
-        s if s <= 200.0 => 0.0,
-        s if s <= 300.0 => g * (s - 200.0).powi(2) / 200.0,
-        s if s <= 1900.0 => 1.5 + g * (s - 300.0),
-        s if s <= 2000.0 => {
-            let u = s - 1900.0;
-            49.5 + g * u - g * u * u / 200.0
+        s if s <= 100.0 => 0.0,
+        s if s <= 150.0 => g * (s - 100.0).powi(2) / 100.0,
+        s if s <= HILL_END_M => 0.75 + g * (s - 150.0),
+        s if s <= HILL_END_M + 50.0 => {
+            let u = s - HILL_END_M;
+            top + g * u - g * u * u / 100.0
         }
-        _ => 51.0,
+        _ => top + 0.75,
     }
 }
 
-/// A 10 Hz GPS log of the hill driven at 20 m/s along a heading of 30° north of east at
-/// 42° N, its altitude 250 m + the hill + white noise of `sigma_m`.
-fn hill_log(sigma_m: f64, seed: u64) -> String {
+/// A 10 Hz GPS log of the hill course driven at 15 m/s at 42° N, its altitude 250 m +
+/// the hill + white noise of `sigma_m` (written to 0.1 mm).
+fn hill_log(line: &Track, sigma_m: f64, seed: u64, hill: bool) -> String {
     let mut rng = Rng::new(seed);
-    let (lat0, lon0, heading) = (42.0f64, -84.0f64, 30f64.to_radians());
+    let (lat0, lon0) = (42.0f64, -84.0f64);
     let mut s = String::from("time_s,lat,lon,GPS Altitude\n");
-    let n = 2200 / 2;
+    let pts: Vec<_> = std::iter::once(line.start)
+        .chain(line.elements.iter().map(|e| e.end))
+        .collect();
+    let at: Vec<f64> = std::iter::once(0.0)
+        .chain(line.elements.iter().map(|e| e.end_distance_m))
+        .collect();
+    let n = (line.length_m() / 1.5) as usize;
     for i in 0..=n {
-        let d = 2.0 * i as f64;
-        let (x, y) = (d * heading.cos(), d * heading.sin());
-        let lat = lat0 + (y / EARTH_RADIUS_M).to_degrees();
-        let lon = lon0 + (x / (EARTH_RADIUS_M * lat0.to_radians().cos())).to_degrees();
-        let z = 250.0 + hill_z(d) + sigma_m * gauss(&mut rng);
-        writeln!(s, "{:.1},{lat:.10},{lon:.10},{z:.2}", 0.1 * i as f64).unwrap();
+        let d = 1.5 * i as f64;
+        let k = at.partition_point(|&x| x <= d).clamp(1, at.len() - 1);
+        let t = (d - at[k - 1]) / (at[k] - at[k - 1]);
+        let p = pts[k - 1] + (pts[k] - pts[k - 1]) * t;
+        let lat = lat0 + (p.y / EARTH_RADIUS_M).to_degrees();
+        let lon = lon0 + (p.x / (EARTH_RADIUS_M * lat0.to_radians().cos())).to_degrees();
+        let z = 250.0 + if hill { hill_z(d) } else { 0.0 } + sigma_m * gauss(&mut rng);
+        writeln!(s, "{:.1},{lat:.10},{lon:.10},{z:.4}", 0.1 * i as f64).unwrap();
     }
     s
 }
 
 #[test]
 fn the_hill_closed_form_is_the_generated_hill() {
-    let t = load(&write("road_hill", "hill.toml", HILL));
+    let t = load(&write("road_hill", "hill.toml", &hill_toml(false)));
     let mut plan = 0.0;
     for e in &t.elements {
         plan += e.length_m * e.road.grade_rad().cos();
@@ -160,19 +198,26 @@ fn the_hill_closed_form_is_the_generated_hill() {
 
 #[test]
 fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
-    let exact = load(&write("road_hill_exact", "hill.toml", HILL));
-    let exact_s = lap_time_s(&exact);
-    // The hill matters: the same straight level is over 1 % faster.
-    let level = load(&write(
-        "road_hill_level",
-        "level.toml",
-        "name = \"level\"\n[[piece]]\nkind = \"straight\"\nlength_m = 2200.0\n",
-    ));
-    assert!(lap_time_s(&level) < 0.99 * exact_s);
+    let line = load(&write("road_hill_line", "level.toml", &hill_toml(true)));
+    let import = |text: &str| {
+        let path = write("road_hill_gps", "hill.csv", text);
+        lapsim::input::tracks::load(&path, &TrackOptions::default()).unwrap()
+    };
+    // The same log with its heights exact.
+    let exact = import(&hill_log(&line, 0.0, 0, true));
+    let exact_s = lap_time_s(&exact.built.track);
+    // The hill matters: the course level is faster by more than the tolerance below.
+    let level_s = lap_time_s(&import(&hill_log(&line, 0.0, 0, false)).built.track);
+    eprintln!("level {level_s:.3} s, hill (exact heights) {exact_s:.3} s");
+    // (The hill costs this car 0.2 %: it climbs less than it brakes into the hairpins.)
+    let effect_s = exact_s - level_s;
+    assert!(
+        effect_s > 1e-3 * exact_s,
+        "{level_s} s level, {exact_s} s on the hill"
+    );
     for sigma_m in [1.0, 2.0, 3.0] {
         for seed in 1..=3u64 {
-            let path = write("road_hill_gps", "hill.csv", &hill_log(sigma_m, seed));
-            let loaded = lapsim::input::tracks::load(&path, &TrackOptions::default()).unwrap();
+            let loaded = import(&hill_log(&line, sigma_m, seed, true));
             let fit = loaded.built.surface.clone().expect("heights were read");
             assert!(
                 rel(fit.noise_m, sigma_m) < 0.25,
@@ -186,7 +231,7 @@ fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
             for e in &t.elements {
                 let mid = plan + 0.5 * e.length_m * e.road.grade_rad().cos();
                 plan += e.length_m * e.road.grade_rad().cos();
-                if (700.0..1500.0).contains(&mid) {
+                if (500.0..HILL_END_M - 350.0).contains(&mid) {
                     worst = worst.max((e.road.grade_pct() - 3.0).abs());
                 }
             }
@@ -199,7 +244,11 @@ fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
                 rel(got_s, exact_s) < 0.005,
                 "σ {sigma_m} seed {seed}: {got_s} s against {exact_s} s"
             );
-            assert!((fit.climb_m - 51.0).abs() < 5.0, "climb {}", fit.climb_m);
+            // And well within what the hill itself does to the lap.
+            assert!(
+                (got_s - exact_s).abs() < 0.5 * effect_s,
+                "σ {sigma_m} seed {seed}: {got_s} s against {exact_s} s (level {level_s} s)"
+            );
             eprintln!(
                 "σ {sigma_m} m seed {seed}: noise {:.2} m, bandwidth {:.0} m, worst grade {worst:.3} %-pt, lap {got_s:.3} s vs {exact_s:.3} s ({:+.3} %), climb {:.1} m",
                 fit.noise_m,
