@@ -430,3 +430,51 @@ impl Table {
             })
     }
 }
+
+#[cfg(test)]
+mod road_tests {
+    use super::*;
+
+    fn table(text: &str) -> Table {
+        Table::parse(Path::new("t.csv"), text.as_bytes()).unwrap()
+    }
+
+    #[test]
+    fn road_columns_are_read_with_their_units_and_sector_labels_numbered() {
+        let t = table(
+            "x_m,y_m,Altitude (ft),Sector,grip_factor\n0,0,10,S1,1\n1,0,20,S2,0.5\n2,0,30,S1,1\n",
+        );
+        let cols = t.road_columns(&["altitude (ft)"], false);
+        let mut labels = SectorLabels::default();
+        let got: Vec<RoadSample> = t
+            .rows
+            .iter()
+            .map(|r| {
+                t.road_sample(r, &cols, &mut labels, Point2::origin())
+                    .unwrap()
+            })
+            .collect();
+        assert!((got[1].z_m.unwrap() - 6.096).abs() < 1e-12);
+        assert_eq!(
+            got.iter().map(|r| r.sector.unwrap()).collect::<Vec<_>>(),
+            vec![0, 1, 0]
+        );
+        assert_eq!(got[1].grip_factor, Some(0.5));
+        assert_eq!(got[0].bank_deg, None);
+    }
+
+    #[test]
+    fn a_bad_road_cell_names_its_line_and_column() {
+        let t = table("x_m,y_m,bank_deg\n0,0,0\n1,0,inf\n");
+        let cols = t.road_columns(&Z, false);
+        let mut labels = SectorLabels::default();
+        let err = t
+            .road_sample(&t.rows[1], &cols, &mut labels, Point2::origin())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("line 3") && err.contains("`bank_deg`"),
+            "{err}"
+        );
+    }
+}

@@ -427,6 +427,69 @@ mod tests {
         assert!(toml::from_str::<TrackSpec>(kind).is_err());
     }
 
+    fn road(grade_pct: Option<f64>, z_m: Option<f64>) -> PieceRoad {
+        PieceRoad {
+            grade_pct,
+            z_m,
+            ..PieceRoad::default()
+        }
+    }
+
+    #[test]
+    fn piece_heights_integrate_the_grades_and_a_circuit_must_come_back_down() {
+        let s = spec(
+            r#"name = "c"
+            closed = true
+            [[piece]]
+            kind = "arc"
+            radius_m = 10.0
+            angle_deg = 180.0
+            turn = "left"
+            [[piece]]
+            kind = "arc"
+            radius_m = 10.0
+            angle_deg = 180.0
+            turn = "left""#,
+        );
+        let half = 10.0 * PI;
+        // Up 2 % and down 2 %: back at the start's height.
+        let up_down = [road(Some(2.0), None), road(None, Some(0.0))];
+        let surface = s.surface(&up_down, &[], 0.5).unwrap().unwrap();
+        let z = &surface.heights[0];
+        let top = z.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert!((top - 0.02 * half).abs() < 1e-9, "{top}");
+        assert!(z.last().unwrap().1.abs() < 1e-12);
+        // Up both halves: 1.26 m above the start, refused by the key `closed`.
+        let up_up = [road(Some(2.0), None), road(Some(2.0), None)];
+        assert_eq!(s.surface(&up_up, &[], 0.5).unwrap_err().key, "closed");
+        // A height and a grade on one piece is refused by the height's key.
+        let both = [road(Some(2.0), Some(1.0)), road(None, None)];
+        assert_eq!(s.surface(&both, &[], 0.5).unwrap_err().key, "piece[1].z_m");
+    }
+
+    #[test]
+    fn sectors_number_from_zero_at_the_start_line() {
+        let s = spec(
+            r#"name = "s"
+            [[piece]]
+            kind = "straight"
+            length_m = 100.0"#,
+        );
+        let at = |m: f64| SectorSpec {
+            name: None,
+            start_m: m,
+        };
+        let surface = s.surface(&[], &[at(60.0), at(30.0)], 0.5).unwrap().unwrap();
+        assert_eq!(surface.sectors, vec![(0.0, 0), (30.0, 1), (60.0, 2)]);
+        let from_zero = s.surface(&[], &[at(0.0), at(50.0)], 0.5).unwrap().unwrap();
+        assert_eq!(from_zero.sectors, vec![(0.0, 0), (50.0, 1)]);
+        assert_eq!(
+            s.surface(&[], &[at(100.0)], 0.5).unwrap_err().key,
+            "sector[1].start_m"
+        );
+        assert!(s.surface(&[], &[], 0.5).unwrap().is_none());
+    }
+
     #[test]
     fn a_circuit_that_does_not_close_is_refused_by_key() {
         let s = spec(
