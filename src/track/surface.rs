@@ -247,6 +247,8 @@ fn interpolate(samples: &[(f64, f64)], s: f64, period: Option<f64>) -> f64 {
     }
 }
 
+/// The line through `a` and `b` at `s`, beyond them too (`b`'s value where they share a
+/// distance).
 fn lerp(a: (f64, f64), b: (f64, f64), s: f64) -> f64 {
     if b.0 - a.0 <= 0.0 {
         b.1
@@ -380,10 +382,21 @@ fn heights_at(
     let noise_m = height_noise_m(&used).unwrap_or(0.0);
     let samples = all.len();
     if noise_m <= EXACT_NOISE_M || samples < 8 {
-        let period = closed.then_some(total);
+        // Linear between samples; on a circuit on past its last (and before its first)
+        // sample along the grade there, so what does not close is the closing mismatch,
+        // spread along the lap, not a step in the last gap.
+        let n = all.len();
         let z = nodes
             .iter()
-            .map(|&s| interpolate(&all, s, period))
+            .map(|&s| {
+                if closed && n >= 2 && s > all[n - 1].0 {
+                    lerp(all[n - 2], all[n - 1], s)
+                } else if closed && n >= 2 && s < all[0].0 {
+                    lerp(all[0], all[1], s)
+                } else {
+                    interpolate(&all, s, None)
+                }
+            })
             .collect();
         return Some((z, noise_m, 0.0, samples, used.len()));
     }
@@ -767,6 +780,38 @@ mod tests {
             .sum();
         assert!((patch - 24.9).abs() <= 0.5, "{patch}");
         assert!(!u.is_flat());
+    }
+
+    #[test]
+    fn a_circuit_whose_heights_do_not_close_has_the_mismatch_spread_along_it() {
+        // A circle whose surveyed heights rise 1 m a lap besides a 3 cm wave: closed,
+        // the mismatch noted and spread evenly (no step in the last gap).
+        let t = Track::from_points("c", &crate::track::circle(50.0, 628), true).unwrap();
+        let l = t.length_m();
+        let pts = crate::track::circle(50.0, 314);
+        let s = distances_along(&t, &pts);
+        let heights = s
+            .iter()
+            .map(|s| {
+                let s = s.unwrap();
+                (s, 0.03 * (std::f64::consts::TAU * s / l).sin() + s / l)
+            })
+            .collect();
+        let (u, fit) = t
+            .with_surface(&Surface {
+                heights: vec![heights],
+                ..Surface::default()
+            })
+            .unwrap();
+        let fit = fit.unwrap();
+        assert!((fit.closing_mismatch_m - 1.0).abs() < 0.01, "{fit:?}");
+        assert!(u.elements.last().unwrap().road.z_end_m.abs() < 1e-9);
+        let steepest = u
+            .elements
+            .iter()
+            .map(|e| e.road.grade_pct().abs())
+            .fold(0.0, f64::max);
+        assert!(steepest < 0.1, "{steepest} %");
     }
 
     #[test]

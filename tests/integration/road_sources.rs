@@ -571,3 +571,41 @@ fn a_circuit_logged_over_laps_with_drifting_altitude_closes_and_keeps_its_hill()
         );
     }
 }
+
+#[test]
+fn segment_and_curvature_tables_carry_their_grades() {
+    let seg = load(&write(
+        "road_segments",
+        "s.csv",
+        "type,length_m,radius_m,grade_pct,grip_factor,sector\n\
+         straight,100,,5,1,A\nleft,31.4159,20,5,0.7,B\nstraight,100,,-5,1,B\n",
+    ));
+    let mut plan = 0.0;
+    for e in &seg.elements {
+        let c = e.road.grade_rad().cos();
+        let mid = plan + 0.5 * e.length_m * c;
+        plan += e.length_m * c;
+        let (grade, grip, sector) = if mid < 100.0 {
+            (5.0, 1.0, 0)
+        } else if mid < 131.4159 {
+            (5.0, 0.7, 1)
+        } else {
+            (-5.0, 1.0, 1)
+        };
+        assert!((e.road.grade_pct() - grade).abs() < 1e-6, "at {mid}");
+        assert_eq!(e.road.grip_factor(), grip, "at {mid}");
+        assert_eq!(e.road.sector, sector, "at {mid}");
+    }
+    // Up 5 % over 131.4 m, down 5 % over 100 m.
+    let end = seg.elements.last().unwrap().road.z_end_m;
+    assert!((end - 0.05 * 31.4159).abs() < 1e-6, "{end}");
+    let mut s = String::from("distance_m,curvature_1pm,elevation_m\n");
+    for i in 0..300 {
+        let d = 0.5 * i as f64;
+        writeln!(s, "{d},0,{}", 100.0 + 0.04 * d).unwrap();
+    }
+    let profile = load(&write("road_profile", "p.csv", &s));
+    for e in &profile.elements {
+        assert!((e.road.grade_pct() - 4.0).abs() < 1e-6);
+    }
+}
