@@ -609,3 +609,30 @@ fn segment_and_curvature_tables_carry_their_grades() {
         assert!((e.road.grade_pct() - 4.0).abs() < 1e-6);
     }
 }
+
+#[test]
+fn a_gps_log_with_neutral_road_columns_gives_the_level_lap() {
+    let line = load(&write(
+        "road_gps_neutral_line",
+        "level.toml",
+        &hill_toml(true),
+    ));
+    let log = hill_log(&line, 0.0, 0, false);
+    let strip = |with: bool| -> String {
+        log.lines()
+            .enumerate()
+            .map(|(i, l)| {
+                let (rest, _) = l.rsplit_once(',').unwrap();
+                match (with, i) {
+                    (false, _) => format!("{rest}\n"),
+                    (true, 0) => format!("{l},bank_deg,grip_factor,sector\n"),
+                    (true, _) => format!("{l},0,1,1\n"),
+                }
+            })
+            .collect()
+    };
+    let plain = load(&write("road_gps_neutral0", "l.csv", &strip(false)));
+    let neutral = load(&write("road_gps_neutral1", "l.csv", &strip(true)));
+    assert!(neutral.is_flat());
+    assert!(rel(lap_time_s(&neutral), lap_time_s(&plain)) < 1e-9);
+}
