@@ -47,26 +47,39 @@ fn read_spec(path: &Path, text: &str) -> Result<(TrackSpec, Vec<PieceRoad>, Vec<
     let mut any = false;
     if let Some(toml::Value::Array(pieces)) = table.get_mut("piece") {
         for (i, p) in pieces.iter_mut().enumerate() {
-            let mut road = toml::Table::new();
+            let mut road = PieceRoad::default();
             if let toml::Value::Table(t) = p {
                 for k in ROAD_KEYS {
-                    if let Some(v) = t.remove(k) {
-                        road.insert(k.to_string(), v);
-                        any = true;
-                    }
+                    let Some(v) = t.remove(k) else { continue };
+                    any = true;
+                    let number = match v {
+                        toml::Value::Float(x) => x,
+                        toml::Value::Integer(n) => n as f64,
+                        other => {
+                            return Err(invalid(
+                                path,
+                                text,
+                                InvalidKey {
+                                    key: format!("piece[{}].{k}", i + 1),
+                                    message: format!(
+                                        "expected a number, found {}",
+                                        other.type_str()
+                                    ),
+                                },
+                            ))
+                        }
+                    };
+                    let slot = match k {
+                        "grade_pct" => &mut road.grade_pct,
+                        "grade_end_pct" => &mut road.grade_end_pct,
+                        "z_m" => &mut road.z_m,
+                        "bank_deg" => &mut road.bank_deg,
+                        _ => &mut road.grip_factor,
+                    };
+                    *slot = Some(number);
                 }
             }
-            let r = PieceRoad::deserialize(toml::Value::Table(road)).map_err(|e| {
-                invalid(
-                    path,
-                    text,
-                    InvalidKey {
-                        key: format!("piece[{}]", i + 1),
-                        message: super::text::plain(e.message()),
-                    },
-                )
-            })?;
-            roads.push(r);
+            roads.push(road);
         }
     }
     let sectors = match table.remove("sector") {
@@ -89,10 +102,25 @@ fn read_spec(path: &Path, text: &str) -> Result<(TrackSpec, Vec<PieceRoad>, Vec<
         None => Vec::new(),
     };
     let spec: TrackSpec = if any {
-        TrackSpec::deserialize(toml::Value::Table(table)).map_err(|e| Error::Parse {
-            path: path.into(),
-            line: None,
-            message: super::text::plain(e.message()),
+        TrackSpec::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let message = super::text::plain(e.message());
+            // The line of an unknown key, where it is written once as `key =`.
+            let line = message
+                .strip_prefix("unknown field `")
+                .and_then(|m| m.split('`').next())
+                .and_then(|key| {
+                    text.lines().position(|l| {
+                        l.trim_start()
+                            .strip_prefix(key)
+                            .is_some_and(|r| r.trim_start().starts_with('='))
+                    })
+                })
+                .map(|i| i + 1);
+            Error::Parse {
+                path: path.into(),
+                line,
+                message,
+            }
         })?
     } else {
         parse_toml(path, text)?
