@@ -208,7 +208,11 @@ fn gps_altitude_with_noise_recovers_the_hill_grade_and_lap() {
     let exact_s = lap_time_s(&exact.built.track);
     // The hill matters: the course level is faster by more than the tolerance below.
     let level_s = lap_time_s(&import(&hill_log(&line, 0.0, 0, false)).built.track);
-    eprintln!("level {level_s:.3} s, hill (exact heights) {exact_s:.3} s");
+    let exact_climb_m = exact.built.surface.as_ref().unwrap().climb_m;
+    eprintln!(
+        "level {level_s:.3} s, hill (exact heights) {exact_s:.3} s, climb {exact_climb_m:.2} m"
+    );
+    assert!((exact_climb_m - hill_z(f64::INFINITY)).abs() < 1e-3);
     // (The hill costs this car 0.2 %: it climbs less than it brakes into the hairpins.)
     let effect_s = exact_s - level_s;
     assert!(
@@ -345,6 +349,12 @@ fn bad_third_dimension_values_exit_2_naming_the_key_or_column() {
         (
             "t.toml",
             "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\ngrade_pct = 40.0\n".into(),
+            "piece[1].grade_pct",
+        ),
+        (
+            "t.toml",
+            "name = \"x\"\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\ngrade_pct = \"steep\"\n"
+                .into(),
             "piece[1].grade_pct",
         ),
         (
