@@ -815,6 +815,38 @@ mod tests {
     }
 
     #[test]
+    fn points_along_a_hairpin_are_placed_on_their_own_leg() {
+        // Out 50 m along y = 0, a U turn of R 3 m, back along y = 6: a point of the way
+        // back, 6 m from the way out, lies at its distance along the line.
+        let mut pts: Vec<Point2<f64>> = (0..=100)
+            .map(|i| Point2::new(0.5 * i as f64, 0.0))
+            .collect();
+        for k in 1..19 {
+            let a = std::f64::consts::PI * k as f64 / 19.0;
+            pts.push(Point2::new(50.0 + 3.0 * a.sin(), 3.0 - 3.0 * a.cos()));
+        }
+        pts.extend((0..=100).map(|i| Point2::new(50.0 - 0.5 * i as f64, 6.0)));
+        let t = Track::from_points("u", &pts, false).unwrap();
+        let turn_m = 3.0 * std::f64::consts::PI;
+        let line: Vec<Point2<f64>> = (0..40)
+            .map(|i| Point2::new(1.0 * i as f64 + 0.3, 0.2))
+            .chain((0..40).map(|i| Point2::new(45.0 - 1.0 * i as f64, 5.8)))
+            .collect();
+        let s = distances_along(&t, &line);
+        for (k, s) in s.iter().enumerate() {
+            let s = s.unwrap();
+            let want = if k < 40 {
+                k as f64 + 0.3
+            } else {
+                50.0 + turn_m + 5.0 + (k - 40) as f64
+            };
+            assert!((s - want).abs() < 0.1, "point {k}: {s} against {want}");
+        }
+        // Beyond an open line's ends: none.
+        assert_eq!(distances_along(&t, &[Point2::new(-5.0, 0.0)]), vec![None]);
+    }
+
+    #[test]
     fn noise_of_white_heights_is_estimated() {
         // A 4 % grade plus a known noise from a fixed pseudo-random sequence.
         let mut x: u64 = 12345;
