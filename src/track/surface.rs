@@ -23,8 +23,9 @@
 //!   κ_v = z''/(1 + z'²)^{3/2} from the change of grade over [`VERTICAL_SPAN_M`] (the
 //!   elements' grades interpolated between their middles: constant inside a vertical
 //!   curve, a kink spread over the span), bank by linear interpolation at the element's
-//!   middle, grip factor and sector as steps (the value at the element's middle: a patch's
-//!   edges fall within half an element of where they are given).
+//!   middle, the grip factor as steps (the value at the element's middle: a patch's edges
+//!   fall within half an element of where they are given), the sector the one the
+//!   element starts in (as `--sectors` has it; every sector must hold an element).
 //! - **The 3-D fold** (the brief's convention): length = plan length / cos θ, curvature
 //!   = κ_plan cos² θ, `end_distance_m` re-accumulated; `end` stays the plan point.
 
@@ -631,7 +632,8 @@ impl Track {
                     mids[e]
                 ));
             }
-            let sector = step_at(&sectors, mids[e]).unwrap_or(0);
+            // An element belongs to the sector in which it starts (as `--sectors` has it).
+            let sector = step_at(&sectors, nodes[e] + 1e-9).unwrap_or(0);
             let road =
                 Road::new(theta, bank_deg.to_radians(), kv, grip_factor).at(z_nodes[e + 1], sector);
             let (length_m, curvature_1pm) = if g == 0.0 {
@@ -660,6 +662,20 @@ impl Track {
                 end: el.end,
                 road,
             });
+        }
+        let mut seen = vec![false; fit.sectors as usize];
+        for e in &elements {
+            seen[e.road.sector as usize] = true;
+        }
+        if let Some(k) = seen.iter().position(|s| !s) {
+            let at = sectors
+                .iter()
+                .find(|s| s.1 as usize == k)
+                .map_or(0.0, |s| s.0);
+            return Err(format!(
+                "the sector starting at {at} m holds no element: expected sector lines at least one element ({:.2} m) apart",
+                total / n as f64
+            ));
         }
         Ok((
             Track {

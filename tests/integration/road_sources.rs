@@ -378,6 +378,11 @@ fn bad_third_dimension_values_exit_2_naming_the_key_or_column() {
             "sector[1].start_m",
         ),
         (
+            "t.toml",
+            "name = \"x\"\n[[sector]]\nstart_m = 10.0\n[[sector]]\nstart_m = 10.2\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n".into(),
+            "holds no element",
+        ),
+        (
             "a.csv",
             xy_table(&shipped, &[("bank_deg", &|i| if i == 7 { "60".into() } else { "0".into() })]),
             "`bank_deg`",
@@ -491,15 +496,16 @@ fn generated_sectors_and_a_banked_arc_land_on_their_elements() {
     let t = load(&path);
     let mut start = 0.0;
     for e in &t.elements {
+        // An element belongs to the sector in which it starts.
         let mid = start + 0.5 * e.length_m;
-        start = e.end_distance_m;
-        let want = if mid < 50.0 {
+        let want = if start < 50.0 - 1e-6 {
             0
-        } else if mid < 90.0 {
+        } else if start < 90.0 - 1e-6 {
             1
         } else {
             2
         };
+        start = e.end_distance_m;
         assert_eq!(e.road.sector, want, "at {mid}");
         // Banked into the right turn: the road falls to the right (negative).
         if mid > 60.0 {
