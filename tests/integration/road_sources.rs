@@ -379,7 +379,7 @@ fn bad_third_dimension_values_exit_2_naming_the_key_or_column() {
         ),
         (
             "t.toml",
-            "name = \"x\"\n[[sector]]\nstart_m = 10.0\n[[sector]]\nstart_m = 10.2\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n".into(),
+            "name = \"x\"\n[[sector]]\nstart_m = 10.1\n[[sector]]\nstart_m = 10.3\n[[piece]]\nkind = \"straight\"\nlength_m = 50.0\n".into(),
             "holds no element",
         ),
         (
