@@ -121,12 +121,8 @@ impl SurfaceFit {
             format!("heights as given ({} samples)", self.samples)
         };
         format!(
-            "3-D road: {heights}; climb {:.1} m, steepest grade {:.1} %, largest bank {:.1}°, {} sector{}{}",
+            "3-D road: {heights}; climb {:.1} m{}",
             self.climb_m,
-            self.steepest_grade_pct,
-            self.largest_bank_deg,
-            self.sectors,
-            if self.sectors == 1 { "" } else { "s" },
             if self.closing_mismatch_m.abs() > 0.0 {
                 format!(
                     "; the heights closed across {:.2} m, spread along the lap",
