@@ -15,6 +15,7 @@ mod road;
 pub mod sectors;
 pub mod smooth;
 pub mod source;
+pub mod surface;
 
 use crate::error::{Error, Result};
 use nalgebra::{Point2, Vector2};

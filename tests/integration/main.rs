@@ -65,11 +65,14 @@ mod properties;
 mod raster;
 /// The README's example commands print what it shows.
 mod readme;
-/// The road under the car (issue 17): grade, banking, crests, grip patches by hand.
+/// The road under the car (issue 17) where its terms combine: a banked dip, a descent.
 mod road_combined;
-mod road_physics;
 /// The road's outputs (issue 17): velocity.csv's road columns, sectors, elevation.png.
 mod road_outputs;
+/// The road under the car (issue 17): grade, banking, crests, grip patches by hand.
+mod road_physics;
+/// The road from every source (issue 17): heights, GPS altitude, banks, grip, sectors.
+mod road_sources;
 /// Where the segments are cut does not change the lap (thesis fig. 2-8).
 mod segmentation;
 /// CSV track sources: GPS logs, x/y lines, curvature profiles, segment tables, cone maps.
