@@ -37,7 +37,8 @@ pub struct ElementResult {
     pub a_long_mps2: f64,
     /// Lateral acceleration v_ave²/R, m/s², positive turning left.
     pub a_lat_mps2: f64,
-    /// Longitudinal tyre force, m·a_long + drag, N: positive drives, negative brakes.
+    /// Longitudinal tyre force, m·a_long + drag (and rolling resistance and the grade's
+    /// pull m g sin θ), N: positive drives, negative brakes.
     pub force_n: f64,
     /// Power at the motor, kW (0 when braking).
     pub power_kw: f64,

@@ -558,7 +558,12 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         for e in 0..self.mode.len() {
             if average(e) < MIN_SPEED_MPS {
                 let el = &self.track.elements[e];
-                let why = if e == 0 {
+                let why = if self.node_cap[e].min(self.node_cap[e + 1]) < MIN_SPEED_MPS {
+                    format!(
+                        "its road at element {} ({:.1} m) is steeper (grade or bank) than its grip can hold at any speed",
+                        e, el.end_distance_m
+                    )
+                } else if e == 0 {
                     "it has no drive force from standstill (check max_power_kw and torque_curve_nm)"
                         .to_string()
                 } else {

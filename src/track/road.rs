@@ -174,9 +174,14 @@ impl Road {
 
 impl Road {
     /// Whether two neighbouring elements' roads may be merged into one element: the same
-    /// sector and grip factor (a line across which nothing jumps).
+    /// sector and grip factor, and no step in grade (0.5 %), bank (0.5°) or vertical
+    /// curvature (a 1 km radius) between them — a line across which nothing jumps.
     pub fn joins(&self, next: &Road) -> bool {
-        self.sector == next.sector && self.grip_factor == next.grip_factor
+        self.sector == next.sector
+            && self.grip_factor == next.grip_factor
+            && (self.sin_grade - next.sin_grade).abs() <= 0.005
+            && (self.sin_bank - next.sin_bank).abs() <= 0.5f64.to_radians()
+            && (self.vertical_curvature_1pm - next.vertical_curvature_1pm).abs() <= 1e-3
     }
 
     /// The road of an element made of this one (`length_m`) and the `next` one

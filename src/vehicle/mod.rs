@@ -152,6 +152,16 @@ pub trait VehicleModel {
     /// The grade's pull against the car, m g sin θ, N (negative downhill).
     fn grade_force_n(&self, road: &Road) -> f64;
 
+    /// The apex speed of a turn on a track that is level everywhere ([`OnPlane`]): the
+    /// flat road's, or lower where no speed above it can be reached on a level road (the
+    /// axle model: where its motor can no longer cover drag and rolling). On a track with
+    /// grades a descent can carry the car beyond that, so elements there use
+    /// [`VehicleModel::apex_speed_mps`].
+    #[inline]
+    fn plane_apex_mps(&self, curvature_1pm: f64) -> f64 {
+        self.apex_speed_mps(curvature_1pm, &Road::FLAT)
+    }
+
     /// Speed limit of an element of this curvature: the lower of the apex speed and the cap.
     #[inline]
     fn element_cap_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
@@ -349,6 +359,10 @@ impl VehicleModel for Vehicle {
         with_vehicle!(self, |v| v.element_cap_mps(curvature_1pm, road))
     }
     #[inline]
+    fn plane_apex_mps(&self, curvature_1pm: f64) -> f64 {
+        with_vehicle!(self, |v| v.plane_apex_mps(curvature_1pm))
+    }
+    #[inline]
     fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64 {
         with_vehicle!(self, |v| v.motor_power_w(v_mps, tyre_force_n))
     }
@@ -442,7 +456,11 @@ impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
     }
     #[inline(always)]
     fn apex_speed_mps(&self, curvature_1pm: f64, _road: &Road) -> f64 {
-        self.0.apex_speed_mps(curvature_1pm, &Road::FLAT)
+        self.0.plane_apex_mps(curvature_1pm)
+    }
+    #[inline(always)]
+    fn plane_apex_mps(&self, curvature_1pm: f64) -> f64 {
+        self.0.plane_apex_mps(curvature_1pm)
     }
     #[inline(always)]
     fn grade_force_n(&self, _road: &Road) -> f64 {
@@ -462,7 +480,9 @@ impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
     }
     #[inline(always)]
     fn element_cap_mps(&self, curvature_1pm: f64, _road: &Road) -> f64 {
-        self.0.element_cap_mps(curvature_1pm, &Road::FLAT)
+        self.0
+            .plane_apex_mps(curvature_1pm)
+            .min(self.0.speed_cap_mps())
     }
     #[inline(always)]
     fn coast_force_n(&self, v_mps: f64, _road: &Road) -> f64 {
@@ -519,9 +539,9 @@ impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
 /// The apex speed of a single mass on a road (README: the road), m/s: with u = v², the
 /// highest u reached from standstill at which (A + B u)² ≥ (C u − D)² + (E u + F)² — the grip
 /// circle μ N = A + B u holding the turn's lateral force C u − D and the drag plus the
-/// grade's pull E u + F at a_x = 0. `f64::INFINITY` where it holds at every speed. Where
-/// it cannot hold at standstill (a bank steeper than the grip) but does at speed, the top
-/// of that band; 0 where it never holds.
+/// grade's pull E u + F at a_x = 0. `f64::INFINITY` where it holds at every speed; 0 where
+/// it does not hold at standstill (a bank or grade steeper than the grip: the car slides
+/// off, an element it cannot drive).
 pub(crate) fn first_infeasible_speed(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> f64 {
     let qa = b * b - c * c - e * e;
     let qb = 2.0 * (a * b + c * d - e * f);
@@ -548,21 +568,19 @@ pub(crate) fn first_infeasible_speed(a: f64, b: f64, c: f64, d: f64, e: f64, f: 
         };
         Some((r1.min(r2), r1.max(r2)))
     };
+    if qc < 0.0 {
+        // Not held at standstill: the car slides off this road, whatever it might hold at
+        // speed (it would have to arrive faster than it can stay): the element cannot be
+        // driven.
+        return 0.0;
+    }
     let speed = |u: f64| u.max(0.0).sqrt();
-    if qc >= 0.0 {
-        match roots() {
-            // Holds from standstill to the first root at which it stops holding.
-            Some((_, r2)) if qa < 0.0 => speed(r2.min(lift_u)),
-            Some((r1, _)) if qa > 0.0 && r1 > 0.0 => speed(r1.min(lift_u)),
-            Some((r, _)) if qa == 0.0 && qb < 0.0 => speed(r.min(lift_u)),
-            _ if lift_u.is_finite() => speed(lift_u),
-            _ => f64::INFINITY,
-        }
-    } else {
-        match roots() {
-            Some((r1, r2)) if qa < 0.0 && r1 > 0.0 => speed(r2.min(lift_u)),
-            Some(_) if qa > 0.0 && lift_u.is_infinite() => f64::INFINITY,
-            _ => 0.0,
-        }
+    match roots() {
+        // Holds from standstill to the first root at which it stops holding.
+        Some((_, r2)) if qa < 0.0 => speed(r2.min(lift_u)),
+        Some((r1, _)) if qa > 0.0 && r1 > 0.0 => speed(r1.min(lift_u)),
+        Some((r, _)) if qa == 0.0 && qb < 0.0 => speed(r.min(lift_u)),
+        _ if lift_u.is_finite() => speed(lift_u),
+        _ => f64::INFINITY,
     }
 }

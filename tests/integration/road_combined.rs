@@ -112,3 +112,98 @@ fn the_axle_model_descends_a_helix_at_the_closed_form_speed() {
         "{v} m/s vs {exact} m/s"
     );
 }
+
+/// An open straight: 400 m down at `down`, then 400 m up at `up` (grades as tan θ).
+fn valley(down: f64, up: f64) -> Track {
+    let n = 1600;
+    let points: Vec<Point2<f64>> = (0..=n).map(|i| Point2::new(0.5 * i as f64, 0.0)).collect();
+    let mut track = Track::from_points("valley", &points, false).unwrap();
+    for e in &mut track.elements {
+        let grade = if e.end_distance_m <= 400.0 { down } else { up };
+        e.road = Road::new(grade.atan(), 0.0, 0.0, 1.0);
+    }
+    track
+}
+
+/// A descent carries an axle-model car beyond the speed its motor holds on the level; on
+/// the climb after it gravity and drag slow it, and nothing in a straight open course asks
+/// it to brake. (The first version capped every element at the motor's level top speed:
+/// `ev_rwd` braked at 8 kN from 43.0 to 39.1 m/s at the foot of a 15 % climb.)
+#[test]
+fn an_axle_car_never_brakes_on_a_straight_valley() {
+    for (file, down, up) in [
+        ("cars/ev_rwd.toml", -0.05, 0.15),
+        ("cars/ev_rwd.toml", -0.10, 0.0),
+        ("cars/ice_4cyl.toml", -0.05, 0.15),
+    ] {
+        let car = crate::axle_envelope::car(file);
+        let opts = RunOptions {
+            solver: SolverOptions {
+                start: Start::Standing,
+                ..SolverOptions::default()
+            },
+            ..RunOptions::default()
+        };
+        let lap = lapsim::simulate(&car, &valley(down, up), &opts).unwrap();
+        let braking: Vec<_> = lap
+            .elements
+            .iter()
+            .filter(|r| {
+                matches!(
+                    r.limit,
+                    lapsim::vehicle::Limit::Grip | lapsim::vehicle::Limit::Brake
+                )
+            })
+            .map(|r| (r.distance_m, r.v_in_mps, r.v_out_mps))
+            .collect();
+        assert!(
+            braking.is_empty(),
+            "{file} {down}/{up}: brakes at {:?}",
+            &braking[..braking.len().min(3)]
+        );
+        let fastest = lap.elements.iter().map(|r| r.v_out_mps).fold(0.0, f64::max);
+        let top = lap.elements[799].v_out_mps;
+        assert!(
+            (fastest - top).abs() < 1e-9 * top || up == 0.0,
+            "{file}: fastest {fastest} at the foot {top}"
+        );
+    }
+}
+
+/// A road the car cannot stand on (a 40° bank at half grip: tan 40° = 0.84 > 0.65) is an
+/// element it cannot drive, in both models alike, and the run says so rather than driving
+/// a speed it cannot hold.
+#[test]
+fn a_road_steeper_than_the_grip_is_refused_by_both_models() {
+    let neutral = crate::axle_envelope::car("tests/data/axle_my20_neutral.toml");
+    let road = Road::new(0.0, 40f64.to_radians(), 0.0, 0.5);
+    let point = lapsim::vehicle::PointMass::new(&my20());
+    let axle = lapsim::vehicle::AxleModel::new(&neutral);
+    use lapsim::vehicle::VehicleModel;
+    for k in [0.0, 1.0 / 30.0, -1.0 / 30.0] {
+        assert_eq!(point.apex_speed_mps(k, &road), 0.0, "k={k}");
+        assert_eq!(axle.apex_speed_mps(k, &road), 0.0, "k={k}");
+    }
+    let mut track = valley(0.0, 0.0);
+    for e in &mut track.elements[800..820] {
+        e.road = road;
+    }
+    let err = lapsim::simulate(&my20(), &track, &RunOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("steeper"), "{err}");
+}
+
+/// On a descent the axle model's rotating parts are spun up by gravity through the tyres,
+/// not by the motor: a car coasting faster downhill draws no power.
+#[test]
+fn coasting_faster_down_a_descent_draws_no_motor_power() {
+    use lapsim::vehicle::VehicleModel;
+    let car = crate::axle_envelope::car("cars/ev_rwd.toml");
+    let axle = lapsim::vehicle::AxleModel::new(&car);
+    let road = Road::new(-0.15f64.atan(), 0.0, 0.0, 1.0);
+    let v = 12.0;
+    let a = axle.coast_force_n(v, &road) / car.mass_kg;
+    assert!(a > 0.0, "{a}");
+    let force = axle.tyre_force_n(v, a, &road);
+    assert!(force.abs() < 1e-9 * car.mass_kg, "{force}");
+    assert_eq!(axle.motor_power_w(v, force), 0.0);
+}

@@ -124,19 +124,19 @@ impl AxleModel {
         (traction, motor)
     }
 
-    /// The apex speed on a road that is not flat (README: the road): the first speed, bracketed
-    /// and bisected, at which the car no longer holds the turn with
-    /// a_x = 0 (both axles their in-plane lateral share, the driven axle(s) and the motor
-    /// the drag, rolling and grade); ∞ when it holds up to the rpm limit.
+    /// The apex speed on a road that is not flat (README: the road): the first speed,
+    /// bracketed and bisected, at which the car no longer holds the turn with a_x = 0 (both
+    /// axles their in-plane lateral share, the driven axle(s) or the brakes the drag,
+    /// rolling and grade); ∞ when it holds up to the rpm limit, 0 where it does not hold
+    /// at walking pace.
     fn road_apex_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
         let g = self.eq.ground(road, curvature_1pm);
+        // Grip only: the motor's top speed on a level road is no limit where a descent
+        // carries the car beyond it (the forward steps slow it where it cannot hold).
         let holds = |v: f64| {
             let v2 = v * v;
-            let resist =
-                self.eq.drag_n(v2) + self.eq.rolling_on(v2, &g) + g.grade_n(self.eq.mass_kg);
             self.eq
                 .holds_on(v2, self.eq.lateral_on(road, v2, curvature_1pm), &g)
-                && self.gearbox.drive_force_n(v) >= resist
         };
         let cap = self.gearbox.speed_cap_mps();
         let bisect = |mut lo: f64, mut hi: f64| {
@@ -185,26 +185,9 @@ impl AxleModel {
             }
             return bisect(lo, hi);
         }
-        // Not held at walking pace (a bank steeper than the grip): the first band of speeds
-        // that is held, scanned up from there.
-        let mut v = WALK_MPS;
-        let mut held = false;
-        let mut was_held = false;
-        while v < cap {
-            let next = (v * STEP).min(cap);
-            let now = holds(next);
-            if held && !now {
-                return bisect(v, next);
-            }
-            was_held |= now;
-            held = now;
-            v = next;
-        }
-        if was_held {
-            f64::INFINITY
-        } else {
-            0.0
-        }
+        // Not held at walking pace: the car slides off this road (a bank or grade steeper
+        // than the grip), an element it cannot drive (as the single mass has it).
+        0.0
     }
 
     /// Full-throttle acceleration's two branches at (v, a_y): traction and motor, m/s².
@@ -286,12 +269,18 @@ impl VehicleModel for AxleModel {
 
     fn apex_speed_mps(&self, curvature_1pm: f64, road: &Road) -> f64 {
         if road.is_flat() {
-            self.table
-                .apex_speed_mps(curvature_1pm)
-                .min(self.motor_top_mps)
+            self.table.apex_speed_mps(curvature_1pm)
         } else {
             self.road_apex_mps(curvature_1pm, road)
         }
+    }
+
+    /// On a level track no speed above the motor's top speed on a straight is reached, so
+    /// no turn is held faster.
+    fn plane_apex_mps(&self, curvature_1pm: f64) -> f64 {
+        self.table
+            .apex_speed_mps(curvature_1pm)
+            .min(self.motor_top_mps)
     }
 
     #[inline]
@@ -310,17 +299,20 @@ impl VehicleModel for AxleModel {
     /// the rotating parts' J/r² a too (the motor spins them up; the brakes slow them).
     #[inline]
     fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
-        let inertia = if a_long_mps2 > 0.0 {
-            self.rotating_mass_kg * a_long_mps2
-        } else {
-            0.0
-        };
         let resist = if road.is_flat() {
             self.resist_n(v_mps)
         } else {
             self.resist_on(v_mps, 0.0, road).0
         };
-        self.eq.mass_kg * a_long_mps2 + resist + inertia
+        let base = self.eq.mass_kg * a_long_mps2 + resist;
+        // Only a driving motor spins the rotating parts up (a car coasting faster down a
+        // descent is sped up by gravity through the tyres).
+        let inertia = if a_long_mps2 > 0.0 && base > 0.0 {
+            self.rotating_mass_kg * a_long_mps2
+        } else {
+            0.0
+        };
+        base + inertia
     }
 
     fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
