@@ -163,6 +163,8 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
             bank_deg: pick(&|r| r.bank_deg),
             grip: steps_from_samples(&pick(&|r| r.grip_factor)),
             sectors: steps_from_samples(&sectors),
+            // A curvature table's heights may be measured: their noise is estimated.
+            heights_exact: false,
         })
     });
     Ok(profile_source(

@@ -69,7 +69,10 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
     let mut start_m = 0.0;
     let road = table.road_columns(&[], true);
     let mut labels = super::xy_csv::SectorLabels::default();
-    let mut surface = Surface::default();
+    let mut surface = Surface {
+        heights_exact: true,
+        ..Surface::default()
+    };
     let mut heights = vec![(0.0, 0.0)];
     for row in &table.rows {
         let kind = match row.cells.get(type_col).map(|c| c.to_ascii_lowercase()) {

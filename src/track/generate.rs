@@ -557,7 +557,10 @@ impl TrackSpec {
         element_length_m: f64,
     ) -> Result<Option<super::surface::Surface>, InvalidKey> {
         use super::surface::{Surface, MAX_BANK_DEG, MAX_GRADE, MAX_GRIP_FACTOR};
-        let mut surface = Surface::default();
+        let mut surface = Surface {
+            heights_exact: true,
+            ..Surface::default()
+        };
         let total_m = match &self.points_m {
             Some(p) => {
                 let pts: Vec<_> = p.iter().map(|&[x, y]| Point2::new(x, y)).collect();

@@ -78,6 +78,9 @@ pub struct Surface {
     pub grip: Vec<(f64, f64)>,
     /// Sector from each distance on, (distance m, sector from 0), by distance.
     pub sectors: Vec<(f64, u32)>,
+    /// The heights are exact by construction (generated pieces, a segment table's grades):
+    /// used as given, with no noise estimated (a kink between two grades is not noise).
+    pub heights_exact: bool,
 }
 
 /// What [`Track::with_surface`] found and chose, for the notes and the summary.
@@ -188,6 +191,7 @@ impl Surface {
                 .collect(),
             grip: steps(&self.grip),
             sectors,
+            heights_exact: self.heights_exact,
         }
     }
 }
@@ -364,6 +368,7 @@ fn heights_at(
     passes: &[Vec<(f64, f64)>],
     nodes: &[f64],
     closed: bool,
+    exact: bool,
 ) -> Option<(Vec<f64>, f64, f64, usize, usize)> {
     let used: Vec<Vec<(f64, f64)>> = passes.iter().filter(|p| !p.is_empty()).cloned().collect();
     let mut all: Vec<(f64, f64)> = used.iter().flatten().copied().collect();
@@ -376,7 +381,11 @@ fn heights_at(
     }
     all.sort_by(|a, b| a.0.total_cmp(&b.0));
     let total = nodes[nodes.len() - 1];
-    let noise_m = height_noise_m(&used).unwrap_or(0.0);
+    let noise_m = if exact {
+        0.0
+    } else {
+        height_noise_m(&used).unwrap_or(0.0)
+    };
     let samples = all.len();
     if noise_m <= EXACT_NOISE_M || samples < 8 {
         // Linear between samples; on a circuit on past its last (and before its first)
@@ -535,7 +544,7 @@ impl Track {
         let mut grade = vec![0.0; n];
         let mut z_nodes = vec![0.0; n + 1];
         if let Some((mut z, noise_m, h, samples, passes)) =
-            heights_at(&surface.heights, &nodes, self.closed)
+            heights_at(&surface.heights, &nodes, self.closed, surface.heights_exact)
         {
             if self.closed {
                 let mismatch = z[n] - z[0];
@@ -713,6 +722,7 @@ mod tests {
             bank_deg: vec![(0.0, 0.0), (100.0, 0.0)],
             grip: vec![(0.0, 1.0)],
             sectors: vec![(0.0, 0)],
+            heights_exact: false,
         };
         let (u, fit) = t.with_surface(&s).unwrap();
         assert!(u.is_flat());
@@ -889,8 +899,10 @@ mod tests {
             bank_deg: vec![(0.0, 5.0), (10.0, 5.0)],
             grip: vec![(0.0, 1.0), (2.0, 0.5), (4.0, 1.0)],
             sectors: vec![(0.0, 0), (6.0, 1)],
+            heights_exact: true,
         };
         let r = s.reversed(10.0);
+        assert!(r.heights_exact);
         assert_eq!(r.heights[0], vec![(0.0, 1.0), (10.0, 0.0)]);
         assert_eq!(r.bank_deg[0], (0.0, -5.0));
         assert_eq!(r.grip, vec![(0.0, 1.0), (6.0, 0.5), (8.0, 1.0)]);

@@ -652,3 +652,33 @@ fn a_gps_log_with_neutral_road_columns_gives_the_level_lap() {
     assert!(neutral.is_flat());
     assert!(rel(lap_time_s(&neutral), lap_time_s(&plain)) < 1e-9);
 }
+
+/// A hill of generated pieces with kinks between their grades (level, 4 % for 60 m,
+/// level): its heights are exact by construction, used as given — no noise is estimated
+/// from the kinks (which had made a 5 m fit that rounded the hill and left it 0.1 m low)
+/// — and away from the kinks every height is the pieces' own.
+#[test]
+fn a_kinked_generated_hill_keeps_its_heights_as_given() {
+    let text = "name = \"kinks\"\n\
+        [[piece]]\nkind = \"straight\"\nlength_m = 50.0\n\
+        [[piece]]\nkind = \"straight\"\nlength_m = 60.0\ngrade_pct = 4.0\n\
+        [[piece]]\nkind = \"straight\"\nlength_m = 50.0\n";
+    let path = write("road_kinks", "kinks.toml", text);
+    let t = load(&path);
+    let exact = |s: f64| 0.04 * (s - 50.0).clamp(0.0, 60.0);
+    let mut plan = 0.0;
+    for e in &t.elements {
+        plan += e.length_m * e.road.grade_rad().cos();
+        if (plan - 50.0).abs() > 5.0 && (plan - 110.0).abs() > 5.0 {
+            assert!(
+                (e.road.z_end_m - exact(plan)).abs() < 1e-6,
+                "at {plan}: {}",
+                e.road.z_end_m
+            );
+        }
+    }
+    let out = lapsim(&["track", "--track", path.to_str().unwrap()]);
+    let text =
+        String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("heights as given"), "{text}");
+}
