@@ -121,7 +121,7 @@ fn rows<'a, V: VehicleModel + ?Sized>(
         let v_ave = 0.5 * (v_in + v_out);
         let dt = el.length_m / v_ave;
         let a_long = (v_out * v_out - v_in * v_in) / (2.0 * el.length_m);
-        let force_n = vehicle.tyre_force_n(v_ave, a_long, &el.road);
+        let force_n = vehicle.tyre_force_n(v_ave, a_long, el.curvature_1pm, &el.road);
         let mut op = vehicle.operating(v_ave, a_long, el.curvature_1pm, &el.road);
         if let Some(&band) = profile.held_gear.get(e) {
             (op.gear, op.motor_rpm) = vehicle.held_gear_and_rpm(v_ave, usize::from(band));

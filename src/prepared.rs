@@ -198,7 +198,7 @@ fn case_result_in_blocks<V: VehicleModel>(
         let v_ave = 0.5 * (v_in + v_out);
         let dt = l / v_ave;
         let a_long = (v_out * v_out - v_in * v_in) / (2.0 * l);
-        let force_n = vehicle.tyre_force_n(v_ave, a_long, &crate::track::Road::FLAT);
+        let force_n = vehicle.tyre_force_n(v_ave, a_long, 0.0, &crate::track::Road::FLAT);
         (dt, vehicle.motor_power_w(v_ave, force_n) / 1000.0)
     };
     let n = lengths_m.len().min(v_mps.len().saturating_sub(1));

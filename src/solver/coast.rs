@@ -62,7 +62,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
         let vp = v[p];
         let (k, road) = (track.elements[p].curvature_1pm, &track.elements[p].road);
         let a_d = (vehicle.accel_force_n(vp, 0.0, road) * inv_m).max(0.0);
-        let a_c = -vehicle.coast_force_n(vp, road) * inv_m;
+        let a_c = -vehicle.coast_force_n(vp, k, road) * inv_m;
         let a_b = vehicle.brake_force_n(vp, k, road) * inv_m;
         if a_b <= a_c {
             continue;
@@ -91,7 +91,7 @@ pub fn lift_and_coast<V: VehicleModel + ?Sized>(
                 if e >= p && !brakes[e] && profile.mode[e] == Mode::Forward {
                     break;
                 }
-                let coast = |x: f64| vehicle.coast_force_n(x, &el.road) * inv_m;
+                let coast = |x: f64| vehicle.coast_force_n(x, el.curvature_1pm, &el.road) * inv_m;
                 let (reach, a) =
                     step::solve(v[e], el.length_m, a_guess, tolerance_mps, &mut stats, coast);
                 a_guess = a;

@@ -51,7 +51,8 @@ fn brakes<V: VehicleModel + ?Sized>(
     el: &Element,
 ) -> bool {
     v1_mps < v0_mps && {
-        let coast_mps2 = vehicle.coast_force_n(0.5 * (v0_mps + v1_mps), &el.road) * inv_mass;
+        let coast_mps2 =
+            vehicle.coast_force_n(0.5 * (v0_mps + v1_mps), el.curvature_1pm, &el.road) * inv_mass;
         v1_mps * v1_mps - v0_mps * v0_mps < 2.0 * el.length_m * (coast_mps2 - BRAKING_MPS2)
     }
 }

@@ -46,7 +46,7 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
                 let inside = (coast_left_m / el.length_m).clamp(0.0, 1.0);
                 let (k, road) = (el.curvature_1pm, &el.road);
                 let accel = |x: f64| {
-                    let coast = vehicle.coast_force_n(x, road);
+                    let coast = vehicle.coast_force_n(x, k, road);
                     let full = vehicle.accel_force_n(x, k, road);
                     (inside * coast + (1.0 - inside) * full) * inv_m
                 };

@@ -142,10 +142,11 @@ pub trait VehicleModel {
     /// than the car has (they read 80.0005 kW on an 80 kW car).
     fn motor_power_w(&self, v_mps: f64, tyre_force_n: f64) -> f64;
 
-    /// Longitudinal tyre force for an acceleration `a_long_mps2` at `v_mps` on `road`:
-    /// m·a + drag + m g sin θ, N (positive drives, negative brakes).
+    /// Longitudinal tyre force for an acceleration `a_long_mps2` at `v_mps` on `road`
+    /// turning at `curvature_1pm` (the axle model's rolling resistance grows with a banked
+    /// turn's load): m·a + drag + m g sin θ, N (positive drives, negative brakes).
     #[inline]
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, _curvature_1pm: f64, road: &Road) -> f64 {
         self.mass_kg() * a_long_mps2 + self.drag_n(v_mps) + self.grade_force_n(road)
     }
 
@@ -172,7 +173,7 @@ pub trait VehicleModel {
     /// Net longitudinal force with no drive and no brake (coasting, and during a gear
     /// shift): −(drag + rolling resistance + the grade's pull), N.
     #[inline]
-    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
+    fn coast_force_n(&self, v_mps: f64, _curvature_1pm: f64, road: &Road) -> f64 {
         -self.drag_n(v_mps) - self.grade_force_n(road)
     }
 
@@ -253,7 +254,7 @@ pub trait VehicleModel {
             self.brake_limit(v, k, road)
         } else if !self.upshift_speeds_mps().is_empty()
             && a_long_mps2 < 0.0
-            && near(needed_n, self.coast_force_n(v, road))
+            && near(needed_n, self.coast_force_n(v, k, road))
         {
             Limit::Power
         } else if v >= self.speed_cap_mps() * (1.0 - 1e-6) {
@@ -367,12 +368,17 @@ impl VehicleModel for Vehicle {
         with_vehicle!(self, |v| v.motor_power_w(v_mps, tyre_force_n))
     }
     #[inline]
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
-        with_vehicle!(self, |v| v.tyre_force_n(v_mps, a_long_mps2, road))
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.tyre_force_n(
+            v_mps,
+            a_long_mps2,
+            curvature_1pm,
+            road
+        ))
     }
     #[inline]
-    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
-        with_vehicle!(self, |v| v.coast_force_n(v_mps, road))
+    fn coast_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
+        with_vehicle!(self, |v| v.coast_force_n(v_mps, curvature_1pm, road))
     }
     #[inline]
     fn upshift_speeds_mps(&self) -> &[f64] {
@@ -475,8 +481,9 @@ impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
         self.0.motor_power_w(v_mps, tyre_force_n)
     }
     #[inline(always)]
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, _road: &Road) -> f64 {
-        self.0.tyre_force_n(v_mps, a_long_mps2, &Road::FLAT)
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0
+            .tyre_force_n(v_mps, a_long_mps2, curvature_1pm, &Road::FLAT)
     }
     #[inline(always)]
     fn element_cap_mps(&self, curvature_1pm: f64, _road: &Road) -> f64 {
@@ -485,8 +492,8 @@ impl<V: VehicleModel + ?Sized> VehicleModel for OnPlane<'_, V> {
             .min(self.0.speed_cap_mps())
     }
     #[inline(always)]
-    fn coast_force_n(&self, v_mps: f64, _road: &Road) -> f64 {
-        self.0.coast_force_n(v_mps, &Road::FLAT)
+    fn coast_force_n(&self, v_mps: f64, curvature_1pm: f64, _road: &Road) -> f64 {
+        self.0.coast_force_n(v_mps, curvature_1pm, &Road::FLAT)
     }
     #[inline(always)]
     fn upshift_speeds_mps(&self) -> &[f64] {

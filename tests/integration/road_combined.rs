@@ -201,9 +201,36 @@ fn coasting_faster_down_a_descent_draws_no_motor_power() {
     let axle = lapsim::vehicle::AxleModel::new(&car);
     let road = Road::new(-0.15f64.atan(), 0.0, 0.0, 1.0);
     let v = 12.0;
-    let a = axle.coast_force_n(v, &road) / car.mass_kg;
+    let a = axle.coast_force_n(v, 0.0, &road) / car.mass_kg;
     assert!(a > 0.0, "{a}");
-    let force = axle.tyre_force_n(v, a, &road);
+    let force = axle.tyre_force_n(v, a, 0.0, &road);
     assert!(force.abs() < 1e-9 * car.mass_kg, "{force}");
     assert_eq!(axle.motor_power_w(v, force), 0.0);
+}
+
+/// A banked turn presses the car into the road by m v² κ sin φ, and the axle model's
+/// rolling resistance (C_rr times the whole normal load) grows by C_rr m v² κ sin φ with
+/// it, in coasting as in the energy books.
+#[test]
+fn a_banked_turn_adds_its_load_to_the_rolling_resistance() {
+    use lapsim::vehicle::VehicleModel;
+    let car = crate::axle_envelope::car("cars/ev_rwd.toml");
+    let c_rr = car.powertrain.rolling_resistance.unwrap();
+    let axle = lapsim::vehicle::AxleModel::new(&car);
+    let phi = 10f64.to_radians();
+    let road = Road::new(0.0, phi, 0.0, 1.0);
+    let (v, k) = (15.0, 1.0 / 20.0);
+    let extra = c_rr * car.mass_kg * v * v * k * phi.sin();
+    let turning = axle.coast_force_n(v, k, &road);
+    let straight = axle.coast_force_n(v, 0.0, &road);
+    assert!(
+        ((straight - turning) - extra).abs() < 1e-9 * extra,
+        "{turning} {straight} {extra}"
+    );
+    let a = 0.5;
+    let (t, s) = (
+        axle.tyre_force_n(v, a, k, &road),
+        axle.tyre_force_n(v, a, 0.0, &road),
+    );
+    assert!(((t - s) - extra).abs() < 1e-9 * extra, "{t} {s} {extra}");
 }

@@ -298,11 +298,11 @@ impl VehicleModel for AxleModel {
     /// The force at the wheels for `a_long_mps2`: m a + drag + rolling, and when driving
     /// the rotating parts' J/r² a too (the motor spins them up; the brakes slow them).
     #[inline]
-    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, road: &Road) -> f64 {
+    fn tyre_force_n(&self, v_mps: f64, a_long_mps2: f64, curvature_1pm: f64, road: &Road) -> f64 {
         let resist = if road.is_flat() {
             self.resist_n(v_mps)
         } else {
-            self.resist_on(v_mps, 0.0, road).0
+            self.resist_on(v_mps, curvature_1pm, road).0
         };
         let base = self.eq.mass_kg * a_long_mps2 + resist;
         // Only a driving motor spins the rotating parts up (a car coasting faster down a
@@ -315,11 +315,11 @@ impl VehicleModel for AxleModel {
         base + inertia
     }
 
-    fn coast_force_n(&self, v_mps: f64, road: &Road) -> f64 {
+    fn coast_force_n(&self, v_mps: f64, curvature_1pm: f64, road: &Road) -> f64 {
         if road.is_flat() {
             -self.resist_n(v_mps)
         } else {
-            -self.resist_on(v_mps, 0.0, road).0
+            -self.resist_on(v_mps, curvature_1pm, road).0
         }
     }
 
@@ -550,7 +550,10 @@ mod tests {
                         rel(ba, bp) < 1e-9,
                         "R={r} v={v} {road:?}: brake {ba} vs {bp}"
                     );
-                    let (ca, cp) = (axle.coast_force_n(v, &road), point.coast_force_n(v, &road));
+                    let (ca, cp) = (
+                        axle.coast_force_n(v, k, &road),
+                        point.coast_force_n(v, k, &road),
+                    );
                     assert!(rel(ca, cp) < 1e-12, "v={v} {road:?}: coast {ca} vs {cp}");
                 }
             }
