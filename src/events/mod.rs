@@ -150,10 +150,18 @@ fn energy_source(car: &CarSpec) -> Result<EnergySource> {
 pub const STINT_LOOKAHEAD_M: f64 = 400.0;
 
 /// The distance `vehicle` needs to brake from its top speed to rest at its weakest (no
-/// downforce, straight), m: v² / 2a at the lowest speed's deceleration.
-fn braking_from_top_m(vehicle: &Vehicle) -> f64 {
+/// downforce, straight, on the steepest descent of `lap`), m: v² / 2a at the lowest
+/// speed's deceleration.
+fn braking_from_top_m(vehicle: &Vehicle, lap: &Track) -> f64 {
     use crate::vehicle::VehicleModel;
-    let decel = vehicle.brake_force_n(0.0, 0.0, &crate::track::Road::FLAT) / vehicle.mass_kg();
+    let steepest = lap
+        .elements
+        .iter()
+        .map(|e| e.road)
+        .min_by(|a, b| a.sin_grade().total_cmp(&b.sin_grade()))
+        .filter(|r| r.sin_grade() < 0.0)
+        .unwrap_or(crate::track::Road::FLAT);
+    let decel = vehicle.brake_force_n(0.0, 0.0, &steepest) / vehicle.mass_kg();
     let top = vehicle.speed_cap_mps();
     if decel > 0.0 && top.is_finite() {
         top * top / (2.0 * decel)
@@ -458,7 +466,9 @@ impl<'a> Competition<'a> {
                 self.endurance_single.lap_with(ws, vehicle, entry, coast)
             } else {
                 // The lap and enough of the next to brake from the top speed before it.
-                let course = if braking_from_top_m(vehicle) <= STINT_LOOKAHEAD_M {
+                let course = if braking_from_top_m(vehicle, &self.courses.endurance_lap)
+                    <= STINT_LOOKAHEAD_M
+                {
                     &self.endurance_pair
                 } else {
                     &self.endurance_two
