@@ -50,7 +50,9 @@ fn brakes<V: VehicleModel + ?Sized>(
     v1_mps: f64,
     el: &Element,
 ) -> bool {
-    v1_mps < v0_mps && {
+    // On the level (or uphill) coasting slows the car, so braking needs a falling speed;
+    // down a descent the brakes may hold a speed or let it rise more slowly.
+    (v1_mps < v0_mps || el.road.sin_grade() < 0.0) && {
         let coast_mps2 =
             vehicle.coast_force_n(0.5 * (v0_mps + v1_mps), el.curvature_1pm, &el.road) * inv_mass;
         v1_mps * v1_mps - v0_mps * v0_mps < 2.0 * el.length_m * (coast_mps2 - BRAKING_MPS2)
@@ -577,5 +579,33 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::Road;
+    use nalgebra::Point2;
+
+    #[test]
+    fn holding_a_speed_down_a_descent_is_braking_and_on_the_level_is_not() {
+        let car = crate::vehicle::PointMass::new(&crate::car::my20());
+        let inv_m = 1.0 / car.mass_kg();
+        let mut el = Element {
+            length_m: 0.5,
+            curvature_1pm: 0.0,
+            end_distance_m: 0.5,
+            end: Point2::new(0.5, 0.0),
+            road: Road::FLAT,
+        };
+        assert!(!brakes(&car, inv_m, 15.0, 15.0, &el));
+        // 10 % down: coasting gains about 0.98 m/s² less drag; holding 15 m/s brakes.
+        el.road = Road::new(-0.1f64.atan(), 0.0, 0.0, 1.0);
+        assert!(brakes(&car, inv_m, 15.0, 15.0, &el));
+        // Gaining speed as fast as coasting would is not braking.
+        let a = car.coast_force_n(15.0, 0.0, &el.road) * inv_m;
+        let v1 = (15.0f64 * 15.0 + 2.0 * 0.5 * a).sqrt();
+        assert!(!brakes(&car, inv_m, 15.0, v1, &el));
     }
 }
