@@ -123,6 +123,12 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
                 if tightest.is_finite() { format!("{tightest:.2} m") } else { "∞ (all straight)".into() },
                 at,
                 match &loaded.built.fit {
+                    // A log without positions: the channel is the whole track.
+                    Some(f) if matches!(&loaded.source.geometry, lapsim::track::source::Geometry::Logged { laps, .. } if laps.is_empty()) => format!(
+                        "auto: no positions, kernel {:.1} m; curvature from {}",
+                        f.bandwidth_m,
+                        f.curvature_from.as_deref().unwrap_or("a logged channel")
+                    ),
                     Some(f) => format!(
                         "auto: position noise {:.2} m ({}), bandwidth {:.1} m, {} pass{}{}",
                         f.noise_m,

@@ -76,7 +76,7 @@ const LON: [&str; 14] = [
 
 /// How a time column is written.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum TimeFormat {
+pub(crate) enum TimeFormat {
     /// A number in a unit: this many seconds per unit.
     Number(f64),
     /// ISO 8601 date-time (or a number of seconds).
@@ -105,7 +105,7 @@ const TIME: [(&str, TimeFormat); 17] = [
 ];
 
 const MPH_MPS: f64 = 0.44704;
-const KMH_MPS: f64 = 1.0 / 3.6;
+pub(crate) const KMH_MPS: f64 = 1.0 / 3.6;
 
 /// Speed column names, best first: factor to m/s and why that unit.
 const SPEED: [(&str, f64, &str); 18] = [
@@ -147,18 +147,18 @@ struct Columns {
 
 /// A yaw-rate or lateral-acceleration column and its unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct ChannelColumn {
-    column: usize,
-    kind: ChannelKind,
+pub(crate) struct ChannelColumn {
+    pub(crate) column: usize,
+    pub(crate) kind: ChannelKind,
     /// Factor to SI (rad/s, m/s²).
-    factor: f64,
+    pub(crate) factor: f64,
     /// The unit's name, and whether the header gave it.
-    unit: &'static str,
-    unit_given: bool,
+    pub(crate) unit: &'static str,
+    pub(crate) unit_given: bool,
 }
 
 /// Standard gravity, m/s² (lateral acceleration logged in g).
-const G_MPS2: f64 = 9.806_65;
+pub(crate) const G_MPS2: f64 = 9.806_65;
 
 /// The curvature channel of a lower-case header: a yaw rate (`yaw rate`, `yaw_rate`,
 /// `yaw velocity`, `gyro z`, `gps_gyro`, `angular_rate_z`, `turn rate`) first, else a
@@ -166,7 +166,7 @@ const G_MPS2: f64 = 9.806_65;
 /// `ay`). Units from the name (`deg/s`, `rad/s`, `[g]`, `m/s^2`, ...); without one a yaw
 /// rate is taken as deg/s and an acceleration as g, and the other unit is tried against
 /// the GPS path.
-fn channel_column(lower: &[String]) -> Option<ChannelColumn> {
+pub(crate) fn channel_column(lower: &[String]) -> Option<ChannelColumn> {
     let words = |h: &str| -> Vec<String> {
         h.split(|c: char| !c.is_alphanumeric())
             .filter(|w| !w.is_empty())
@@ -668,7 +668,7 @@ pub struct LoggedChannel {
 
 /// The other unit an unnamed channel could be in: rad/s for a yaw rate assumed in deg/s,
 /// m/s² for an acceleration assumed in g.
-fn alternative(c: ChannelColumn) -> Option<(f64, &'static str)> {
+pub(crate) fn alternative(c: ChannelColumn) -> Option<(f64, &'static str)> {
     match (c.unit_given, c.kind) {
         (true, _) => None,
         (false, ChannelKind::YawRate) => Some((180.0 / std::f64::consts::PI, "rad/s")),
@@ -927,9 +927,7 @@ fn columns(table: &Table, opts: &ImportOptions) -> Result<Columns> {
         None if table.header.is_none() => return Err(headerless()),
         None => longitude_column(&lower).ok_or_else(|| table.missing("longitude column", &LON))?,
     };
-    let time = TIME
-        .iter()
-        .find_map(|&(n, f)| lower.iter().position(|h| h == n).map(|i| (i, f)));
+    let time = time_column(&lower);
     let speed = speed_column(&lower);
     let channel = channel_column(&lower).filter(|c| c.column != lat && c.column != lon);
     Ok(Columns {
@@ -939,6 +937,12 @@ fn columns(table: &Table, opts: &ImportOptions) -> Result<Columns> {
         speed,
         channel,
     })
+}
+
+/// The time column of a lower-case header, by name, and how it is written.
+pub(crate) fn time_column(lower: &[String]) -> Option<(usize, TimeFormat)> {
+    TIME.iter()
+        .find_map(|&(n, f)| lower.iter().position(|h| h == n).map(|i| (i, f)))
 }
 
 /// The speed column of a header (lower case): a known name, else a name with `speed` and a
@@ -1002,7 +1006,7 @@ fn find_coordinate(lower: &[String], exact: &[&str], tokens: &[&str]) -> Option<
 }
 
 /// A time cell in seconds.
-fn parse_time(cell: &str, format: TimeFormat) -> Option<f64> {
+pub(crate) fn parse_time(cell: &str, format: TimeFormat) -> Option<f64> {
     match format {
         TimeFormat::Number(factor) => cell.parse::<f64>().ok().map(|v| v * factor),
         TimeFormat::Iso => cell.parse::<f64>().ok().or_else(|| parse_iso8601_s(cell)),

@@ -34,8 +34,13 @@ pub fn load(path: &Path) -> Result<SpeedLog> {
     // A GPS log (latitude/longitude and a speed column) is a logged lap too: its speed
     // against the distance along its own path, of its first complete lap.
     let table = super::xy_csv::Table::read(path)?;
-    if matches!(super::sniff_table(&table), Ok(super::CsvKind::Gps)) {
-        let source = super::gps_csv::from_table(table, &super::ImportOptions::default())?;
+    let kind = super::sniff_table(&table);
+    if matches!(kind, Ok(super::CsvKind::Gps | super::CsvKind::Channels)) {
+        let source = if matches!(kind, Ok(super::CsvKind::Gps)) {
+            super::gps_csv::from_table(table, &super::ImportOptions::default())?
+        } else {
+            super::channel_csv::from_table(table, &super::ImportOptions::default())?
+        };
         return source.log.ok_or_else(|| Error::Parse {
             path: path.into(),
             line: Some(1),

@@ -6,6 +6,7 @@
 //! track's sidecar file.
 
 pub mod car_toml;
+pub mod channel_csv;
 pub mod cones;
 pub mod events_toml;
 pub mod gps_csv;
@@ -53,6 +54,9 @@ pub enum CsvKind {
     Segments,
     /// Cone map with colour tags ([`cones`]).
     Cones,
+    /// A log without positions: time, speed and a yaw rate or lateral acceleration
+    /// ([`channel_csv`]).
+    Channels,
 }
 
 /// Tell from a CSV's header which importer reads it. Headerless two-column files are a
@@ -80,6 +84,14 @@ pub(crate) fn sniff_table(table: &xy_csv::Table) -> Result<CsvKind> {
             Some(CsvKind::Gps)
         } else if has(&["x", "x_m"]) && has(&["y", "y_m"]) {
             Some(CsvKind::Xy)
+        } else if channel_csv::is_channel_log(&lower) {
+            Some(CsvKind::Channels)
+        } else if let Some((c, _, _)) = channel_csv::speed_column(&lower) {
+            return Err(Error::Parse {
+                path: path.into(),
+                line: Some(1),
+                message: channel_csv::no_channel_message(table, c),
+            });
         } else {
             None
         };

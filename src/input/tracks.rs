@@ -4,8 +4,8 @@
 //! ([`crate::track::source::build`]: closure, smoothing, resampling, elements).
 
 use super::{
-    cones, gps_csv, png_map, profile_csv, segments_csv, sidecar, sniff_table, track_toml, xy_csv,
-    CsvKind, ImportOptions,
+    channel_csv, cones, gps_csv, png_map, profile_csv, segments_csv, sidecar, sniff_table,
+    track_toml, xy_csv, CsvKind, ImportOptions,
 };
 use crate::error::{Error, Result};
 use crate::track::smooth::MAX_SMOOTHING_M;
@@ -279,6 +279,7 @@ fn load_table(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
         CsvKind::Curvature => profile_csv::from_table(table, &import)?,
         CsvKind::Segments => segments_csv::from_table(table, &import)?,
         CsvKind::Cones => cones::from_table(table, &import)?,
+        CsvKind::Channels => channel_csv::from_table(table, &import)?,
     };
     if let Some(name) = &s.name {
         source.name = name.clone();

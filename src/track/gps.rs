@@ -618,16 +618,23 @@ pub fn channel_profile(
         ChannelKind::YawRate => "yaw rate",
         ChannelKind::Lateral => "lateral acceleration",
     };
-    let n_pass = laps
-        .len()
-        .min(ch.value.len())
-        .min(ch.speed_mps.len())
-        .min(ch.time_s.len())
-        .min(MAX_CHANNEL_PASSES);
+    // A log without positions (`laps` empty): the channel alone, its unit and sign as the
+    // importer decided them.
+    let positions = !laps.is_empty();
+    let n_pass = (if positions {
+        laps.len()
+    } else {
+        ch.value.len()
+    })
+    .min(ch.value.len())
+    .min(ch.speed_mps.len())
+    .min(ch.time_s.len())
+    .min(MAX_CHANNEL_PASSES);
     let mut passes: Vec<ChannelPass> = Vec::with_capacity(n_pass);
-    for (k, lap) in laps.iter().enumerate().take(n_pass) {
-        let (val, v, t) = (&ch.value[k], &ch.speed_mps[k], &ch.time_s[k]);
-        let n = lap.len();
+    for (k, val) in ch.value.iter().enumerate().take(n_pass) {
+        let (v, t) = (&ch.speed_mps[k], &ch.time_s[k]);
+        // A pass's positions, where the log has them, set its samples.
+        let n = laps.get(k).map_or(val.len(), Vec::len);
         if val.len() != n || v.len() != n || t.len() != n || n < 4 {
             return Err(format!(
                 "the {name} channel does not have a value at every fix"
@@ -670,7 +677,38 @@ pub fn channel_profile(
         ));
     }
 
-    // The GPS path's turning against the channel's, window by window.
+    let (factor, sign, gps_length_m) = if positions {
+        check_against_path(laps, &passes, ch, name, n_pass, &mut notes)?
+    } else {
+        (1.0, 1.0, 0.0)
+    };
+    for p in passes.iter_mut() {
+        for x in p.k.iter_mut() {
+            *x *= sign * factor;
+        }
+    }
+
+    // Length and alignment.
+    let lengths: Vec<f64> = passes.iter().map(|p| p.d[p.d.len() - 1]).collect();
+    if gps_length_m > 0.0 && (lengths[0] / gps_length_m - 1.0).abs() > 0.1 {
+        return Err(format!(
+            "the distance from the speed ({:.1} m) and the GPS path's length ({gps_length_m:.1} m) differ by more than 10 %: check the speed's unit",
+            lengths[0]
+        ));
+    }
+    align_and_profile(passes, lengths, ch, name, closed, gps_length_m, notes)
+}
+
+/// The GPS path's turning against the channel's, window by window: the unit factor (where
+/// the name gave none), the sign, and the first pass's path length.
+fn check_against_path(
+    laps: &[Vec<Point2<f64>>],
+    passes: &[ChannelPass],
+    ch: &CurvatureChannel,
+    name: &str,
+    n_pass: usize,
+    notes: &mut Vec<String>,
+) -> std::result::Result<(f64, f64, f64), String> {
     let line_refs: Vec<&[Point2<f64>]> = laps[..n_pass].iter().map(|l| l.as_slice()).collect();
     let noise_m = super::estimate::noise_from_points(&line_refs).unwrap_or(0.0);
     let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
@@ -735,20 +773,19 @@ pub fn channel_profile(
     } else {
         1.0
     };
-    for p in passes.iter_mut() {
-        for x in p.k.iter_mut() {
-            *x *= sign * factor;
-        }
-    }
+    Ok((factor, sign, gps_length_m))
+}
 
-    // Length and alignment.
-    let lengths: Vec<f64> = passes.iter().map(|p| p.d[p.d.len() - 1]).collect();
-    if gps_length_m > 0.0 && (lengths[0] / gps_length_m - 1.0).abs() > 0.1 {
-        return Err(format!(
-            "the distance from the speed ({:.1} m) and the GPS path's length ({gps_length_m:.1} m) differ by more than 10 %: check the speed's unit",
-            lengths[0]
-        ));
-    }
+/// The passes aligned (a circuit's), folded and averaged by the kernel into the profile.
+fn align_and_profile(
+    passes: Vec<ChannelPass>,
+    lengths: Vec<f64>,
+    ch: &CurvatureChannel,
+    name: &str,
+    closed: bool,
+    gps_length_m: f64,
+    mut notes: Vec<String>,
+) -> std::result::Result<ChannelProfile, String> {
     let mut shifts = vec![0.0; passes.len()];
     let length_m = if closed && passes.len() > 1 {
         let grid = |p: &ChannelPass, len: f64| -> Vec<f64> {
@@ -887,10 +924,15 @@ pub fn channel_profile(
     let curvature_1pm = profile(bandwidth_m, Some(&mut notes));
     let wider_1pm = profile(super::estimate::RANGE_FACTOR * bandwidth_m, None);
     notes.push(format!(
-        "curvature from the {} ({} pass{}, {used} samples, kernel {bandwidth_m:.2} m), along the distance from the speed: {length_m:.1} m (the GPS path's: {gps_length_m:.1} m)",
+        "curvature from the {} ({} pass{}, {used} samples, kernel {bandwidth_m:.2} m), along the distance from the speed: {length_m:.1} m{}",
         ch.from,
         passes.len(),
         if passes.len() == 1 { "" } else { "es" },
+        if gps_length_m > 0.0 {
+            format!(" (the GPS path's: {gps_length_m:.1} m)")
+        } else {
+            String::new()
+        }
     ));
     Ok(ChannelProfile {
         distance_m: (0..count).map(|j| j as f64 * step_m).collect(),

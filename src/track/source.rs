@@ -40,7 +40,8 @@ pub enum Geometry {
     /// channel along the distance the speed gives ([`super::gps::channel_profile`]); an
     /// explicit `--smoothing M` uses the positions as [`Geometry::Laps`] would.
     Logged {
-        /// Passes of the line (the first is the one built), each an ordered line.
+        /// Passes of the line (the first is the one built), each an ordered line; none for a
+        /// log without positions (its track is the channel's curvature profile alone).
         laps: Vec<Vec<Point2<f64>>>,
         /// The channel at their samples.
         channel: CurvatureChannel,
@@ -644,12 +645,21 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     let mut fit = None;
     let geometry = match geometry {
         Geometry::Logged { laps, channel } => {
+            // No positions (a logger without GPS): the channel is all there is.
+            let positions = !laps.is_empty();
             let closed = p.closed.or(closed).unwrap_or(laps.len() > 1);
-            if p.smoothing == Smoothing::Auto {
+            if !positions && p.smoothing != Smoothing::Auto {
+                notes.push(format!(
+                    "--smoothing {} does not apply: the log has no positions, the curvature is the {}'s",
+                    p.smoothing, channel.from
+                ));
+            }
+            if p.smoothing == Smoothing::Auto || !positions {
                 match super::gps::channel_profile(&laps, &channel, closed) {
                     Ok(profile) => {
                         notes.extend(profile.notes.iter().cloned());
-                        let built = logged_track(&name, &laps[0], &profile, &channel, closed, p)?;
+                        let first = laps.first().map_or(&[][..], |l| l.as_slice());
+                        let built = logged_track(&name, first, &profile, &channel, closed, p)?;
                         let mut out_notes = notes;
                         if let Some(note) = super::smooth::spike_note(&built.0, 0.0) {
                             out_notes.push(note);
@@ -667,6 +677,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             surface,
                         });
                     }
+                    Err(why) if !positions => return Err(fail(why)),
                     Err(why) => notes.push(format!("{why}: curvature from the positions instead")),
                 }
             } else {

@@ -24,6 +24,9 @@ mod axle_reduction;
 mod bad_inputs;
 /// The shipped cars and the `.tir` reader: every car loads, its keys resolve.
 mod car_files;
+/// Logs without positions (time, speed, yaw rate or lateral acceleration): generated from
+/// known tracks, read as their curvature profile.
+mod channel_log;
 /// `lapsim check`: regression cases, JUnit, --update.
 mod check;
 /// The command line: outputs, formats, errors and exit codes.

@@ -1,0 +1,332 @@
+//! Input edge: logs without positions (issue 13, item 3), what a MoTeC or AiM logger
+//! without GPS exports: a time, a speed (`GPS Speed`, `Speed`, `Ground Speed`, `Wheel
+//! Speed`, in km/h or m/s) and a yaw rate (`Yaw Rate`, deg/s) or a lateral acceleration
+//! (`Lateral Acc`, `G Force Lat`, g). The track is the log's curvature profile: κ = r / v
+//! or a_y / v² along the distance ∫ v dt, built by the same path as a GPS log's channel
+//! ([`Geometry::Logged`] without passes of positions; [`crate::track::gps::channel_profile`]).
+//! Units come from the columns' names as for a GPS log; where a name has none they are
+//! decided from the values' size (there is no GPS path to check them against), with a note.
+
+use super::gps_csv::{self, ChannelColumn, TimeFormat, G_MPS2, KMH_MPS};
+use super::xy_csv::Table;
+use super::ImportOptions;
+use crate::error::{Error, Result};
+use crate::logged::SpeedLog;
+use crate::track::gps::STANDSTILL_SPEED_MPS;
+use crate::track::source::{ChannelKind, CurvatureChannel, Geometry, TrackSource};
+
+/// A speed without a unit in its name above this (its 99th percentile) is km/h, else m/s:
+/// 40 m/s is 144 km/h, beyond a Formula Student car, and 40 km/h is slower than any lap.
+pub const SPEED_UNIT_SPLIT: f64 = 40.0;
+
+/// The lateral acceleration a car's turning is judged against when a channel's unit is not
+/// in its name, m/s² (1.5 g): the unit whose 99th-percentile r·v (or a_y) is nearer to it,
+/// by ratio, is taken. The candidates differ by 57.3 (deg/s, rad/s) or 9.81 (g, m/s²), so
+/// the split lies at 0.2 g for a yaw rate in deg/s and 4.8 g for an acceleration in g.
+pub const TYPICAL_LATERAL_MPS2: f64 = 15.0;
+
+/// The columns a log without positions is read from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Columns {
+    time: Option<(usize, TimeFormat)>,
+    /// Column, factor to m/s (`None`: decide from the values), why that unit.
+    speed: (usize, Option<f64>, &'static str),
+    channel: Option<ChannelColumn>,
+}
+
+/// The speed column of a lower-case header: one [`gps_csv::speed_column`] knows (whose unit
+/// is its name's, or an assumption where its name has none), else a name with the word
+/// `speed` in it (`Ground Speed`, `Vehicle Speed`, `Wheel Speed FL`), a car's speed before
+/// a wheel's, whose unit is decided from its values. Engine, motor and wind speeds are not.
+pub(crate) fn speed_column(lower: &[String]) -> Option<(usize, Option<f64>, &'static str)> {
+    if let Some((i, f, why)) = gps_csv::speed_column(lower) {
+        // A name without a unit: decided from the values here (no GPS path).
+        return Some((i, (!why.contains("assumed")).then_some(f), why));
+    }
+    let words = |h: &str| -> Vec<String> {
+        h.split(|c: char| !c.is_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    (0..lower.len())
+        .filter_map(|i| {
+            let w = words(&lower[i]);
+            let has = |x: &str| w.iter().any(|v| v == x);
+            if !has("speed")
+                || [
+                    "engine", "motor", "wind", "vertical", "rpm", "fan", "pump", "shaft", "target",
+                ]
+                .iter()
+                .any(|x| has(x))
+            {
+                return None;
+            }
+            let rank = if has("wheel") { 1 } else { 0 };
+            Some((rank, i))
+        })
+        .min()
+        .map(|(_, i)| (i, None, "decided from its values"))
+}
+
+/// Whether a lower-case header is a log without positions (a speed and a curvature channel;
+/// the caller has found no coordinates).
+pub(crate) fn is_channel_log(lower: &[String]) -> bool {
+    speed_column(lower).is_some() && gps_csv::channel_column(lower).is_some()
+}
+
+/// Read a log without positions as an open course (a circuit with `opts.closed`).
+pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSource> {
+    let path = table.path.clone();
+    let lower = table.lower();
+    let parse_error = |line: Option<usize>, message: String| Error::Parse {
+        path: path.clone(),
+        line,
+        message,
+    };
+    let speed = speed_column(&lower).ok_or_else(|| {
+        parse_error(
+            Some(1),
+            format!("no speed column ({})", table.columns_list()),
+        )
+    })?;
+    let cols = Columns {
+        time: gps_csv::time_column(&lower),
+        speed,
+        channel: gps_csv::channel_column(&lower).filter(|c| c.column != speed.0),
+    };
+    let Some(ch) = cols.channel else {
+        return Err(parse_error(Some(1), no_channel_message(&table, speed.0)));
+    };
+    let Some((tc, tf)) = cols.time else {
+        return Err(parse_error(
+            Some(1),
+            format!(
+                "a log without positions needs a time column beside its speed {} (the distance is ∫ v dt; expected `Time`, `time_s`, `Time [s]`, `timestamp_ms`, ...); the file has {}",
+                table.column_name(speed.0),
+                table.columns_list()
+            ),
+        ));
+    };
+    let (sc, ch_col) = (speed.0, ch.column);
+    let mut notes = Vec::new();
+
+    // Rows with a time, a speed and the channel; time increasing.
+    let mut rows: Vec<(usize, f64, f64, f64)> = Vec::with_capacity(table.rows.len());
+    let (mut bad, mut first_bad, mut back) = (0usize, None::<usize>, 0usize);
+    for row in &table.rows {
+        let num = |c: usize| {
+            row.cells
+                .get(c)
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+        };
+        let t = row.cells.get(tc).and_then(|v| gps_csv::parse_time(v, tf));
+        match (t, num(sc), num(ch_col)) {
+            (Some(t), Some(v), Some(c)) => {
+                if rows.last().is_some_and(|r| t <= r.1) {
+                    back += 1;
+                    continue;
+                }
+                rows.push((row.line, t, v, c));
+            }
+            _ => {
+                bad += 1;
+                first_bad.get_or_insert(row.line);
+            }
+        }
+    }
+    if let Some(line) = first_bad {
+        notes.push(format!(
+            "{bad} row{} without a number in the time, speed or channel column dropped (the first is line {line})",
+            if bad == 1 { "" } else { "s" }
+        ));
+    }
+    if back > 0 {
+        notes.push(format!(
+            "{back} row{} whose time does not increase dropped",
+            if back == 1 { "" } else { "s" }
+        ));
+    }
+
+    // The speed's unit.
+    let p99 = |x: &mut Vec<f64>| -> f64 {
+        if x.is_empty() {
+            return 0.0;
+        }
+        x.sort_by(f64::total_cmp);
+        x[((x.len() - 1) as f64 * 0.99).round() as usize]
+    };
+    let (speed_factor, speed_unit) = match speed.1 {
+        Some(f) => (f, speed.2.to_string()),
+        None => {
+            let top = p99(&mut rows.iter().map(|r| r.2.abs()).collect());
+            if top > SPEED_UNIT_SPLIT {
+                (
+                    KMH_MPS,
+                    format!("km/h, from its values (its name has no unit; its 99th percentile, {top:.1}, would be {:.0} km/h in m/s)", top * 3.6),
+                )
+            } else {
+                (
+                    1.0,
+                    format!("m/s, from its values (its name has no unit; its 99th percentile, {top:.1}, would be {:.1} m/s in km/h)", top / 3.6),
+                )
+            }
+        }
+    };
+    notes.push(format!(
+        "speed from column {} in {speed_unit}",
+        table.column_name(sc)
+    ));
+    let v_all: Vec<f64> = rows.iter().map(|r| r.2 * speed_factor).collect();
+
+    // Distance over every row, then standstill dropped: the time between the moving rows
+    // either side of a stop is set to keep the distance (a trapezoid over the stop).
+    let mut dist = vec![0.0; rows.len()];
+    for i in 1..rows.len() {
+        dist[i] = dist[i - 1] + 0.5 * (v_all[i] + v_all[i - 1]) * (rows[i].1 - rows[i - 1].1);
+    }
+    let keep: Vec<usize> = (0..rows.len())
+        .filter(|&i| v_all[i] >= STANDSTILL_SPEED_MPS)
+        .collect();
+    let dropped = rows.len() - keep.len();
+    if dropped > 0 {
+        notes.push(format!(
+            "{dropped} standstill row{} dropped (under {STANDSTILL_SPEED_MPS} m/s: no curvature there)",
+            if dropped == 1 { "" } else { "s" }
+        ));
+    }
+    if keep.len() < 4 {
+        return Err(parse_error(
+            None,
+            format!(
+                "has {} row{} with a time, a speed and the channel while moving; a track needs at least 4",
+                keep.len(),
+                if keep.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    let mut time_s = vec![0.0; keep.len()];
+    let mut distance_m = vec![0.0; keep.len()];
+    for j in 1..keep.len() {
+        let (a, b) = (keep[j - 1], keep[j]);
+        let step_m = dist[b] - dist[a];
+        distance_m[j] = distance_m[j - 1] + step_m;
+        time_s[j] = time_s[j - 1]
+            + if b == a + 1 {
+                rows[b].1 - rows[a].1
+            } else {
+                step_m / (0.5 * (v_all[a] + v_all[b]))
+            };
+    }
+    let speed_mps: Vec<f64> = keep.iter().map(|&i| v_all[i]).collect();
+    let raw: Vec<f64> = keep.iter().map(|&i| rows[i].3).collect();
+
+    // The channel's unit: its name's, else the one whose turning is a car's.
+    let (what, si_name) = match ch.kind {
+        ChannelKind::YawRate => ("yaw rate", "r·v"),
+        ChannelKind::Lateral => ("lateral acceleration", "a_y"),
+    };
+    let (factor, unit, how) = if ch.unit_given {
+        (ch.factor, ch.unit, "from its name".to_string())
+    } else {
+        let (alt_factor, alt_unit) =
+            gps_csv::alternative(ch).expect("a unit not given has an alternative");
+        let lateral = |f: f64| -> f64 {
+            p99(&mut raw
+                .iter()
+                .zip(&speed_mps)
+                .map(|(c, v)| match ch.kind {
+                    ChannelKind::YawRate => (c * f * v).abs(),
+                    ChannelKind::Lateral => (c * f).abs(),
+                })
+                .collect())
+        };
+        let (assumed, other) = (lateral(ch.factor), lateral(ch.factor * alt_factor));
+        let off = |a: f64| (a / TYPICAL_LATERAL_MPS2).ln().abs();
+        let shown = |a: f64| format!("{a:.1} m/s² ({:.2} g)", a / G_MPS2);
+        if assumed > 0.0 && off(other) < off(assumed) {
+            (
+                ch.factor * alt_factor,
+                alt_unit,
+                format!(
+                    "from its values (its name has no unit; in {alt_unit} its {si_name} reaches {} at the 99th percentile, in {} {})",
+                    shown(other),
+                    ch.unit,
+                    shown(assumed)
+                ),
+            )
+        } else {
+            (
+                ch.factor,
+                ch.unit,
+                format!(
+                    "from its values (its name has no unit; in {} its {si_name} reaches {} at the 99th percentile, in {alt_unit} {})",
+                    ch.unit,
+                    shown(assumed),
+                    shown(other)
+                ),
+            )
+        }
+    };
+    let value: Vec<f64> = raw.iter().map(|c| c * factor).collect();
+    let length_m = distance_m[distance_m.len() - 1];
+    let channel_name = table.column_name(ch_col);
+    let speed_name = table.column_name(sc);
+    notes.push(format!(
+        "{what} from column {channel_name} in {unit}, {how}"
+    ));
+    notes.push(format!(
+        "no positions in the log: the track is the curvature profile of its {what} {channel_name} over speed {speed_name}, {length_m:.1} m long (∫ v dt), {}; positive to the left as logged (no path to check the sign against)",
+        if opts.closed == Some(true) {
+            "closed as a circuit"
+        } else {
+            "an open course (--closed for a circuit)"
+        }
+    ));
+    let from = format!(
+        "{what} {channel_name} ({unit}, {}) over speed {speed_name}",
+        if ch.unit_given {
+            "from its name"
+        } else {
+            "from its values"
+        }
+    );
+    let log = SpeedLog::new(
+        path.display().to_string(),
+        distance_m,
+        speed_mps.clone(),
+        Some(time_s.clone()),
+    );
+    Ok(TrackSource {
+        name: table.name(),
+        geometry: Geometry::Logged {
+            laps: Vec::new(),
+            channel: CurvatureChannel {
+                kind: ch.kind,
+                from,
+                unit_given: true,
+                alternative: None,
+                value: vec![value],
+                speed_mps: vec![speed_mps],
+                time_s: vec![time_s],
+                lap_number: vec![1],
+            },
+        },
+        closed: opts.closed,
+        log: Some(log),
+        notes,
+        position_noise_m: None,
+        surface: None,
+    })
+}
+
+/// A header with a speed but neither positions nor a curvature channel: what was found and
+/// what is needed.
+pub(crate) fn no_channel_message(table: &Table, speed_col: usize) -> String {
+    format!(
+        "a log with a speed ({}) but no positions needs a curvature channel: a yaw rate (`Yaw Rate`, deg/s or rad/s) or a lateral acceleration (`Lateral Acc`, `G Force Lat`, g or m/s²), with a time; or latitude/longitude (GPS) or x,y (m) columns. The file has {}",
+        table.column_name(speed_col),
+        table.columns_list()
+    )
+}
