@@ -650,7 +650,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             let closed = p.closed.or(closed).unwrap_or(laps.len() > 1);
             if !positions && p.smoothing != Smoothing::Auto {
                 notes.push(format!(
-                    "--smoothing {} does not apply: the log has no positions, the curvature is the {}'s",
+                    "--smoothing {} does not apply: the log has no positions (its curvature is from the {})",
                     p.smoothing, channel.from
                 ));
             }

@@ -61,6 +61,8 @@ enum Channel {
     LatG,
     /// Lateral acceleration in m/s², `Lateral Acc [m/s^2]`.
     LatMps2Named,
+    /// Lateral acceleration in m/s², `Lateral Acc` (no unit in the name).
+    LatMps2,
 }
 
 /// How the log is written.
@@ -136,6 +138,7 @@ fn write_log(track: &Track, log: Log, dir: &str) -> PathBuf {
         Channel::YawRadNamed => "Yaw Rate [rad/s]",
         Channel::LatG => "G Force Lat",
         Channel::LatMps2Named => "Lateral Acc [m/s^2]",
+        Channel::LatMps2 => "Lateral Acc",
     };
     let mut csv = format!("Time,{speed_name},{channel_name}\n");
     let dt = 0.05;
@@ -162,7 +165,9 @@ fn write_log(track: &Track, log: Log, dir: &str) -> PathBuf {
                 v * k + (log.yaw_bias_degps + log.channel_noise * gauss(&mut rng)).to_radians()
             }
             Channel::LatG => v * v * k / G + log.channel_noise * gauss(&mut rng),
-            Channel::LatMps2Named => v * v * k + log.channel_noise * G * gauss(&mut rng),
+            Channel::LatMps2Named | Channel::LatMps2 => {
+                v * v * k + log.channel_noise * G * gauss(&mut rng)
+            }
         };
         let _ = writeln!(
             csv,
@@ -225,6 +230,7 @@ fn channel_logs_without_positions_give_the_track() {
         ("yaw rad/s unnamed", Log::clean(Channel::YawRad)),
         ("lateral g", Log::clean(Channel::LatG)),
         ("lateral m/s² named", Log::clean(Channel::LatMps2Named)),
+        ("lateral m/s² unnamed", Log::clean(Channel::LatMps2)),
         (
             "yaw deg/s noisy",
             noisy(Log::clean(Channel::YawDeg), 0.5, 7),
@@ -356,6 +362,65 @@ fn channel_log_left_turn_is_positive_and_units_are_honoured() {
         );
         assert!(curvature_at(t, 0.5 * l1).abs() < 1e-3, "{what}: straight");
     }
+}
+
+/// A stop mid-straight (8 m/s down to rest over 2 s, 3 s standing, back up over 2 s) on
+/// a 40 m straight before a 90° left turn of R 20 m and 30 m more: the standstill rows are
+/// dropped, and the distance across the stop is kept (the length is the course's).
+#[test]
+fn channel_log_with_a_stop_keeps_its_distance() {
+    let (r_m, v0) = (20.0, 8.0);
+    let (l1, arc, l2) = (40.0, std::f64::consts::FRAC_PI_2 * r_m, 30.0);
+    let total = l1 + arc + l2;
+    // Speed and distance at time t (piecewise linear speed, its distance exact).
+    let knots = [(0.0, v0), (2.0, v0), (4.0, 0.0), (7.0, 0.0), (9.0, v0)];
+    let state = |t: f64| -> (f64, f64) {
+        let mut d = 0.0;
+        for w in knots.windows(2) {
+            let ((ta, va), (tb, vb)) = (w[0], w[1]);
+            if t <= tb {
+                let v = va + (vb - va) * (t - ta) / (tb - ta);
+                return (d + 0.5 * (va + v) * (t - ta), v);
+            }
+            d += 0.5 * (va + vb) * (tb - ta);
+        }
+        let (tl, vl) = knots[knots.len() - 1];
+        (d + vl * (t - tl), vl)
+    };
+    let mut csv = String::from("Time [s],Speed [km/h],Yaw Rate [deg/s]\n");
+    let mut t = 0.0;
+    let mut standing = 0;
+    loop {
+        let (d, v) = state(t);
+        let d = d.min(total);
+        let k = if d > l1 && d < l1 + arc {
+            1.0 / r_m
+        } else {
+            0.0
+        };
+        let _ = writeln!(csv, "{t:.3},{:.4},{:.5}", 3.6 * v, (v * k).to_degrees());
+        standing += usize::from(v < 0.5);
+        if d >= total {
+            break;
+        }
+        t += 0.05;
+    }
+    assert!(standing > 60, "the log stands for 3 s: {standing} rows");
+    let p = temp_dir("channel_log_stop").join("stop.csv");
+    std::fs::write(&p, csv).unwrap();
+    let loaded = read(&p, None);
+    let len = loaded.built.track.length_m();
+    assert!(
+        rel(len, total).abs() < 0.005,
+        "length {len} against {total}"
+    );
+    let turn = turning_rad(&loaded.built.track);
+    assert!(
+        (turn - std::f64::consts::FRAC_PI_2).abs() < 0.03,
+        "turning {turn}"
+    );
+    let notes = loaded.built.notes.join("\n");
+    assert!(notes.contains("standstill row"), "{notes}");
 }
 
 /// The oval, one flying lap logged with yaw noise and a 1 deg/s gyro bias: open by default
