@@ -78,7 +78,30 @@ pub(crate) fn is_channel_log(lower: &[String]) -> bool {
 /// Read a log without positions as an open course (a circuit with `opts.closed`).
 pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSource> {
     let path = table.path.clone();
-    let lower = table.lower();
+    let header = table.lower();
+    // A units row under the header (MoTeC and AiM exports: `s`, `km/h`, `deg/s`): every
+    // cell that is not empty is not a number. Its units are read as part of the names.
+    let units: Option<Vec<String>> = table
+        .rows
+        .first()
+        .filter(|r| {
+            r.cells.iter().any(|c| !c.is_empty())
+                && r.cells
+                    .iter()
+                    .all(|c| c.is_empty() || (c.parse::<f64>().is_err() && c.len() <= 16))
+        })
+        .map(|r| r.cells.iter().map(|c| c.to_lowercase()).collect());
+    let lower: Vec<String> = match &units {
+        Some(u) => header
+            .iter()
+            .enumerate()
+            .map(|(i, h)| match u.get(i).filter(|c| !c.is_empty()) {
+                Some(unit) => format!("{h} [{unit}]"),
+                None => h.clone(),
+            })
+            .collect(),
+        None => header.clone(),
+    };
     let parse_error = |line: Option<usize>, message: String| Error::Parse {
         path: path.clone(),
         line,
@@ -90,8 +113,16 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
             format!("no speed column ({})", table.columns_list()),
         )
     })?;
+    // The time by its name; a units row may say it is in milliseconds.
+    let time = gps_csv::time_column(&header).map(|(c, f)| {
+        match units.as_ref().and_then(|u| u.get(c)).map(String::as_str) {
+            Some("ms" | "msec") => (c, TimeFormat::Number(1e-3)),
+            Some("s" | "sec") => (c, TimeFormat::Number(1.0)),
+            _ => (c, f),
+        }
+    });
     let cols = Columns {
-        time: gps_csv::time_column(&lower),
+        time,
         speed,
         channel: gps_csv::channel_column(&lower).filter(|c| c.column != speed.0),
     };
@@ -110,11 +141,17 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
     };
     let (sc, ch_col) = (speed.0, ch.column);
     let mut notes = Vec::new();
+    if let (Some(_), Some(row)) = (&units, table.rows.first()) {
+        notes.push(format!(
+            "units from the row under the header (line {})",
+            row.line
+        ));
+    }
 
     // Rows with a time, a speed and the channel; time increasing.
     let mut rows: Vec<(usize, f64, f64, f64)> = Vec::with_capacity(table.rows.len());
     let (mut bad, mut first_bad, mut back) = (0usize, None::<usize>, 0usize);
-    for row in &table.rows {
+    for row in table.rows.iter().skip(usize::from(units.is_some())) {
         let num = |c: usize| {
             row.cells
                 .get(c)

@@ -364,6 +364,49 @@ fn channel_log_left_turn_is_positive_and_units_are_honoured() {
     }
 }
 
+/// A MoTeC-style export: quoted names and a units row under them (`s`, `km/h`, `deg/s`).
+/// The units row is honoured: the speed is km/h though its values (under 40) alone would
+/// be taken as m/s; the length and the turning are the course's (60 m, 90° left of R 20 m).
+#[test]
+fn channel_log_units_row_is_honoured() {
+    let (r_m, v) = (20.0, 8.0);
+    let (l1, arc, l2) = (30.0, std::f64::consts::FRAC_PI_2 * r_m, 30.0);
+    let total = l1 + arc + l2;
+    let mut csv =
+        String::from("\"Time\",\"Ground Speed\",\"Yaw Rate\"\n\"s\",\"km/h\",\"deg/s\"\n");
+    let n = (total / v / 0.05).round() as usize;
+    for j in 0..=n {
+        let t = (j as f64 * 0.05).min(total / v);
+        let d = v * t;
+        let k = if d > l1 && d < l1 + arc {
+            1.0 / r_m
+        } else {
+            0.0
+        };
+        let _ = writeln!(csv, "{t:.3},{:.3},{:.5}", 3.6 * v, (v * k).to_degrees());
+    }
+    let p = temp_dir("channel_log_units_row").join("motec.csv");
+    std::fs::write(&p, csv).unwrap();
+    assert_eq!(sniff_csv(&p).unwrap(), CsvKind::Channels);
+    let loaded = read(&p, None);
+    let len = loaded.built.track.length_m();
+    assert!(
+        rel(len, total).abs() < 0.005,
+        "length {len} against {total}"
+    );
+    let turn = turning_rad(&loaded.built.track);
+    assert!(
+        (turn - std::f64::consts::FRAC_PI_2).abs() < 0.03,
+        "turning {turn}"
+    );
+    let notes = loaded.built.notes.join("\n");
+    assert!(
+        notes.contains("units from the row under the header"),
+        "{notes}"
+    );
+    assert!(notes.contains("km/h, from its name"), "{notes}");
+}
+
 /// A stop mid-straight (8 m/s down to rest over 2 s, 3 s standing, back up over 2 s) on
 /// a 40 m straight before a 90° left turn of R 20 m and 30 m more: the standstill rows are
 /// dropped, and the distance across the stop is kept (the length is the course's).
