@@ -19,6 +19,8 @@ use crate::track::source::{ChannelKind, CurvatureChannel, Geometry, TrackSource}
 /// 40 m/s is 144 km/h, beyond a Formula Student car, and 40 km/h is slower than any lap.
 pub const SPEED_UNIT_SPLIT: f64 = 40.0;
 
+const MPH_MPS: f64 = 0.44704;
+
 /// The lateral acceleration a car's turning is judged against when a channel's unit is not
 /// in its name, m/s² (1.5 g): the unit whose 99th-percentile r·v (or a_y) is nearer to it,
 /// by ratio, is taken. The candidates differ by 57.3 (deg/s, rad/s) or 9.81 (g, m/s²), so
@@ -140,6 +142,16 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         ));
     };
     let (sc, ch_col) = (speed.0, ch.column);
+    // A lateral acceleration beside a yaw rate, both with their units named: a_y = r v
+    // tells a speed's unit where its name has none.
+    let cross = (speed.1.is_none() && ch.kind == ChannelKind::YawRate && ch.unit_given)
+        .then(|| {
+            let mut others = lower.clone();
+            others[ch_col].clear();
+            gps_csv::channel_column(&others)
+        })
+        .flatten()
+        .filter(|c| c.kind == ChannelKind::Lateral && c.unit_given && c.column != sc);
     let mut notes = Vec::new();
     if let (Some(_), Some(row)) = (&units, table.rows.first()) {
         notes.push(format!(
@@ -150,6 +162,8 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
 
     // Rows with a time, a speed and the channel; time increasing.
     let mut rows: Vec<(usize, f64, f64, f64)> = Vec::with_capacity(table.rows.len());
+    // The cross-check's lateral acceleration at each row, SI.
+    let mut lateral: Vec<Option<f64>> = Vec::new();
     let (mut bad, mut first_bad, mut back) = (0usize, None::<usize>, 0usize);
     for row in table.rows.iter().skip(usize::from(units.is_some())) {
         let num = |c: usize| {
@@ -166,6 +180,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                     continue;
                 }
                 rows.push((row.line, t, v, c));
+                lateral.push(cross.and_then(|x| num(x.column).map(|a| a * x.factor)));
             }
             _ => {
                 bad += 1;
@@ -198,7 +213,29 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         Some(f) => (f, speed.2.to_string()),
         None => {
             let top = p99(&mut rows.iter().map(|r| r.2.abs()).collect());
-            if top > SPEED_UNIT_SPLIT {
+            // a_y against r times the speed's values: the factor to m/s.
+            let (mut sxy, mut sxx) = (0.0, 0.0);
+            for (r, a) in rows.iter().zip(&lateral) {
+                if let Some(a) = a {
+                    let x = r.3 * ch.factor * r.2;
+                    sxy += x * a;
+                    sxx += x * x;
+                }
+            }
+            let fitted = (sxx > 0.0 && sxy > 0.0).then(|| sxy / sxx);
+            if let (Some(q), Some(x)) = (fitted, cross) {
+                let (f, unit) = [(1.0, "m/s"), (KMH_MPS, "km/h"), (MPH_MPS, "mph")]
+                    .into_iter()
+                    .min_by(|a, b| (q / a.0).ln().abs().total_cmp(&(q / b.0).ln().abs()))
+                    .expect("candidates");
+                (
+                    f,
+                    format!(
+                        "{unit}, from the lateral acceleration {} against the yaw rate times the speed (a_y = r v: {q:.3} m/s per unit; its name has no unit)",
+                        table.column_name(x.column)
+                    ),
+                )
+            } else if top > SPEED_UNIT_SPLIT {
                 (
                     KMH_MPS,
                     format!("km/h, from its values (its name has no unit; its 99th percentile, {top:.1}, would be {:.0} km/h in m/s)", top * 3.6),

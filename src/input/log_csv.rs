@@ -34,8 +34,12 @@ pub fn load(path: &Path) -> Result<SpeedLog> {
     // A GPS log (latitude/longitude and a speed column) is a logged lap too: its speed
     // against the distance along its own path, of its first complete lap.
     let table = super::xy_csv::Table::read(path)?;
+    // So is a log without positions (time, speed and a curvature channel), where it has no
+    // distance column of its own.
     let kind = super::sniff_table(&table);
-    if matches!(kind, Ok(super::CsvKind::Gps | super::CsvKind::Channels)) {
+    let has_distance = table.lower().iter().any(|h| DISTANCE.contains(&h.as_str()));
+    let channels = matches!(kind, Ok(super::CsvKind::Channels)) && !has_distance;
+    if matches!(kind, Ok(super::CsvKind::Gps)) || channels {
         let source = if matches!(kind, Ok(super::CsvKind::Gps)) {
             super::gps_csv::from_table(table, &super::ImportOptions::default())?
         } else {

@@ -407,6 +407,47 @@ fn channel_log_units_row_is_honoured() {
     assert!(notes.contains("km/h, from its name"), "{notes}");
 }
 
+/// A yaw rate and a lateral acceleration beside a speed whose name has no unit: a_y = r v
+/// tells its unit (km/h here, on a slow log whose values, under 40, alone would be taken as
+/// m/s), and the length is the course's.
+#[test]
+fn channel_log_speed_unit_from_both_channels() {
+    let (r_m, v) = (20.0, 8.0);
+    let (l1, arc, l2) = (30.0, std::f64::consts::FRAC_PI_2 * r_m, 30.0);
+    let total = l1 + arc + l2;
+    let mut csv = String::from("Time,Speed,Yaw Rate [deg/s],Lateral Acc [g]\n");
+    let n = (total / v / 0.05).round() as usize;
+    for j in 0..=n {
+        let t = (j as f64 * 0.05).min(total / v);
+        let d = v * t;
+        let k = if d > l1 && d < l1 + arc {
+            1.0 / r_m
+        } else {
+            0.0
+        };
+        let _ = writeln!(
+            csv,
+            "{t:.3},{:.3},{:.5},{:.5}",
+            3.6 * v,
+            (v * k).to_degrees(),
+            v * v * k / G
+        );
+    }
+    let p = temp_dir("channel_log_both").join("both.csv");
+    std::fs::write(&p, csv).unwrap();
+    let loaded = read(&p, None);
+    let len = loaded.built.track.length_m();
+    assert!(
+        rel(len, total).abs() < 0.005,
+        "length {len} against {total}"
+    );
+    let notes = loaded.built.notes.join("\n");
+    assert!(
+        notes.contains("km/h, from the lateral acceleration"),
+        "{notes}"
+    );
+}
+
 /// A stop mid-straight (8 m/s down to rest over 2 s, 3 s standing, back up over 2 s) on
 /// a 40 m straight before a 90° left turn of R 20 m and 30 m more: the standstill rows are
 /// dropped, and the distance across the stop is kept (the length is the course's).
