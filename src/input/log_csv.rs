@@ -34,8 +34,17 @@ pub fn load(path: &Path) -> Result<SpeedLog> {
     // A GPS log (latitude/longitude and a speed column) is a logged lap too: its speed
     // against the distance along its own path, of its first complete lap.
     let table = super::xy_csv::Table::read(path)?;
-    if matches!(super::sniff_table(&table), Ok(super::CsvKind::Gps)) {
-        let source = super::gps_csv::from_table(table, &super::ImportOptions::default())?;
+    // So is a log without positions (time, speed and a curvature channel), where it has no
+    // distance column of its own.
+    let kind = super::sniff_table(&table);
+    let has_distance = table.lower().iter().any(|h| DISTANCE.contains(&h.as_str()));
+    let channels = matches!(kind, Ok(super::CsvKind::Channels)) && !has_distance;
+    if matches!(kind, Ok(super::CsvKind::Gps)) || channels {
+        let source = if matches!(kind, Ok(super::CsvKind::Gps)) {
+            super::gps_csv::from_table(table, &super::ImportOptions::default())?
+        } else {
+            super::channel_csv::from_table(table, &super::ImportOptions::default())?
+        };
         return source.log.ok_or_else(|| Error::Parse {
             path: path.into(),
             line: Some(1),
