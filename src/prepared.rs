@@ -17,6 +17,8 @@ pub struct Prepared<'a> {
     segments: Vec<Segment>,
     /// Element lengths, m, side by side (for [`Prepared::case`]).
     lengths_m: Vec<f64>,
+    /// The track is level everywhere ([`Track::is_flat`], asked once).
+    flat: bool,
     opts: RunOptions,
 }
 
@@ -62,6 +64,7 @@ impl<'a> Prepared<'a> {
             track,
             segments,
             lengths_m: track.elements.iter().map(|e| e.length_m).collect(),
+            flat: track.is_flat(),
             opts,
         }
     }
@@ -127,7 +130,7 @@ impl<'a> Prepared<'a> {
             .computed();
         }
         let vehicle = Vehicle::new(car);
-        if !self.track.is_flat() {
+        if !self.flat {
             // The block sums below are the plane's; a road's forces go through the lap.
             let lap = self.lap_with(ws, &vehicle, None, None)?;
             let s = &lap.summary;

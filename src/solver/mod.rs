@@ -181,8 +181,6 @@ pub struct Workspace {
     /// The elements' curvatures side by side, then their speed limits (the node caps of a
     /// flat track are computed from them, vectorised).
     curvature: Vec<f64>,
-    /// Whether the track being solved is flat (then `curvature` holds its curvatures).
-    flat: bool,
     profile: Profile,
 }
 
@@ -239,13 +237,12 @@ impl Workspace {
             e.curvature_1pm
         }));
         self.curvature = curvature;
-        self.flat = flat;
         if flat {
             // The plane's forces, compiled with the road known flat.
             let plane = crate::vehicle::OnPlane(vehicle);
-            return self.solve_on(track, segments, &plane, opts, entry_mps);
+            return self.solve_on(track, segments, &plane, opts, entry_mps, true);
         }
-        self.solve_on(track, segments, vehicle, opts, entry_mps)
+        self.solve_on(track, segments, vehicle, opts, entry_mps, false)
     }
 
     fn solve_on<V: VehicleModel + ?Sized>(
@@ -255,8 +252,9 @@ impl Workspace {
         vehicle: &V,
         opts: &SolverOptions,
         entry_mps: Option<f64>,
+        flat: bool,
     ) -> Result<&Profile> {
-        let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self);
+        let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self, flat);
         match (entry_mps, opts.start, track.closed) {
             (Some(v), _, _) => s.solve_open(segments, v),
             (None, Start::Standing, _) => s.solve_open(segments, 0.0),
@@ -406,15 +404,15 @@ impl Predictor {
 
 impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Set up a solve in the buffers of `ws` (taken for the solve, given back by
-    /// [`Solver::finish`]); nothing is allocated when they are already large enough.
-    fn new(track: &'a Track, vehicle: &'a V, tol: f64, ws: &mut Workspace) -> Self {
+    /// [`Solver::finish`]); nothing is allocated when they are already large enough. On a
+    /// `flat` track `ws.curvature` holds the elements' curvatures.
+    fn new(track: &'a Track, vehicle: &'a V, tol: f64, ws: &mut Workspace, flat: bool) -> Self {
         let n = track.elements.len();
         // One pass: each node takes the lower of the limits of the elements either side
         // (the rpm cap beyond the ends).
         let mut node_cap = std::mem::take(&mut ws.node_cap);
         node_cap.clear();
         let mut before = vehicle.speed_cap_mps();
-        let flat = ws.flat && ws.curvature.len() == n;
         if flat {
             // Each element's cap (a map, vectorised), then each node the lower of its two.
             flat_element_caps(vehicle, &mut ws.curvature);

@@ -94,16 +94,11 @@ pub struct SurfaceFit {
     pub passes: usize,
     /// Height samples used.
     pub samples: usize,
-    /// Total climb: the sum of the elements' rises, m.
+    /// Total climb of the built road, m ([`Track::road_summary`], which has the rest:
+    /// grades, banks, grip, sectors).
     pub climb_m: f64,
-    /// Steepest grade, % (signed: negative downhill).
-    pub steepest_grade_pct: f64,
-    /// Largest bank, degrees (signed).
-    pub largest_bank_deg: f64,
     /// A circuit's heights' closing mismatch, spread along the lap, m.
     pub closing_mismatch_m: f64,
-    /// Number of sectors.
-    pub sectors: u32,
 }
 
 impl SurfaceFit {
@@ -536,11 +531,9 @@ impl Track {
             passes: 0,
             samples: 0,
             climb_m: 0.0,
-            steepest_grade_pct: 0.0,
-            largest_bank_deg: 0.0,
             closing_mismatch_m: 0.0,
-            sectors: 1,
         };
+        let mut sector_count = 1;
         let mut grade = vec![0.0; n];
         let mut z_nodes = vec![0.0; n + 1];
         if let Some((mut z, noise_m, h, samples, passes)) =
@@ -648,14 +641,7 @@ impl Track {
                 (el.length_m / c, el.curvature_1pm * c * c)
             };
             extra_m += length_m - el.length_m;
-            fit.climb_m += (z_nodes[e + 1] - z_nodes[e]).max(0.0);
-            if (100.0 * g).abs() > fit.steepest_grade_pct.abs() {
-                fit.steepest_grade_pct = 100.0 * g;
-            }
-            if bank_deg.abs() > fit.largest_bank_deg.abs() {
-                fit.largest_bank_deg = bank_deg;
-            }
-            fit.sectors = fit.sectors.max(sector + 1);
+            sector_count = sector_count.max(sector + 1);
             elements.push(super::Element {
                 length_m,
                 curvature_1pm,
@@ -668,7 +654,7 @@ impl Track {
                 road,
             });
         }
-        let mut seen = vec![false; fit.sectors as usize];
+        let mut seen = vec![false; sector_count as usize];
         for e in &elements {
             seen[e.road.sector as usize] = true;
         }
@@ -682,15 +668,14 @@ impl Track {
                 total / n as f64
             ));
         }
-        Ok((
-            Track {
-                name: self.name.clone(),
-                closed: self.closed,
-                start: self.start,
-                elements,
-            },
-            Some(fit),
-        ))
+        let track = Track {
+            name: self.name.clone(),
+            closed: self.closed,
+            start: self.start,
+            elements,
+        };
+        fit.climb_m = track.road_summary().climb_m;
+        Ok((track, Some(fit)))
     }
 }
 
@@ -726,7 +711,8 @@ mod tests {
         };
         let (u, fit) = t.with_surface(&s).unwrap();
         assert!(u.is_flat());
-        assert_eq!(fit.unwrap().sectors, 1);
+        assert!(fit.is_some());
+        assert_eq!(u.road_summary().sectors, 1);
         for (a, b) in t.elements.iter().zip(&u.elements) {
             assert_eq!(a.length_m, b.length_m);
             assert_eq!(a.end_distance_m, b.end_distance_m);
