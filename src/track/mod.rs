@@ -5,6 +5,7 @@
 //! [`crate::input`]) ends as a list of points; [`Track::from_points`] is the one place
 //! that checks them and measures each element's length and radius.
 
+pub mod arcfit;
 mod curvature;
 pub mod estimate;
 pub mod generate;

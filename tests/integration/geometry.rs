@@ -8,6 +8,7 @@
 use crate::common::{lapsim as lapsim_bin, my20, rel, temp_dir, Rng};
 use lapsim::input::tracks::{load, TrackOptions};
 use lapsim::solver::{SolverOptions, Start};
+use lapsim::track::arcfit::{self, ArcSpline, Run};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use lapsim::track::gps::EARTH_RADIUS_M;
 use lapsim::track::Track;
@@ -308,6 +309,11 @@ pub struct Generated {
     pub path: PathBuf,
     pub true_lap_s: f64,
     pub true_length_m: f64,
+    /// The course generated.
+    pub spec: TrackSpec,
+    /// Where the car was at each sample where it moved, without noise, in the course's
+    /// own frame, m.
+    pub clean_m: Vec<Point2<f64>>,
 }
 
 /// Generate the log of `case` in the test folder `dir`.
@@ -406,8 +412,12 @@ pub fn generate(case: &Case, dir: &str) -> Generated {
         }
     });
     let cos0 = LAT0_DEG.to_radians().cos();
+    let mut clean_m: Vec<Point2<f64>> = Vec::new();
     for &(t, d, v) in &samples {
         let p = path.at(d);
+        if clean_m.last().is_none_or(|q| (q - p).norm() > 0.05) {
+            clean_m.push(p);
+        }
         let q = Vector2::new(ca * p.x - sa * p.y, sa * p.x + ca * p.y);
         let x = q.x + case.sigma_m * gauss(&mut rng) + drift(t, 0);
         let y = q.y + case.sigma_m * gauss(&mut rng) + drift(t, 1);
@@ -455,6 +465,8 @@ pub fn generate(case: &Case, dir: &str) -> Generated {
         path: file,
         true_lap_s,
         true_length_m: truth.length_m(),
+        spec,
+        clean_m,
     }
 }
 
@@ -670,11 +682,16 @@ fn gps_accuracy_sweep() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(4);
-    let r = sweep(
-        seeds,
-        &[5.0, 10.0, 20.0, 25.0],
-        &[Kind::Circuit, Kind::Open],
-    );
+    let rates: Vec<f64> = std::env::var("SWEEP_RATES")
+        .ok()
+        .map(|s| s.split(',').filter_map(|v| v.parse().ok()).collect())
+        .unwrap_or_else(|| vec![5.0, 10.0, 20.0, 25.0]);
+    let kinds: Vec<Kind> = match std::env::var("SWEEP_KIND").as_deref() {
+        Ok("circuit") => vec![Kind::Circuit],
+        Ok("open") => vec![Kind::Open],
+        _ => vec![Kind::Circuit, Kind::Open],
+    };
+    let r = sweep(seeds, &rates, &kinds);
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
@@ -1152,4 +1169,132 @@ fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
     for len in [yaw_len, lateral_len] {
         assert!(rel(len, 993.8) < 0.01, "{len}");
     }
+}
+
+/// The course's pieces as runs of one curvature, from its start (the origin, heading +x).
+fn runs_of(spec: &TrackSpec) -> ArcSpline {
+    ArcSpline {
+        start: Point2::origin(),
+        heading_rad: 0.0,
+        runs: spec
+            .piece
+            .iter()
+            .map(|p| Run {
+                length_m: p.length_m(),
+                curvature_1pm: match *p {
+                    Piece::Arc {
+                        radius_m,
+                        turn: Turn::Left,
+                        ..
+                    } => 1.0 / radius_m,
+                    Piece::Arc {
+                        radius_m,
+                        turn: Turn::Right,
+                        ..
+                    } => -1.0 / radius_m,
+                    _ => 0.0,
+                },
+            })
+            .collect(),
+        closed: spec.closed,
+    }
+}
+
+/// The least standard deviation of the lap time, as a share of the lap, that any
+/// unbiased estimate from `g`'s samples with white noise `sigma_m` could have, even one
+/// told the course is straights and arcs and how many (the Cramér–Rao bound of the
+/// runs' curvatures and lengths, carried to the lap time by its gradient).
+fn lap_time_bound(g: &Generated, sigma_m: f64) -> f64 {
+    let truth = runs_of(&g.spec);
+    let c = arcfit::covariance(&truth, &[&g.clean_m], sigma_m).expect("information");
+    let opts = run_options(truth.closed);
+    let lap = |s: &ArcSpline| {
+        lapsim::simulate(&my20(), &s.track("bound", 0.5), &opts)
+            .unwrap()
+            .summary
+            .lap_time_s
+    };
+    let m = truth.runs.len();
+    let gradient: Vec<f64> = (0..2 * m)
+        .map(|k| {
+            let h = if k < m { 1e-4 } else { 1e-2 };
+            let mut up = truth.clone();
+            let mut down = truth.clone();
+            if k < m {
+                up.runs[k].curvature_1pm += h;
+                down.runs[k].curvature_1pm -= h;
+            } else {
+                up.runs[k - m].length_m += h;
+                down.runs[k - m].length_m -= h;
+            }
+            (lap(&up) - lap(&down)) / (2.0 * h)
+        })
+        .collect();
+    let g_vec = nalgebra::DVector::from_vec(gradient);
+    ((g_vec.transpose() * &c * &g_vec)[(0, 0)]).sqrt() / g.true_lap_s
+}
+
+/// Issue 13: "if you can show a tighter bound is impossible, say so with the numbers".
+/// For every noisy log of the sweep, the Cramér–Rao bound of its lap time from its
+/// positions: the expected |error| (0.674 standard deviations, the median of a normal's
+/// magnitude) of the best unbiased estimate, told the course's structure, against the
+/// issue's target and the default import's error. The estimate cannot beat the bound by
+/// much in median (it would if the bound were computed wrong), and the table says
+/// where the targets are out of reach of any estimator.
+#[test]
+fn gps_lap_time_information_bound() {
+    let seeds = std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2);
+    let mut out = String::new();
+    for kind in [Kind::Circuit, Kind::Open] {
+        for &(sigma_m, drift_m, quantum_deg, target) in NOISE.iter().filter(|n| n.0 > 0.0) {
+            let (mut bounds, mut errors) = (Vec::new(), Vec::new());
+            for rate_hz in [5.0, 10.0, 20.0, 25.0] {
+                for seed in 0..seeds {
+                    let case = Case {
+                        kind,
+                        seed: 1000 + seed,
+                        rate_hz,
+                        sigma_m,
+                        drift_m,
+                        quantum_deg,
+                        speed_column: seed.is_multiple_of(2),
+                        channel: Channel::None,
+                    };
+                    let g = generate(&case, "geometry_bound");
+                    let b = 0.674 * lap_time_bound(&g, sigma_m);
+                    assert!(b.is_finite() && b > 0.0, "{case:?}: {b}");
+                    bounds.push(b);
+                    let o = measure(&case, "geometry_bound");
+                    if o.refused.is_none() {
+                        errors.push(o.lap_err.abs());
+                    }
+                }
+            }
+            bounds.sort_by(f64::total_cmp);
+            errors.sort_by(f64::total_cmp);
+            let med = |v: &[f64]| v[v.len() / 2];
+            let over = bounds.iter().filter(|&&b| b > target).count();
+            let _ = writeln!(
+                out,
+                "| {kind:?} | σ {sigma_m} m | {} | {:.2} % (from {:.2} to {:.2} %) | {:.1} % | {over} of {} | {:.2} % |",
+                bounds.len(),
+                100.0 * med(&bounds),
+                100.0 * bounds[0],
+                100.0 * bounds[bounds.len() - 1],
+                100.0 * target,
+                bounds.len(),
+                100.0 * med(&errors),
+            );
+            assert!(
+                med(&errors) > 0.5 * med(&bounds),
+                "{kind:?} σ {sigma_m}: the estimate's median error {} beats the bound's {}",
+                med(&errors),
+                med(&bounds)
+            );
+        }
+    }
+    println!("| course | noise | logs | bound: expected \\|error\\| of the best unbiased estimate, median (range) | target | logs whose bound is over the target | default import, median \\|error\\| |\n|---|---|---|---|---|---|---|\n{out}");
 }
