@@ -14,8 +14,8 @@
 //!
 //! Tried as the import's last step (the runs found on the estimator's line, refitted to
 //! the raw points, neighbours merged by the Bayesian information criterion) it was not
-//! better than the estimator on the generated logs and made their import about 60× slower, so the import does
-//! not use it (README).
+//! better than the estimator on the generated logs and made their sweep 65× slower, so
+//! the import does not use it (README).
 
 use nalgebra::{DMatrix, DVector, Point2, Vector2};
 

@@ -1249,7 +1249,14 @@ fn gps_lap_time_information_bound() {
         .unwrap_or(2);
     let mut out = String::new();
     for kind in [Kind::Circuit, Kind::Open] {
-        for &(sigma_m, drift_m, quantum_deg, target) in NOISE.iter().filter(|n| n.0 > 0.0) {
+        for &(sigma_m, drift_m, quantum_deg, target) in &NOISE {
+            // A noise-free log's noise is its rounding: uniform over a quantum (of
+            // latitude; longitude's is cos φ smaller), σ = q/√12 per axis.
+            let noise_m = if sigma_m > 0.0 {
+                sigma_m
+            } else {
+                quantum_deg.to_radians() * EARTH_RADIUS_M / 12f64.sqrt()
+            };
             let (mut bounds, mut errors) = (Vec::new(), Vec::new());
             for rate_hz in [5.0, 10.0, 20.0, 25.0] {
                 for seed in 0..seeds {
@@ -1264,7 +1271,7 @@ fn gps_lap_time_information_bound() {
                         channel: Channel::None,
                     };
                     let g = generate(&case, "geometry_bound");
-                    let b = 0.674 * lap_time_bound(&g, sigma_m);
+                    let b = 0.674 * lap_time_bound(&g, noise_m);
                     assert!(b.is_finite() && b > 0.0, "{case:?}: {b}");
                     bounds.push(b);
                     let o = measure(&case, "geometry_bound");
@@ -1279,7 +1286,8 @@ fn gps_lap_time_information_bound() {
             let over = bounds.iter().filter(|&&b| b > target).count();
             let _ = writeln!(
                 out,
-                "| {kind:?} | σ {sigma_m} m | {} | {:.2} % (from {:.2} to {:.2} %) | {:.1} % | {over} of {} | {:.2} % |",
+                "| {kind:?} | σ {sigma_m} m, {quantum_deg:e}° ({:.3} m) | {} | {:.2} % (from {:.2} to {:.2} %) | {:.1} % | {over} of {} | {:.2} % |",
+                noise_m,
                 bounds.len(),
                 100.0 * med(&bounds),
                 100.0 * bounds[0],
