@@ -28,6 +28,21 @@ pub struct Run {
     pub curvature_1pm: f64,
 }
 
+impl Run {
+    /// The run cut into `n` equal steps: each step's length, turning and chord (exact
+    /// on an arc: 2 sin(Δψ/2)/κ, laid at the step's mean heading).
+    fn steps(&self, n: usize) -> (f64, f64, f64) {
+        let h = self.length_m / n as f64;
+        let turn = self.curvature_1pm * h;
+        let chord = if turn.abs() < 1e-9 {
+            h
+        } else {
+            2.0 * (0.5 * turn).sin() / self.curvature_1pm
+        };
+        (h, turn, chord)
+    }
+}
+
 /// A line of runs from a start pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArcSpline {
@@ -107,14 +122,7 @@ impl ArcSpline {
         for (j, r) in self.runs.iter().enumerate() {
             d.run_start.push((d.s[d.s.len() - 1], d.s.len() - 1));
             let n = ((r.length_m / NODE_M).ceil() as usize).max(1);
-            let h = r.length_m / n as f64;
-            let turn = r.curvature_1pm * h;
-            // Exact arc: chord 2 sin(Δψ/2)/κ at the mean heading.
-            let chord = if turn.abs() < 1e-9 {
-                h
-            } else {
-                2.0 * (0.5 * turn).sin() / r.curvature_1pm
-            };
+            let (h, turn, chord) = r.steps(n);
             for _ in 0..n {
                 let k = d.p.len() - 1;
                 let next = d.p[k] + dir(psi + 0.5 * turn) * chord;
@@ -150,13 +158,7 @@ impl ArcSpline {
         let mut s = 0.0;
         for r in &self.runs {
             let n = ((r.length_m / element_length_m).round() as usize).max(1);
-            let h = r.length_m / n as f64;
-            let turn = r.curvature_1pm * h;
-            let chord = if turn.abs() < 1e-9 {
-                h
-            } else {
-                2.0 * (0.5 * turn).sin() / r.curvature_1pm
-            };
+            let (h, turn, chord) = r.steps(n);
             let k = if r.curvature_1pm.abs() < super::STRAIGHT_CURVATURE_1PM {
                 0.0
             } else {
@@ -489,15 +491,19 @@ fn converge(
     let mut theta = theta0.clone();
     let mut mu = 1e-3;
     let mut weights: Vec<Vec<f64>> = lines.iter().map(|l| vec![1.0; l.len()]).collect();
-    let mut sys = linearise(&spline, lines, noise_m, Some(&weights), true);
-    pin(
-        &mut sys.a,
-        &mut sys.g,
-        &theta,
-        &theta0,
-        spline.closed,
-        noise_m,
-    );
+    let system = |spline: &ArcSpline, theta: &[f64], weights: &[Vec<f64>]| {
+        let mut sys = linearise(spline, lines, noise_m, Some(weights), true);
+        pin(
+            &mut sys.a,
+            &mut sys.g,
+            theta,
+            &theta0,
+            spline.closed,
+            noise_m,
+        );
+        sys
+    };
+    let mut sys = system(&spline, &theta, &weights);
     for _ in 0..iterations {
         let mut damped = sys.a.clone();
         for i in 0..np {
@@ -523,15 +529,7 @@ fn converge(
                     };
                 }
             }
-            sys = linearise(&spline, lines, noise_m, Some(&weights), true);
-            pin(
-                &mut sys.a,
-                &mut sys.g,
-                &theta,
-                &theta0,
-                spline.closed,
-                noise_m,
-            );
+            sys = system(&spline, &theta, &weights);
             if gain < 1e-10 * sys.cost.max(1.0) && mu < 1e-2 {
                 break;
             }
@@ -604,26 +602,7 @@ pub fn fit(init: &ArcSpline, lines: &[&[Point2<f64>]], noise_m: f64) -> Option<A
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Deterministic Gaussian noise.
-    fn noisy(points: &[Point2<f64>], sigma: f64, seed: u64) -> Vec<Point2<f64>> {
-        let mut s = seed;
-        let mut u = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        points
-            .iter()
-            .map(|p| {
-                let (a, b) = (u(), u());
-                let r = (-2.0 * a.ln()).sqrt();
-                let t = std::f64::consts::TAU * b;
-                p + Vector2::new(r * t.cos(), r * t.sin()) * sigma
-            })
-            .collect()
-    }
+    use crate::track::estimate::tests::noisy;
 
     fn stadium(r: f64, straight: f64) -> ArcSpline {
         let run = |length_m, curvature_1pm| Run {

@@ -894,7 +894,7 @@ const RUN_COST: f64 = 8.0;
 const RUN_COST_FLOOR_1PM2: f64 = 2e-3;
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn circle(r: f64, n: usize) -> Vec<Point2<f64>> {
@@ -907,7 +907,7 @@ mod tests {
     }
 
     /// Deterministic Gaussian noise.
-    pub(super) fn noisy(points: &[Point2<f64>], sigma: f64, seed: u64) -> Vec<Point2<f64>> {
+    pub(crate) fn noisy(points: &[Point2<f64>], sigma: f64, seed: u64) -> Vec<Point2<f64>> {
         let mut s = seed;
         let mut u = move || {
             s = s

@@ -217,6 +217,23 @@ fn run_options(closed: bool) -> RunOptions {
     }
 }
 
+/// A generated piece's curvature (left positive), 1/m.
+fn curvature_of(piece: &Piece) -> f64 {
+    match *piece {
+        Piece::Arc {
+            radius_m,
+            turn: Turn::Left,
+            ..
+        } => 1.0 / radius_m,
+        Piece::Arc {
+            radius_m,
+            turn: Turn::Right,
+            ..
+        } => -1.0 / radius_m,
+        _ => 0.0,
+    }
+}
+
 /// A dense polyline and its distance, for positions at any distance along it.
 struct Path {
     pts: Vec<Point2<f64>>,
@@ -242,20 +259,7 @@ impl Path {
             .iter()
             .map(|p| {
                 end_m += p.length_m();
-                let k = match *p {
-                    Piece::Arc {
-                        radius_m,
-                        turn: Turn::Left,
-                        ..
-                    } => 1.0 / radius_m,
-                    Piece::Arc {
-                        radius_m,
-                        turn: Turn::Right,
-                        ..
-                    } => -1.0 / radius_m,
-                    _ => 0.0,
-                };
-                (end_m, k)
+                (end_m, curvature_of(p))
             })
             .collect();
         Path {
@@ -530,22 +534,27 @@ const NOISE: [(f64, f64, f64, f64); 5] = [
     (2.0, 0.5, 1e-7, 0.03),
 ];
 
+/// The sweep's log of `seed` (from 0) at one rate and noise (σ, drift, quantum).
+fn sweep_case(kind: Kind, seed: u64, rate_hz: f64, noise: (f64, f64, f64)) -> Case {
+    Case {
+        kind,
+        seed: 1000 + seed,
+        rate_hz,
+        sigma_m: noise.0,
+        drift_m: noise.1,
+        quantum_deg: noise.2,
+        speed_column: seed.is_multiple_of(2),
+        channel: Channel::None,
+    }
+}
+
 fn sweep(seeds: u64, rates: &[f64], kinds: &[Kind]) -> Vec<(Case, Outcome, f64)> {
     let mut out = Vec::new();
     for &kind in kinds {
         for &rate_hz in rates {
             for &(sigma_m, drift_m, quantum_deg, target) in &NOISE {
                 for seed in 0..seeds {
-                    let case = Case {
-                        kind,
-                        seed: 1000 + seed,
-                        rate_hz,
-                        sigma_m,
-                        drift_m,
-                        quantum_deg,
-                        speed_column: seed.is_multiple_of(2),
-                        channel: Channel::None,
-                    };
+                    let case = sweep_case(kind, seed, rate_hz, (sigma_m, drift_m, quantum_deg));
                     let o = measure(&case, "geometry_sweep");
                     out.push((case, o, target));
                 }
@@ -1181,19 +1190,7 @@ fn runs_of(spec: &TrackSpec) -> ArcSpline {
             .iter()
             .map(|p| Run {
                 length_m: p.length_m(),
-                curvature_1pm: match *p {
-                    Piece::Arc {
-                        radius_m,
-                        turn: Turn::Left,
-                        ..
-                    } => 1.0 / radius_m,
-                    Piece::Arc {
-                        radius_m,
-                        turn: Turn::Right,
-                        ..
-                    } => -1.0 / radius_m,
-                    _ => 0.0,
-                },
+                curvature_1pm: curvature_of(p),
             })
             .collect(),
         closed: spec.closed,
@@ -1260,16 +1257,7 @@ fn gps_lap_time_information_bound() {
             let (mut bounds, mut errors) = (Vec::new(), Vec::new());
             for rate_hz in [5.0, 10.0, 20.0, 25.0] {
                 for seed in 0..seeds {
-                    let case = Case {
-                        kind,
-                        seed: 1000 + seed,
-                        rate_hz,
-                        sigma_m,
-                        drift_m,
-                        quantum_deg,
-                        speed_column: seed.is_multiple_of(2),
-                        channel: Channel::None,
-                    };
+                    let case = sweep_case(kind, seed, rate_hz, (sigma_m, drift_m, quantum_deg));
                     let g = generate(&case, "geometry_bound");
                     let b = 0.674 * lap_time_bound(&g, noise_m);
                     assert!(b.is_finite() && b > 0.0, "{case:?}: {b}");
