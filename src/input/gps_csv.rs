@@ -364,6 +364,7 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
     let mut labels = super::xy_csv::SectorLabels::default();
     let mut no_altitude = 0usize;
     let mut samples: Vec<Sample> = Vec::with_capacity(raw.len());
+    let mut repeated = 0usize;
     for &(line, lat, lon, row) in &raw {
         let fix = LatLon {
             lat_deg: lat * scale,
@@ -378,6 +379,7 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
         }
         // A logger that writes faster than its GPS repeats the fix: keep the first.
         if samples.last().is_some_and(|s| s.fix == fix) {
+            repeated += 1;
             continue;
         }
         let time_s = cols
@@ -418,6 +420,14 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
             channel,
             road,
         });
+    }
+    if repeated > 0 {
+        notes.push(format!(
+            "{repeated} row{} repeat the fix before {} (the logger writes faster than its GPS updates): each fix kept once ({} fixes)",
+            if repeated == 1 { "" } else { "s" },
+            if repeated == 1 { "it" } else { "them" },
+            samples.len()
+        ));
     }
     if let Some((line, what)) = &first_no_fix {
         notes.push(format!(

@@ -306,6 +306,10 @@ pub struct GeometryFit {
     pub error_floor: f64,
 }
 
+/// A step between a line's points longer than this leaves a tight corner without points,
+/// m: where most of the line is in such steps, a fold of its fit is put down to that.
+const SPARSE_STEP_M: f64 = 5.0;
+
 /// A built track and what was noticed on the way.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Built {
@@ -749,6 +753,19 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     super::MAX_ELEMENTS
                 )));
             }
+            // The share of the line's length in steps longer than a corner needs between
+            // its points, and the widest, for a fold's error: a GPS that updates seldom
+            // (or freezes, then jumps) leaves its corners without points.
+            let (mut sparse_m, mut total_step_m, mut widest_m) = (0.0, 0.0, 0.0f64);
+            for w in points.windows(2) {
+                let d = (w[1] - w[0]).norm();
+                total_step_m += d;
+                widest_m = widest_m.max(d);
+                if d > SPARSE_STEP_M {
+                    sparse_m += d;
+                }
+            }
+            let sparse_share = sparse_m / total_step_m.max(1e-9);
             let mut noise_note = None;
             let mut blur_m = None;
             let mut refit: Option<(Vec<Point2<f64>>, f64)> = None;
@@ -878,6 +895,13 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             ),
                         }
                     }
+                    _ if p.smoothing == Smoothing::Auto && sparse_share > 0.5 => Error::Track {
+                        source_name,
+                        message: format!(
+                            "{message}; {:.0} % of the line is in steps of more than {SPARSE_STEP_M} m between points (the widest {widest_m:.0} m), too far apart to follow its corners: a log with a fix every 1–3 m, or a yaw-rate or lateral-acceleration channel, gives the geometry",
+                            100.0 * sparse_share
+                        ),
+                    },
                     _ => Error::Track {
                         source_name,
                         message,

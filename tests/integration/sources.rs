@@ -302,6 +302,49 @@ fn lhr_drive_day_splits_into_laps_of_one_loop() {
 }
 
 #[test]
+fn a_gps_that_updates_seldom_is_refused_saying_so() {
+    // A logger writing every 0.1 s beside a GPS that updates every 1.5 s (15 m at
+    // 10 m/s, on an R 8 m circle), its fix jittering by a few decimetres in between (the
+    // WSU log's pattern): most rows repeat a fix, and the fixes that move are mostly
+    // small jitter steps or 15 m jumps, too far apart for the corner. The refusal says
+    // so.
+    let (lat0, lon0) = (42.0f64, -84.0f64);
+    let r_m = 8.0;
+    let mut csv = String::from("time_s,lat,lon\n");
+    let mut fix = (0.0, 0.0);
+    for i in 0..400 {
+        let t = i as f64 * 0.1;
+        if i % 15 == 0 {
+            let a = 10.0 * t / r_m;
+            fix = (r_m * a.sin(), r_m * (1.0 - a.cos()));
+        }
+        // A jitter of ±0.3 m on every fifth row.
+        let j = if i % 5 == 2 {
+            0.3 * ((i / 5) % 3) as f64 - 0.3
+        } else {
+            0.0
+        };
+        let (x, y) = (fix.0 + j, fix.1 - j);
+        let lat = lat0 + (y / EARTH_RADIUS_M).to_degrees();
+        let lon = lon0 + (x / (EARTH_RADIUS_M * lat0.to_radians().cos())).to_degrees();
+        writeln!(csv, "{t:.1},{lat:.9},{lon:.9}").unwrap();
+    }
+    let path = write("gps_sparse", "sparse.csv", &csv);
+    let source = gps_csv::load(&path, &ImportOptions::default()).unwrap();
+    let notes = source.notes.join("\n");
+    assert!(notes.contains("repeat the fix before them"), "{notes}");
+    let auto = Processing {
+        smoothing: lapsim::track::source::Smoothing::Auto,
+        ..processing(0.0)
+    };
+    let refused = build(source, &auto).unwrap_err().to_string();
+    assert!(
+        refused.contains("steps of more than 5 m between points"),
+        "{refused}"
+    );
+}
+
+#[test]
 #[ignore = "needs ../shared/data"]
 fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
     let path = shared("wazzu-racing-lapsim/validator/data/18.csv");
@@ -310,9 +353,22 @@ fn wazzu_log_without_fixes_in_most_rows_and_mph_speed_imports() {
     let notes = source.notes.join("\n");
     assert!(notes.contains("without a GPS fix dropped"), "{notes}");
     assert!(notes.contains("`ground_speed` in mph"), "{notes}");
+    // 2812 rows with a fix, 191 distinct: the logger writes faster than its GPS updates.
+    assert!(notes.contains("repeat the fix before them"), "{notes}");
     let log = source.log.clone().expect("speed log");
     let vmax = log.speed_mps.iter().cloned().fold(0.0, f64::max);
     assert!((3.0..40.0).contains(&vmax), "{vmax}");
+    // At the default its fit folds, and the refusal says why: the GPS updates seldom
+    // (about every 2 s, 12–39 m), so three quarters of the line is in long steps.
+    let auto = Processing {
+        smoothing: lapsim::track::source::Smoothing::Auto,
+        ..processing(0.0)
+    };
+    let refused = build(source.clone(), &auto).unwrap_err().to_string();
+    assert!(
+        refused.contains("steps of more than 5 m between points"),
+        "{refused}"
+    );
     let b = build(source, &processing(2.0)).unwrap();
     eprintln!(
         "wazzu: {:.1} m, closed {}",
