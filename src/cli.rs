@@ -304,7 +304,8 @@ pub struct TrackArgs {
     /// GPS logs: the longitude column's name.
     #[arg(long, value_name = "NAME", help_heading = "Track import")]
     pub lon_col: Option<String>,
-    /// GPS logs: which lap, from 1 [default: the first complete lap].
+    /// GPS logs: which lap, from 1; logs without positions: the logger's lap N of its lap
+    /// column [default: the first complete lap].
     #[arg(long, value_name = "N", help_heading = "Track import")]
     pub lap: Option<usize>,
     /// Sectors by distance: where each begins, m along the track, increasing and within

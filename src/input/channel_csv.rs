@@ -12,7 +12,7 @@ use super::xy_csv::Table;
 use super::ImportOptions;
 use crate::error::{Error, Result};
 use crate::logged::SpeedLog;
-use crate::track::gps::STANDSTILL_SPEED_MPS;
+use crate::track::gps::{COMPLETE_LAP_TOLERANCE, STANDSTILL_SPEED_MPS};
 use crate::track::source::{ChannelKind, CurvatureChannel, Geometry, TrackSource};
 
 /// A speed without a unit in its name above this (its 99th percentile) is km/h, else m/s:
@@ -162,6 +162,9 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
 
     // Rows with a time, a speed and the channel; time increasing.
     let mut rows: Vec<(usize, f64, f64, f64)> = Vec::with_capacity(table.rows.len());
+    // The logger's lap number at each row, where the log has one.
+    let lap_col = lap_column(&header);
+    let mut lap_of: Vec<Option<i64>> = Vec::new();
     // The cross-check's lateral acceleration at each row, SI.
     let mut lateral: Vec<Option<f64>> = Vec::new();
     let (mut bad, mut first_bad, mut back) = (0usize, None::<usize>, 0usize);
@@ -181,6 +184,7 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                 }
                 rows.push((row.line, t, v, c));
                 lateral.push(cross.and_then(|x| num(x.column).map(|a| a * x.factor)));
+                lap_of.push(lap_col.and_then(num).map(|l| l.round() as i64));
             }
             _ => {
                 bad += 1;
@@ -344,15 +348,152 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         }
     };
     let value: Vec<f64> = raw.iter().map(|c| c * factor).collect();
-    let length_m = distance_m[distance_m.len() - 1];
     let channel_name = table.column_name(ch_col);
     let speed_name = table.column_name(sc);
     notes.push(format!(
         "{what} from column {channel_name} in {unit}, {how}"
     ));
+    // The laps, where the logger numbers them: the first and last stretches are the out-
+    // and in-laps; the rest are complete where their length is the others'.
+    let laps: Vec<(i64, std::ops::Range<usize>)> = match lap_col {
+        Some(_) => {
+            let mut out: Vec<(i64, std::ops::Range<usize>)> = Vec::new();
+            for (j, &i) in keep.iter().enumerate() {
+                let Some(l) = lap_of[i] else { continue };
+                match out.last_mut() {
+                    Some((n, r)) if *n == l => r.end = j + 1,
+                    _ => out.push((l, j..j + 1)),
+                }
+            }
+            out
+        }
+        None => Vec::new(),
+    };
+    let lap_length = |r: &std::ops::Range<usize>| distance_m[r.end - 1] - distance_m[r.start];
+    let complete: Vec<usize> = if laps.len() >= 3 {
+        let inner: Vec<f64> = laps[1..laps.len() - 1]
+            .iter()
+            .map(|(_, r)| lap_length(r))
+            .collect();
+        let mut sorted = inner.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        (1..laps.len() - 1)
+            .filter(|&k| (inner[k - 1] - median).abs() <= COMPLETE_LAP_TOLERANCE * median)
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let chosen: Option<usize> = match (opts.lap, lap_col) {
+        (Some(n), Some(c)) => match laps.iter().position(|(l, _)| *l == n as i64) {
+            Some(k) => Some(k),
+            None => {
+                return Err(parse_error(
+                    None,
+                    format!(
+                        "lap {n} was asked for, but the lap column {} numbers {}",
+                        table.column_name(c),
+                        if laps.is_empty() {
+                            "no lap".to_string()
+                        } else {
+                            format!(
+                                "laps {} to {}",
+                                laps[0].0,
+                                laps[laps.len() - 1].0
+                            )
+                        }
+                    ),
+                ))
+            }
+        },
+        (Some(n), None) => {
+            return Err(parse_error(
+                Some(1),
+                format!(
+                    "lap {n} was asked for, but a log without positions is split into laps only by a lap-number column (`Lap`, `Lap Number`, ...); the file has {}",
+                    table.columns_list()
+                ),
+            ))
+        }
+        (None, _) => complete.first().copied(),
+    };
+    let slice = |r: &std::ops::Range<usize>| -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (d0, t0) = (distance_m[r.start], time_s[r.start]);
+        (
+            value[r.clone()].to_vec(),
+            speed_mps[r.clone()].to_vec(),
+            time_s[r.clone()].iter().map(|t| t - t0).collect(),
+            distance_m[r.clone()].iter().map(|d| d - d0).collect(),
+        )
+    };
+    let (passes, lap_numbers, closed, log_part) = match (chosen, lap_col) {
+        (Some(k), Some(c)) => {
+            let list: Vec<String> = laps
+                .iter()
+                .enumerate()
+                .map(|(j, (n, r))| {
+                    format!(
+                        "{n}: {:.1} m{}",
+                        lap_length(r),
+                        if complete.contains(&j) {
+                            ""
+                        } else if j == 0 {
+                            " (out-lap)"
+                        } else if j + 1 == laps.len() {
+                            " (in-lap)"
+                        } else {
+                            " (not complete)"
+                        }
+                    )
+                })
+                .collect();
+            notes.push(format!(
+                "{} laps numbered by column {}: {}",
+                laps.len(),
+                table.column_name(c),
+                list.join(", ")
+            ));
+            // The chosen lap first (its start is the track's), then every other
+            // complete lap: more measurements of one line.
+            let mut order = vec![k];
+            if complete.contains(&k) {
+                order.extend(complete.iter().copied().filter(|&j| j != k));
+            }
+            notes.push(format!(
+                "lap {} selected{}",
+                laps[k].0,
+                if complete.contains(&k) {
+                    format!(
+                        ", {} complete lap{} fitted together",
+                        order.len(),
+                        if order.len() == 1 { "" } else { "s" }
+                    )
+                } else {
+                    "; it is INCOMPLETE (an out- or in-lap, or its length is far from the others'): the circuit it makes is not the one driven".to_string()
+                }
+            ));
+            let passes: Vec<_> = order.iter().map(|&j| slice(&laps[j].1)).collect();
+            let numbers = order.iter().map(|&j| laps[j].0.max(0) as usize).collect();
+            let first = slice(&laps[k].1);
+            (passes, numbers, opts.closed.or(Some(true)), Some(first))
+        }
+        _ => {
+            if let (Some(c), true) = (lap_col, !laps.is_empty()) {
+                notes.push(format!(
+                    "lap column {} numbers {} stretch{}, no complete lap between an out-lap and an in-lap: the log is one pass",
+                    table.column_name(c),
+                    laps.len(),
+                    if laps.len() == 1 { "" } else { "es" }
+                ));
+            }
+            let whole = 0..keep.len();
+            (vec![slice(&whole)], vec![1], opts.closed, None)
+        }
+    };
+    let length_m = passes[0].3[passes[0].3.len() - 1];
     notes.push(format!(
         "no positions in the log: the track is the curvature profile of its {what} {channel_name} over speed {speed_name}, {length_m:.1} m long (∫ v dt), {}; positive to the left as logged (no path to check the sign against)",
-        if opts.closed == Some(true) {
+        if closed == Some(true) {
             "closed as a circuit"
         } else {
             "an open course (--closed for a circuit)"
@@ -366,32 +507,59 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
             "from its values"
         }
     );
-    let log = SpeedLog::new(
-        path.display().to_string(),
-        distance_m,
-        speed_mps.clone(),
-        Some(time_s.clone()),
-    );
+    let log = match log_part {
+        Some((_, v, t, d)) => SpeedLog::new(path.display().to_string(), d, v, Some(t)),
+        None => SpeedLog::new(
+            path.display().to_string(),
+            distance_m,
+            speed_mps,
+            Some(time_s),
+        ),
+    };
+    let mut channel = CurvatureChannel {
+        kind: ch.kind,
+        from,
+        unit_given: true,
+        alternative: None,
+        value: Vec::new(),
+        speed_mps: Vec::new(),
+        time_s: Vec::new(),
+        lap_number: lap_numbers,
+    };
+    for (v, sp, t, _) in passes {
+        channel.value.push(v);
+        channel.speed_mps.push(sp);
+        channel.time_s.push(t);
+    }
     Ok(TrackSource {
         name: table.name(),
         geometry: Geometry::Logged {
             laps: Vec::new(),
-            channel: CurvatureChannel {
-                kind: ch.kind,
-                from,
-                unit_given: true,
-                alternative: None,
-                value: vec![value],
-                speed_mps: vec![speed_mps],
-                time_s: vec![time_s],
-                lap_number: vec![1],
-            },
+            channel,
         },
-        closed: opts.closed,
+        closed,
         log: Some(log),
         notes,
         position_noise_m: None,
         surface: None,
+    })
+}
+
+/// The column of the logger's lap number (`Lap`, `Lap Number`, `lap_no`, `Lap #`), by
+/// its name without units, spaces and underscores; not a lap time or distance.
+fn lap_column(lower: &[String]) -> Option<usize> {
+    lower.iter().position(|h| {
+        let name: String = h
+            .split(['[', '('])
+            .next()
+            .unwrap_or("")
+            .chars()
+            .filter(|c| c.is_alphanumeric())
+            .collect();
+        matches!(
+            name.as_str(),
+            "lap" | "lapnumber" | "lapno" | "lapnum" | "lapcount" | "lapindex" | "laps"
+        )
     })
 }
 

@@ -258,7 +258,14 @@ fn load_table(path: &Path, opts: &TrackOptions) -> Result<Loaded> {
     };
     let table = xy_csv::Table::read(path)?;
     let kind = sniff_table(&table)?;
-    if kind != CsvKind::Gps {
+    if kind == CsvKind::Channels {
+        // A log without positions has laps only by its lap column; no coordinates.
+        let coordinates: Vec<&'static str> = gps_flags(opts)
+            .into_iter()
+            .filter(|&f| f != "lap")
+            .collect();
+        refuse_flags(&coordinates, "GPS logs")?;
+    } else if kind != CsvKind::Gps {
         refuse_flags(&gps_flags(opts), "GPS logs")?;
     }
     let mut processing = processing;

@@ -589,3 +589,126 @@ fn channel_log_without_a_channel_is_refused_and_routes_are_kept() {
     std::fs::write(&xy, "x,y,speed,yaw rate\n0,0,1,0\n").unwrap();
     assert_eq!(sniff_csv(&xy).unwrap(), CsvKind::Xy);
 }
+
+/// Write a 20 Hz log of `laps` flying laps of the circuit `track` between an out-lap (the
+/// last 30 % of a lap) and an in-lap (the first 30 %), with the logger's `Lap` column
+/// (the out-lap is lap 1): yaw rate in deg/s with noise and a bias.
+fn write_laps(track: &Track, laps: usize, dir: &str) -> PathBuf {
+    let lap = lapsim::simulate(&my20(), track, &run_options(true)).unwrap();
+    let mut times = vec![0.0];
+    let mut dists = vec![0.0];
+    for e in &lap.elements {
+        times.push(e.time_s);
+        dists.push(e.distance_m);
+    }
+    let lap_s = *times.last().unwrap();
+    let length_m = track.length_m();
+    // Distance and speed at a time into a lap (linear in time within an element).
+    let state = |t: f64| -> (f64, f64) {
+        let i = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1);
+        let f = (t - times[i - 1]) / (times[i] - times[i - 1]).max(1e-12);
+        let d = dists[i - 1] + f * (dists[i] - dists[i - 1]);
+        (
+            d,
+            (dists[i] - dists[i - 1]) / (times[i] - times[i - 1]).max(1e-12),
+        )
+    };
+    let mut rng = Rng::new(11);
+    let mut csv = String::from("Time,Lap,GPS Speed [km/h],Yaw Rate [deg/s]\n");
+    let (t_from, t_to) = (0.7 * lap_s, (laps as f64 + 1.3) * lap_s);
+    let n = ((t_to - t_from) / 0.05).round() as usize;
+    for j in 0..=n {
+        let t = t_from + j as f64 * 0.05;
+        let k = (t / lap_s).floor();
+        let (d, v) = state(t - k * lap_s);
+        let kappa = curvature_at(track, d.min(length_m));
+        let r = (v * kappa).to_degrees() + 0.3 + 0.5 * gauss(&mut rng);
+        let _ = writeln!(
+            csv,
+            "{:.3},{},{:.2},{r:.4}",
+            t - t_from,
+            k as usize + 1,
+            3.6 * (v + 0.1 * gauss(&mut rng))
+        );
+    }
+    let file = temp_dir(dir).join("laps.csv");
+    std::fs::write(&file, csv).unwrap();
+    file
+}
+
+/// A log of several laps without positions, its laps numbered by the logger: the
+/// complete laps (between the out- and in-lap) are fitted together as a circuit, without
+/// `--closed`; its length and lap time come out as the exact oval's; `--lap N` picks the
+/// logger's lap N, and a lap the log does not have, or `--lap` on a log without a lap
+/// column, is refused naming what it has.
+#[test]
+fn channel_log_of_several_laps_is_split_by_its_lap_column() {
+    let truth = shipped_exact("oval");
+    let (true_len, true_lap) = (truth.length_m(), lap_time_s(&truth));
+    let path = write_laps(&truth, 3, "channel_log_laps");
+    let loaded = read(&path, None);
+    let t = &loaded.built.track;
+    assert!(t.closed, "a circuit from its laps");
+    let notes = loaded.built.notes.join("\n");
+    assert!(notes.contains("5 laps numbered by column `Lap`"), "{notes}");
+    assert!(notes.contains("1: "), "{notes}");
+    assert!(
+        notes.contains("(out-lap)") && notes.contains("(in-lap)"),
+        "{notes}"
+    );
+    assert!(
+        notes.contains("lap 2 selected, 3 complete laps fitted together"),
+        "{notes}"
+    );
+    let (len_err, lap_err) = (rel(t.length_m(), true_len), rel(lap_time_s(t), true_lap));
+    eprintln!(
+        "oval, 3 laps: length {:+.3} %, lap {:+.3} %",
+        100.0 * len_err,
+        100.0 * lap_err
+    );
+    assert!(len_err.abs() < 0.005, "length {len_err:+.4}");
+    assert!(lap_err.abs() < 0.01, "lap {lap_err:+.4}");
+    let third = load(
+        &path,
+        &TrackOptions {
+            gps: lapsim::input::tracks::GpsOptions {
+                lap: Some(3),
+                ..Default::default()
+            },
+            ..TrackOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(third.built.notes.join("\n").contains("lap 3 selected"));
+    let missing = load(
+        &path,
+        &TrackOptions {
+            gps: lapsim::input::tracks::GpsOptions {
+                lap: Some(9),
+                ..Default::default()
+            },
+            ..TrackOptions::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        missing.contains("lap 9 was asked for") && missing.contains("laps 1 to 5"),
+        "{missing}"
+    );
+    // Without a lap column, --lap has nothing to pick from.
+    let one = write_log(&truth, Log::clean(Channel::YawDeg), "channel_log_one_lap");
+    let refused = load(
+        &one,
+        &TrackOptions {
+            gps: lapsim::input::tracks::GpsOptions {
+                lap: Some(2),
+                ..Default::default()
+            },
+            ..TrackOptions::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(refused.contains("lap-number column"), "{refused}");
+}
