@@ -1255,6 +1255,8 @@ fn gps_lap_time_information_bound() {
                 quantum_deg.to_radians() * EARTH_RADIUS_M / 12f64.sqrt()
             };
             let (mut bounds, mut errors) = (Vec::new(), Vec::new());
+            // The rates of the logs whose bound is over the target.
+            let mut over_at: Vec<f64> = Vec::new();
             for rate_hz in [5.0, 10.0, 20.0, 25.0] {
                 for seed in 0..seeds {
                     let case = sweep_case(kind, seed, rate_hz, (sigma_m, drift_m, quantum_deg));
@@ -1262,6 +1264,9 @@ fn gps_lap_time_information_bound() {
                     let b = 0.674 * lap_time_bound(&g, noise_m);
                     assert!(b.is_finite() && b > 0.0, "{case:?}: {b}");
                     bounds.push(b);
+                    if b > target {
+                        over_at.push(rate_hz);
+                    }
                     let o = measure(&case, "geometry_bound");
                     if o.refused.is_none() {
                         errors.push(o.lap_err.abs());
@@ -1274,7 +1279,7 @@ fn gps_lap_time_information_bound() {
             let over = bounds.iter().filter(|&&b| b > target).count();
             let _ = writeln!(
                 out,
-                "| {kind:?} | σ {sigma_m} m, {quantum_deg:e}° ({:.3} m) | {} | {:.2} % (from {:.2} to {:.2} %) | {:.1} % | {over} of {} | {:.2} % |",
+                "| {kind:?} | σ {sigma_m} m, {quantum_deg:e}° ({:.3} m) | {} | {:.2} % (from {:.2} to {:.2} %) | {:.1} % | {over} of {} (at {over_at:?} Hz) | {:.2} % |",
                 noise_m,
                 bounds.len(),
                 100.0 * med(&bounds),
