@@ -369,12 +369,17 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         }
         None => Vec::new(),
     };
+    // A lap runs from its first sample to the next lap's first (which its pass keeps, so
+    // that the pass spans the whole lap, not one sample interval less).
+    let spans: Vec<std::ops::Range<usize>> = (0..laps.len())
+        .map(|k| match laps.get(k + 1) {
+            Some((_, next)) => laps[k].1.start..next.start + 1,
+            None => laps[k].1.clone(),
+        })
+        .collect();
     let lap_length = |r: &std::ops::Range<usize>| distance_m[r.end - 1] - distance_m[r.start];
     let complete: Vec<usize> = if laps.len() >= 3 {
-        let inner: Vec<f64> = laps[1..laps.len() - 1]
-            .iter()
-            .map(|(_, r)| lap_length(r))
-            .collect();
+        let inner: Vec<f64> = spans[1..laps.len() - 1].iter().map(lap_length).collect();
         let mut sorted = inner.clone();
         sorted.sort_by(f64::total_cmp);
         let median = sorted[sorted.len() / 2];
@@ -431,10 +436,10 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
             let list: Vec<String> = laps
                 .iter()
                 .enumerate()
-                .map(|(j, (n, r))| {
+                .map(|(j, (n, _))| {
                     format!(
                         "{n}: {:.1} m{}",
-                        lap_length(r),
+                        lap_length(&spans[j]),
                         if complete.contains(&j) {
                             ""
                         } else if j == 0 {
@@ -472,9 +477,9 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                     "; it is INCOMPLETE (an out- or in-lap, or its length is far from the others'): the circuit it makes is not the one driven".to_string()
                 }
             ));
-            let passes: Vec<_> = order.iter().map(|&j| slice(&laps[j].1)).collect();
+            let passes: Vec<_> = order.iter().map(|&j| slice(&spans[j])).collect();
             let numbers = order.iter().map(|&j| laps[j].0.max(0) as usize).collect();
-            let first = slice(&laps[k].1);
+            let first = slice(&spans[k]);
             (passes, numbers, opts.closed.or(Some(true)), Some(first))
         }
         _ => {

@@ -666,8 +666,10 @@ fn channel_log_of_several_laps_is_split_by_its_lap_column() {
         100.0 * len_err,
         100.0 * lap_err
     );
-    assert!(len_err.abs() < 0.005, "length {len_err:+.4}");
-    assert!(lap_err.abs() < 0.01, "lap {lap_err:+.4}");
+    // Each lap's pass runs to the next lap's first sample: its length is the lap's, not
+    // one sample interval (about 1 m) short.
+    assert!(len_err.abs() < 0.002, "length {len_err:+.4}");
+    assert!(lap_err.abs() < 0.005, "lap {lap_err:+.4}");
     let third = load(
         &path,
         &TrackOptions {
