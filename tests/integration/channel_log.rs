@@ -636,6 +636,17 @@ fn write_laps(track: &Track, laps: usize, dir: &str) -> PathBuf {
     file
 }
 
+/// The default import settings with `--lap n`.
+fn lap_options(n: usize) -> TrackOptions {
+    TrackOptions {
+        gps: lapsim::input::tracks::GpsOptions {
+            lap: Some(n),
+            ..Default::default()
+        },
+        ..TrackOptions::default()
+    }
+}
+
 /// A log of several laps without positions, its laps numbered by the logger: the
 /// complete laps (between the out- and in-lap) are fitted together as a circuit, without
 /// `--closed`; its length and lap time come out as the exact oval's; `--lap N` picks the
@@ -670,47 +681,15 @@ fn channel_log_of_several_laps_is_split_by_its_lap_column() {
     // one sample interval (about 1 m) short.
     assert!(len_err.abs() < 0.002, "length {len_err:+.4}");
     assert!(lap_err.abs() < 0.005, "lap {lap_err:+.4}");
-    let third = load(
-        &path,
-        &TrackOptions {
-            gps: lapsim::input::tracks::GpsOptions {
-                lap: Some(3),
-                ..Default::default()
-            },
-            ..TrackOptions::default()
-        },
-    )
-    .unwrap();
+    let third = load(&path, &lap_options(3)).unwrap();
     assert!(third.built.notes.join("\n").contains("lap 3 selected"));
-    let missing = load(
-        &path,
-        &TrackOptions {
-            gps: lapsim::input::tracks::GpsOptions {
-                lap: Some(9),
-                ..Default::default()
-            },
-            ..TrackOptions::default()
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let missing = load(&path, &lap_options(9)).unwrap_err().to_string();
     assert!(
         missing.contains("lap 9 was asked for") && missing.contains("laps 1 to 5"),
         "{missing}"
     );
     // Without a lap column, --lap has nothing to pick from.
     let one = write_log(&truth, Log::clean(Channel::YawDeg), "channel_log_one_lap");
-    let refused = load(
-        &one,
-        &TrackOptions {
-            gps: lapsim::input::tracks::GpsOptions {
-                lap: Some(2),
-                ..Default::default()
-            },
-            ..TrackOptions::default()
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let refused = load(&one, &lap_options(2)).unwrap_err().to_string();
     assert!(refused.contains("lap-number column"), "{refused}");
 }
