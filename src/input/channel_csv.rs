@@ -365,7 +365,17 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                     _ => out.push((l, j..j + 1)),
                 }
             }
-            out
+            // A number held for fewer than a few samples is a glitch of the column, not a
+            // lap: its rows join the lap before (and a lap split by it is one again).
+            let mut merged: Vec<(i64, std::ops::Range<usize>)> = Vec::new();
+            for (n, r) in out {
+                let glitch = r.len() < MIN_LAP_SAMPLES;
+                match merged.last_mut() {
+                    Some((m, q)) if glitch || *m == n => q.end = r.end,
+                    _ => merged.push((n, r)),
+                }
+            }
+            merged
         }
         None => Vec::new(),
     };
@@ -390,7 +400,10 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
         Vec::new()
     };
     let chosen: Option<usize> = match (opts.lap, lap_col) {
-        (Some(n), Some(c)) => match laps.iter().position(|(l, _)| *l == n as i64) {
+        (Some(n), Some(c)) => match (0..laps.len())
+            .filter(|&k| laps[k].0 == n as i64)
+            .min_by_key(|k| !complete.contains(k))
+        {
             Some(k) => Some(k),
             None => {
                 return Err(parse_error(
@@ -474,13 +487,18 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
                         if order.len() == 1 { "" } else { "s" }
                     )
                 } else {
-                    "; it is INCOMPLETE (an out- or in-lap, or its length is far from the others'): the circuit it makes is not the one driven".to_string()
+                    "; it is INCOMPLETE (an out- or in-lap, or its length is far from the others'): an open course unless --closed, and not the circuit driven".to_string()
                 }
             ));
             let passes: Vec<_> = order.iter().map(|&j| slice(&spans[j])).collect();
-            let numbers = order.iter().map(|&j| laps[j].0.max(0) as usize).collect();
+            // Consecutive stretches are consecutive laps, whatever the logger's numbers
+            // (a session reset repeats them).
+            let numbers = order.iter().map(|&j| j + 1).collect();
             let first = slice(&spans[k]);
-            (passes, numbers, opts.closed.or(Some(true)), Some(first))
+            // A complete lap is a circuit; an out- or in-lap asked for is an open course
+            // unless --closed says otherwise.
+            let closed = opts.closed.or(Some(complete.contains(&k)));
+            (passes, numbers, closed, Some(first))
         }
         _ => {
             if let (Some(c), true) = (lap_col, !laps.is_empty()) {
@@ -551,11 +569,18 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
 }
 
 /// The column of the logger's lap number (`Lap`, `Lap Number`, `lap_no`, `Lap #`), by
-/// its name without units, spaces and underscores; not a lap time or distance.
+/// its name without spaces and underscores; not a lap time or distance, nor a column
+/// with a unit (`Lap [s]`).
 fn lap_column(lower: &[String]) -> Option<usize> {
     lower.iter().position(|h| {
-        let name: String = h
-            .split(['[', '('])
+        let mut parts = h.splitn(2, ['[', '(']);
+        let name: String = parts
+            .next()
+            .unwrap_or("")
+            .chars()
+            .filter(|c| c.is_alphanumeric())
+            .collect();
+        let unit: String = parts
             .next()
             .unwrap_or("")
             .chars()
@@ -564,9 +589,12 @@ fn lap_column(lower: &[String]) -> Option<usize> {
         matches!(
             name.as_str(),
             "lap" | "lapnumber" | "lapno" | "lapnum" | "lapcount" | "lapindex" | "laps"
-        )
+        ) && matches!(unit.as_str(), "" | "no" | "number" | "n")
     })
 }
+
+/// Fewest samples a lap number must hold to be a lap (fewer: a glitch of the column).
+const MIN_LAP_SAMPLES: usize = 5;
 
 /// A header with a speed but neither positions nor a curvature channel: what was found and
 /// what is needed.

@@ -423,7 +423,7 @@ pub(crate) fn read_table(table: Table, opts: &ImportOptions) -> Result<GpsLog> {
     }
     if repeated > 0 {
         notes.push(format!(
-            "{repeated} row{} repeat the fix before {} (the logger writes faster than its GPS updates): each fix kept once ({} fixes)",
+            "{repeated} row{} repeat the fix before {} (the logger writes faster than its GPS updates): dropped ({} fixes left)",
             if repeated == 1 { "" } else { "s" },
             if repeated == 1 { "it" } else { "them" },
             samples.len()

@@ -9,7 +9,7 @@
 //! of the Fisher information of the points' distances across the line for white noise
 //! σ. No unbiased estimate from the points — even one told that the course is
 //! straights and arcs, and how many — is surer than that; carried to the lap time by its
-//! gradient it gives the least error any geometry estimator can have on a log
+//! gradient it gives the least spread any unbiased geometry estimator can have on a log
 //! (`geometry::gps_lap_time_information_bound`, README "How the geometry is estimated").
 //!
 //! Tried as the import's last step (the runs found on the estimator's line, refitted to
@@ -444,9 +444,9 @@ fn linearise(
 }
 
 /// The gauges and the open ends, added to the normal equations at `theta` (the fit
-/// started at `theta0`): a circuit's start slides along its first run (pinned where it
-/// was); an open line's last run reaches as far as the points do, and its end runs keep
-/// their curvature (a standstill at an end bunches the samples, whose noise would
+/// started at `theta0`): the start slides along the first run (pinned where it was, as
+/// one point would); an open line's last run reaches as far as the points do, and its
+/// end runs keep their curvature (a standstill at an end bunches the samples, whose noise would
 /// otherwise bend a short end run into a hook).
 fn pin(
     a: &mut DMatrix<f64>,
@@ -458,17 +458,17 @@ fn pin(
 ) {
     let m = (theta.len() - 3) / 2;
     let w = 1.0 / (noise_m * noise_m);
-    if closed {
-        let t = dir(theta[2]);
-        let v = t.x * (theta[0] - theta0[0]) + t.y * (theta[1] - theta0[1]);
-        let row = [t.x, t.y];
-        for r in 0..2 {
-            g[r] += w * row[r] * v;
-            for c in 0..2 {
-                a[(r, c)] += w * row[r] * row[c];
-            }
+    // The start slides along the first run, which grows by as much, with the same line.
+    let t = dir(theta[2]);
+    let v = t.x * (theta[0] - theta0[0]) + t.y * (theta[1] - theta0[1]);
+    let row = [t.x, t.y];
+    for r in 0..2 {
+        g[r] += w * row[r] * v;
+        for c in 0..2 {
+            a[(r, c)] += w * row[r] * row[c];
         }
-    } else {
+    }
+    if !closed {
         for k in [3, 3 + m - 1, 3 + 2 * m - 1] {
             let wk = 1e6 * w;
             g[k] += wk * (theta[k] - theta0[k]);

@@ -898,7 +898,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     _ if p.smoothing == Smoothing::Auto && sparse_share > 0.5 => Error::Track {
                         source_name,
                         message: format!(
-                            "{message}; {:.0} % of the line is in steps of more than {SPARSE_STEP_M} m between points (the widest {widest_m:.0} m), too far apart to follow its corners: a log with a fix every 1–3 m, or a yaw-rate or lateral-acceleration channel, gives the geometry",
+                            "{message}; {:.0} % of the line is in steps of more than {SPARSE_STEP_M} m between points (the widest {widest_m:.0} m), too far apart to follow its corners: points every 1–3 m (a GPS at 5–20 Hz), or a log's yaw-rate or lateral-acceleration channel, give the geometry",
                             100.0 * sparse_share
                         ),
                     },

@@ -592,8 +592,9 @@ fn channel_log_without_a_channel_is_refused_and_routes_are_kept() {
 
 /// Write a 20 Hz log of `laps` flying laps of the circuit `track` between an out-lap (the
 /// last 30 % of a lap) and an in-lap (the first 30 %), with the logger's `Lap` column
-/// (the out-lap is lap 1): yaw rate in deg/s with noise and a bias.
-fn write_laps(track: &Track, laps: usize, dir: &str) -> PathBuf {
+/// (the out-lap is lap 1): yaw rate in deg/s with noise and a bias. With `glitch`, two
+/// rows in the middle of lap 2 say lap 3 (a column's glitch).
+fn write_laps(track: &Track, laps: usize, glitch: bool, dir: &str) -> PathBuf {
     let lap = lapsim::simulate(&my20(), track, &run_options(true)).unwrap();
     let mut times = vec![0.0];
     let mut dists = vec![0.0];
@@ -623,11 +624,16 @@ fn write_laps(track: &Track, laps: usize, dir: &str) -> PathBuf {
         let (d, v) = state(t - k * lap_s);
         let kappa = curvature_at(track, d.min(length_m));
         let r = (v * kappa).to_degrees() + 0.3 + 0.5 * gauss(&mut rng);
+        let in_lap = t - k * lap_s;
+        let number = if glitch && k == 1.0 && (in_lap - 0.5 * lap_s).abs() < 0.06 {
+            3
+        } else {
+            k as usize + 1
+        };
         let _ = writeln!(
             csv,
-            "{:.3},{},{:.2},{r:.4}",
+            "{:.3},{number},{:.2},{r:.4}",
             t - t_from,
-            k as usize + 1,
             3.6 * (v + 0.1 * gauss(&mut rng))
         );
     }
@@ -656,7 +662,7 @@ fn lap_options(n: usize) -> TrackOptions {
 fn channel_log_of_several_laps_is_split_by_its_lap_column() {
     let truth = shipped_exact("oval");
     let (true_len, true_lap) = (truth.length_m(), lap_time_s(&truth));
-    let path = write_laps(&truth, 3, "channel_log_laps");
+    let path = write_laps(&truth, 3, false, "channel_log_laps");
     let loaded = read(&path, None);
     let t = &loaded.built.track;
     assert!(t.closed, "a circuit from its laps");
@@ -688,6 +694,19 @@ fn channel_log_of_several_laps_is_split_by_its_lap_column() {
         missing.contains("lap 9 was asked for") && missing.contains("laps 1 to 5"),
         "{missing}"
     );
+    // The out-lap asked for is an open course (not the circuit driven).
+    let out_lap = load(&path, &lap_options(1)).unwrap();
+    assert!(!out_lap.built.track.closed);
+    assert!(out_lap.built.notes.join("\n").contains("INCOMPLETE"));
+    // Two rows of a glitch in the lap column do not split lap 2, nor make a lap 3 of it.
+    let glitched = write_laps(&truth, 3, true, "channel_log_laps_glitch");
+    for options in [TrackOptions::default(), lap_options(3)] {
+        let g = load(&glitched, &options).unwrap();
+        let notes = g.built.notes.join("\n");
+        assert!(notes.contains("5 laps numbered by column `Lap`"), "{notes}");
+        assert!(notes.contains("3 complete laps fitted together"), "{notes}");
+        assert!(rel(g.built.track.length_m(), true_len).abs() < 0.002);
+    }
     // Without a lap column, --lap has nothing to pick from.
     let one = write_log(&truth, Log::clean(Channel::YawDeg), "channel_log_one_lap");
     let refused = load(&one, &lap_options(2)).unwrap_err().to_string();

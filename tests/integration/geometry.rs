@@ -1232,9 +1232,10 @@ fn lap_time_bound(g: &Generated, sigma_m: f64) -> f64 {
 }
 
 /// Issue 13: "if you can show a tighter bound is impossible, say so with the numbers".
-/// For every noisy log of the sweep, the Cramér–Rao bound of its lap time from its
-/// positions: the expected |error| (0.674 standard deviations, the median of a normal's
-/// magnitude) of the best unbiased estimate, told the course's structure, against the
+/// For every log of the sweep, the Cramér–Rao bound of its lap time from its positions
+/// (white noise; a noise-free log's rounding taken as white noise of q/√12, an
+/// approximation): the median |error| (0.674 standard deviations) of the best unbiased
+/// estimate, told the course's structure, if it is normally distributed, against the
 /// issue's target and the default import's error. The estimate cannot beat the bound by
 /// much in median (it would if the bound were computed wrong), and the table says
 /// where the targets are out of reach of any estimator.
@@ -1275,6 +1276,10 @@ fn gps_lap_time_information_bound() {
             }
             bounds.sort_by(f64::total_cmp);
             errors.sort_by(f64::total_cmp);
+            assert!(
+                !errors.is_empty(),
+                "{kind:?} σ {sigma_m}: every log refused"
+            );
             let med = |v: &[f64]| v[v.len() / 2];
             let over = bounds.iter().filter(|&&b| b > target).count();
             let _ = writeln!(
@@ -1297,5 +1302,5 @@ fn gps_lap_time_information_bound() {
             );
         }
     }
-    println!("| course | noise | logs | bound: expected \\|error\\| of the best unbiased estimate, median (range) | target | logs whose bound is over the target | default import, median \\|error\\| |\n|---|---|---|---|---|---|---|\n{out}");
+    println!("| course | noise | logs | bound: median \\|error\\| of the best unbiased estimate, median (range) | target | logs whose bound is over the target | default import, median \\|error\\| |\n|---|---|---|---|---|---|---|\n{out}");
 }
