@@ -14,7 +14,7 @@
 //!
 //! Tried as the import's last step (the runs found on the estimator's line, refitted to
 //! the raw points, neighbours merged by the Bayesian information criterion) it was not
-//! better than the estimator on the generated logs and made their sweep 65× slower, so
+//! better than the estimator on the generated logs and much slower, so
 //! the import does not use it (README).
 
 use nalgebra::{DMatrix, DVector, Point2, Vector2};

@@ -4,7 +4,7 @@
 //! sampled at 20 Hz along the exact track's solved lap; the expectations come from that
 //! geometry (its length, its turning, its lap time), never from the import.
 
-use crate::common::{lapsim as lapsim_bin, my20, repo, temp_dir, Rng};
+use crate::common::{lapsim as lapsim_bin, my20, repo, run_options, temp_dir, Rng};
 
 /// Signed relative error of `a` against `b`.
 fn rel(a: f64, b: f64) -> f64 {
@@ -12,27 +12,11 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 use lapsim::input::tracks::{load, TrackOptions};
 use lapsim::input::{sniff_csv, CsvKind};
-use lapsim::solver::{SolverOptions, Start};
 use lapsim::track::Track;
-use lapsim::RunOptions;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 const G: f64 = 9.806_65;
-
-fn run_options(closed: bool) -> RunOptions {
-    RunOptions {
-        solver: SolverOptions {
-            start: if closed {
-                Start::Flying
-            } else {
-                Start::Standing
-            },
-            ..SolverOptions::default()
-        },
-        ..RunOptions::default()
-    }
-}
 
 fn lap_time_s(track: &Track) -> f64 {
     lapsim::simulate(&my20(), track, &run_options(track.closed))
@@ -200,6 +184,21 @@ fn read(path: &std::path::Path, closed: Option<bool>) -> lapsim::input::tracks::
         },
     )
     .unwrap()
+}
+
+/// The signed relative errors of `track`'s length and lap time against the truth's,
+/// printed with `label`.
+fn errors_against(track: &Track, true_len_m: f64, true_lap_s: f64, label: &str) -> (f64, f64) {
+    let (len_err, lap_err) = (
+        rel(track.length_m(), true_len_m),
+        rel(lap_time_s(track), true_lap_s),
+    );
+    eprintln!(
+        "{label}: length {:+.3} %, lap {:+.3} %",
+        100.0 * len_err,
+        100.0 * lap_err
+    );
+    (len_err, lap_err)
 }
 
 /// Total turning of a track, rad: Σ κ l.
@@ -528,12 +527,7 @@ fn channel_log_of_a_circuit_closes_with_closed() {
     let loaded = read(&path, Some(true));
     let t = &loaded.built.track;
     assert!(t.closed);
-    let (len_err, lap_err) = (rel(t.length_m(), true_len), rel(lap_time_s(t), true_lap));
-    eprintln!(
-        "oval: length {:+.3} %, lap {:+.3} %",
-        100.0 * len_err,
-        100.0 * lap_err
-    );
+    let (len_err, lap_err) = errors_against(t, true_len, true_lap, "oval");
     assert!(len_err.abs() < 0.005, "length {len_err:+.4}");
     assert!(lap_err.abs() < 0.01, "lap {lap_err:+.4}");
     // One full turn left; the bias (1 deg/s over the lap) was taken out.
@@ -677,12 +671,7 @@ fn channel_log_of_several_laps_is_split_by_its_lap_column() {
         notes.contains("lap 2 selected, 3 complete laps fitted together"),
         "{notes}"
     );
-    let (len_err, lap_err) = (rel(t.length_m(), true_len), rel(lap_time_s(t), true_lap));
-    eprintln!(
-        "oval, 3 laps: length {:+.3} %, lap {:+.3} %",
-        100.0 * len_err,
-        100.0 * lap_err
-    );
+    let (len_err, lap_err) = errors_against(t, true_len, true_lap, "oval, 3 laps");
     // Each lap's pass runs to the next lap's first sample: its length is the lap's, not
     // one sample interval (about 1 m) short.
     assert!(len_err.abs() < 0.002, "length {len_err:+.4}");

@@ -21,6 +21,22 @@ pub fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
+/// The default run options with a flying start on a circuit, a standing one on an open
+/// course.
+pub fn run_options(closed: bool) -> lapsim::RunOptions {
+    lapsim::RunOptions {
+        solver: lapsim::solver::SolverOptions {
+            start: if closed {
+                lapsim::solver::Start::Flying
+            } else {
+                lapsim::solver::Start::Standing
+            },
+            ..lapsim::solver::SolverOptions::default()
+        },
+        ..lapsim::RunOptions::default()
+    }
+}
+
 pub fn my20() -> CarSpec {
     load_car(&repo("cars/my20.toml")).unwrap()
 }

@@ -5,14 +5,12 @@
 //! and read back through the real import path at the default settings. The truth is the
 //! solver on the exact generated track.
 
-use crate::common::{lapsim as lapsim_bin, my20, rel, temp_dir, Rng};
+use crate::common::{lapsim as lapsim_bin, my20, rel, run_options, temp_dir, Rng};
 use lapsim::input::tracks::{load, TrackOptions};
-use lapsim::solver::{SolverOptions, Start};
 use lapsim::track::arcfit::{self, ArcSpline, Run};
 use lapsim::track::generate::{Piece, TrackSpec, Turn};
 use lapsim::track::gps::EARTH_RADIUS_M;
 use lapsim::track::Track;
-use lapsim::RunOptions;
 use nalgebra::{Point2, Vector2};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -201,20 +199,6 @@ fn exact(spec: &TrackSpec, element_length_m: f64) -> Track {
         spec.closed,
     )
     .unwrap()
-}
-
-fn run_options(closed: bool) -> RunOptions {
-    RunOptions {
-        solver: SolverOptions {
-            start: if closed {
-                Start::Flying
-            } else {
-                Start::Standing
-            },
-            ..SolverOptions::default()
-        },
-        ..RunOptions::default()
-    }
 }
 
 /// A generated piece's curvature (left positive), 1/m.
