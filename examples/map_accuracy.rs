@@ -161,7 +161,11 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
     let car =
         lapsim::input::load_car(&Path::new(env!("CARGO_MANIFEST_DIR")).join("cars/my20.toml"))
             .ok()?;
-    let run = lapsim::RunOptions::default();
+    // Started as `lapsim run` starts it: standing on an open course, flying on a circuit.
+    let mut run = lapsim::RunOptions::default();
+    if spec.closed {
+        run.solver.start = lapsim::solver::Start::Flying;
+    }
     let truth = Track::from_points(
         &spec.name,
         &spec.points(lapsim::DEFAULT_ELEMENT_LENGTH_M).ok()?,

@@ -23,4 +23,22 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
         (self.guess_decel, self.stats.step) = (pred, stats);
         v_next
     }
+
+    /// Cap the end of a circuit's lap that goes on (not a flying lap, whose end is its
+    /// start) by the braking envelope of the lap that follows: braking backwards from
+    /// every node's limit over the whole lap gives the fastest the car may cross the
+    /// line and still make every corner after it. (Capping by the first element alone
+    /// made a standing lap that starts on a corner 2 % slower than one started 0.1 m
+    /// earlier, on the straight before it.)
+    pub(super) fn cap_line_by_what_follows(&mut self) {
+        let (physics, track) = (self.physics(), self.track);
+        let n = track.elements.len();
+        let (mut pred, mut stats) = (self.guess_decel, self.stats.step);
+        let mut v = self.node_cap[n];
+        for (e, el) in track.elements.iter().enumerate().rev() {
+            v = physics.backward(el, e, v, self.node_cap[e], &mut pred, &mut stats);
+        }
+        (self.guess_decel, self.stats.step) = (pred, stats);
+        self.node_cap[n] = self.node_cap[n].min(v);
+    }
 }

@@ -254,7 +254,14 @@ impl Workspace {
         entry_mps: Option<f64>,
         flat: bool,
     ) -> Result<&Profile> {
-        let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self, flat);
+        // A flying lap of a circuit joins its end to its start. Any other lap of a
+        // circuit goes on past the line too: it crosses it no faster than the car can
+        // still brake for what follows (MODEL.md §5).
+        let periodic = entry_mps.is_none() && opts.start == Start::Flying && track.closed;
+        let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self, flat, periodic);
+        if track.closed && !periodic {
+            s.cap_line_by_what_follows();
+        }
         match (entry_mps, opts.start, track.closed) {
             (Some(v), _, _) => s.solve_open(segments, v),
             (None, Start::Standing, _) => s.solve_open(segments, 0.0),
@@ -405,8 +412,16 @@ impl Predictor {
 impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Set up a solve in the buffers of `ws` (taken for the solve, given back by
     /// [`Solver::finish`]); nothing is allocated when they are already large enough. On a
-    /// `flat` track `ws.curvature` holds the elements' curvatures.
-    fn new(track: &'a Track, vehicle: &'a V, tol: f64, ws: &mut Workspace, flat: bool) -> Self {
+    /// `flat` track `ws.curvature` holds the elements' curvatures. A `periodic` lap's line
+    /// node takes the limits of the last element and the first.
+    fn new(
+        track: &'a Track,
+        vehicle: &'a V,
+        tol: f64,
+        ws: &mut Workspace,
+        flat: bool,
+        periodic: bool,
+    ) -> Self {
         let n = track.elements.len();
         // One pass: each node takes the lower of the limits of the elements either side
         // (the rpm cap beyond the ends).
@@ -430,7 +445,7 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             }));
         }
         node_cap.push(before.min(vehicle.speed_cap_mps()));
-        if track.closed {
+        if periodic {
             let wrap = node_cap[0].min(node_cap[n]);
             node_cap[0] = wrap;
             node_cap[n] = wrap;

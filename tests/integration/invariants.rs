@@ -247,3 +247,60 @@ fn a_flying_lap_of_a_circuit_is_faster_than_a_standing_one() {
     let standing = solve(&track, Start::Standing).summary.lap_time_s;
     assert!(flying < standing, "{flying} vs {standing}");
 }
+
+/// A figure eight (lobes of R 10 m, straights crossing at 70°), its start `before_m`
+/// ahead of the first lobe, on the straight that leads into it.
+fn figure_eight_from(before_m: f64) -> Track {
+    use lapsim::track::generate::{Piece, TrackSpec, Turn};
+    let half = 10.0 / 35f64.to_radians().tan();
+    let lobe = |turn| Piece::Arc {
+        radius_m: 10.0,
+        angle_deg: 250.0,
+        turn,
+    };
+    let straight = |length_m| Piece::Straight { length_m };
+    let mut piece = Vec::new();
+    if before_m > 0.0 {
+        piece.push(straight(before_m));
+    }
+    piece.extend([
+        lobe(Turn::Right),
+        straight(2.0 * half),
+        lobe(Turn::Left),
+        straight(2.0 * half - before_m),
+    ]);
+    let spec = TrackSpec {
+        name: "figure eight".into(),
+        closed: true,
+        piece,
+        points_m: None,
+    };
+    spec.validate().unwrap();
+    Track::from_points("figure eight", &spec.points(0.5).unwrap(), true).unwrap()
+}
+
+#[test]
+fn a_standing_lap_of_a_circuit_crosses_the_line_no_faster_than_the_lap_can_go_on() {
+    // A lap of a circuit goes on past the line, so from a standstill it is nowhere faster
+    // than the flying lap (the fastest profile that can go on lapping) at the same place,
+    // however near the line the first corner is. Capping the line by the first element
+    // alone broke this when the start was 0.1 m before the corner: the lap crossed the
+    // line at 26.9 m/s into an R 10 m lobe taken at 11.8 m/s, 0.21 s (1.9 %) faster than
+    // the same lap started at the corner's entry.
+    for before_m in [0.0, 0.1, 0.25, 0.5, 3.0] {
+        let track = figure_eight_from(before_m);
+        let standing = solve(&track, Start::Standing);
+        let flying = solve(&track, Start::Flying);
+        let name = format!("figure eight started {before_m} m before the lobe");
+        assert_physical(&name, &track, &standing);
+        for (s, f) in standing.elements.iter().zip(&flying.elements) {
+            assert!(
+                s.v_out_mps <= f.v_out_mps + 1e-3,
+                "{name}: element {} leaves at {:.3} m/s, the flying lap at {:.3} m/s",
+                s.element,
+                s.v_out_mps,
+                f.v_out_mps
+            );
+        }
+    }
+}
