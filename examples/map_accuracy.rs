@@ -12,7 +12,8 @@
 //! ```
 //!
 //! Prints one row per map and a summary per scale against the targets (issue 13: lap
-//! within 1 %, 0.5 % at ≤ 0.2 m/px; tightest radius within 5 %; length within 0.3 %).
+//! within 1 %, 0.5 % at ≤ 0.2 m/px; tightest radius within 5 %; length within 0.3 %),
+//! with the geometry error bar `lapsim run` reports and how many maps it covers.
 
 use lapsim::input::png_map;
 use lapsim::input::sidecar::Found;
@@ -148,6 +149,8 @@ struct Row {
     lap: f64,
     len: f64,
     radius: f64,
+    /// The geometry error bar `lapsim run` reports, as a share of the lap (NaN: none).
+    bar: f64,
 }
 
 fn tightest(t: &Track) -> f64 {
@@ -207,6 +210,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
                 lap: f64::NAN,
                 len: f64::NAN,
                 radius: f64::NAN,
+                bar: f64::NAN,
             });
         }
     };
@@ -243,11 +247,18 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
             .map(|e| e.radius_m().abs())
             .fold(f64::INFINITY, f64::min)
     };
+    let bar = loaded
+        .built
+        .fit
+        .as_ref()
+        .and_then(|f| lapsim::geometry_error_s(&car, f, t_map, &run))
+        .map_or(f64::NAN, |b| b / t_map);
     let row = Row {
         end_r,
         lap: t_map / t_truth - 1.0,
         len: track.length_m() / truth.length_m() - 1.0,
         radius: tightest(track) / tightest(&truth) - 1.0,
+        bar,
     };
     if std::env::var("WHERE").is_ok() {
         let (k, e) = track
@@ -265,7 +276,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
     }
     if verbose {
         println!(
-            "{:<28} {scale:>5} {width:>4} {edge} {:>8.3} {:>8.3} {:+7.2} % {:+7.2} % {:+7.2} % {:>8.1} {:>7.4} {}",
+            "{:<28} {scale:>5} {width:>4} {edge} {:>8.3} {:>8.3} {:+7.2} % {:+7.2} % {:+7.2} % {:>8.1} {:>7.4} {:>6.2} % {}",
             spec.name,
             t_truth,
             t_map,
@@ -274,6 +285,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
             100.0 * row.radius,
             row.end_r,
             loaded.source.position_noise_m.unwrap_or(f64::NAN),
+            100.0 * row.bar,
             loaded.built.notes.iter().chain(&loaded.source.notes).filter(|n| !n.starts_with("a loop starts")).cloned().collect::<Vec<_>>().join("; ")
         );
     }
@@ -290,7 +302,7 @@ fn main() {
     )
     .unwrap();
     println!(
-        "{:<28} {:>5} {:>4} {:4} {:>8} {:>8} {:>9} {:>9} {:>9} {:>8} {:>7} notes",
+        "{:<28} {:>5} {:>4} {:4} {:>8} {:>8} {:>9} {:>9} {:>9} {:>8} {:>7} {:>8} notes",
         "course",
         "m/px",
         "px",
@@ -301,7 +313,8 @@ fn main() {
         "length",
         "tightest R",
         "end R m",
-        "noise m"
+        "noise m",
+        "bar"
     );
     let scales = [0.05, 0.1, 0.2, 0.5];
     let mut summary = Vec::new();
@@ -326,6 +339,8 @@ fn main() {
         }
         let (mut n, mut lap_ok, mut r_ok, mut len_ok, mut worst) = (0, 0, 0, 0, 0.0f64);
         let mut hooks = 0;
+        let mut bars: Vec<f64> = Vec::new();
+        let mut covered = 0;
         let lap_target = if scale <= 0.2 { 0.005 } else { 0.01 };
         for (k, c) in courses.iter().enumerate() {
             for (j, &w) in widths.iter().enumerate() {
@@ -339,6 +354,8 @@ fn main() {
                         r_ok += usize::from(r.radius.abs() <= 0.05);
                         len_ok += usize::from(r.len.abs() <= 0.003);
                         hooks += usize::from(r.end_r < 4.0);
+                        covered += usize::from(r.bar >= r.lap.abs());
+                        bars.push(r.bar);
                         worst = worst.max(if r.lap.is_nan() {
                             f64::INFINITY
                         } else {
@@ -348,14 +365,19 @@ fn main() {
                 }
             }
         }
-        summary.push((scale, n, lap_ok, r_ok, len_ok, worst, lap_target, hooks));
+        bars.sort_by(f64::total_cmp);
+        let median_bar = bars.get(bars.len() / 2).copied().unwrap_or(f64::NAN);
+        summary.push((
+            scale, n, lap_ok, r_ok, len_ok, worst, lap_target, hooks, covered, median_bar,
+        ));
     }
     println!();
-    for (scale, n, lap_ok, r_ok, len_ok, worst, target, hooks) in summary {
+    for (scale, n, lap_ok, r_ok, len_ok, worst, target, hooks, covered, bar) in summary {
         println!(
-            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %; hooks (R < 4 m within 3 m of an end): {hooks}",
+            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %; hooks (R < 4 m within 3 m of an end): {hooks}; geometry error bar covers {covered} (median {:.2} %)",
             100.0 * target,
-            100.0 * worst
+            100.0 * worst,
+            100.0 * bar
         );
     }
 }

@@ -148,7 +148,8 @@ pub fn simulate_with<V: vehicle::VehicleModel + ?Sized>(
 /// How far the lap time of `lap_time_s` on `fit`'s track could move from the geometry's
 /// uncertainty, s: the change of lap time on the track fitted at the wide end of the
 /// estimator's plausible range ([`track::source::GeometryFit::wider`], √2 times its
-/// bandwidth), times [`track::source::GEOMETRY_ERROR_FACTOR`], and never under the fit's
+/// bandwidth, or √2 times a course map's blur), times the fit's
+/// [`track::source::GeometryFit::error_factor`], and never under the fit's
 /// [`track::source::GeometryFit::error_floor`] of the lap. One extra solve; `None`
 /// when there is no such track (an exact source, an explicit `--smoothing`) or it cannot
 /// be driven.
@@ -160,7 +161,7 @@ pub fn geometry_error_s(
 ) -> Option<f64> {
     let lap = simulate(car, fit.wider.as_ref()?, opts).ok()?;
     Some(
-        ((lap.summary.lap_time_s - lap_time_s).abs() * track::source::GEOMETRY_ERROR_FACTOR)
+        ((lap.summary.lap_time_s - lap_time_s).abs() * fit.error_factor)
             .max(lap_time_s * fit.error_floor),
     )
 }

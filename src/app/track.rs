@@ -123,6 +123,10 @@ pub fn run(args: &TrackCmdArgs) -> Result<()> {
                 if tightest.is_finite() { format!("{tightest:.2} m") } else { "∞ (all straight)".into() },
                 at,
                 match &loaded.built.fit {
+                    Some(f) if loaded.map.is_some() => format!(
+                        "map: the stroke's centre line, blur {:.1} m (pixel noise {:.2} m), steps of curvature put back",
+                        f.bandwidth_m, f.noise_m
+                    ),
                     // A log without positions: the channel is the whole track.
                     Some(f) if matches!(&loaded.source.geometry, lapsim::track::source::Geometry::Logged { laps, .. } if laps.is_empty()) => format!(
                         "auto: no positions, kernel {:.1} m; curvature from {}",

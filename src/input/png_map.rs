@@ -10,7 +10,11 @@ use super::tracks::{
 use crate::error::{Error, Result};
 use crate::track::estimate::straights_and_arcs;
 use crate::track::raster::{self, Image, RasterOptions};
+use crate::track::resample::resample_spline;
+use crate::track::smooth::gaussian;
 use crate::track::source::{build, Built, Geometry, TrackSource};
+use crate::track::source::{GeometryFit, MAP_ERROR_FACTOR, MAP_ERROR_FLOOR, MAP_TWIN_BLUR};
+use crate::track::Track;
 use nalgebra::Point2;
 use std::path::Path;
 
@@ -183,6 +187,24 @@ pub fn from_bytes(
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
             built.track = straights_and_arcs(&built.track, blur_m, 2.0 * blur_m);
+            // The error bar's twin: the same line under a further Gaussian of
+            // MAP_TWIN_BLUR times the blur, its steps put back the same way.
+            let (closed, el) = (built.track.closed, processing.element_length_m);
+            let wider_blur_m = (1.0 + MAP_TWIN_BLUR * MAP_TWIN_BLUR).sqrt() * blur_m;
+            let line = gaussian(&built.points_m, closed, MAP_TWIN_BLUR * blur_m, el);
+            let wider = Track::from_points(&name, &resample_spline(&line, closed, el), closed)
+                .ok()
+                .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m));
+            built.fit = Some(GeometryFit {
+                noise_m: found.position_noise_px * m_per_px,
+                noise_from_source: true,
+                bandwidth_m: blur_m,
+                passes: 1,
+                wider,
+                curvature_from: None,
+                error_floor: MAP_ERROR_FLOOR,
+                error_factor: MAP_ERROR_FACTOR,
+            });
         }
         Ok(built)
     };

@@ -284,6 +284,21 @@ pub const GEOMETRY_ERROR_FLOOR: f64 = 0.005;
 /// 5 Hz circuits, which this does not cover).
 pub const CHANNEL_ERROR_FLOOR: f64 = 0.01;
 
+/// A course map's error-bar twin is its line under a further Gaussian of this many times
+/// the extraction's blur (1.12 times the blur in all): the blur is known, so a small
+/// change of it shows how much the lap hangs on it.
+pub const MAP_TWIN_BLUR: f64 = 0.5;
+
+/// A course map's geometry error bar is this many times the lap-time change to its twin
+/// (calibrated on the 302 maps of `examples/map_accuracy.rs`, with the floor: it covers
+/// the true error on 281, 257 of the 266 that do not cross themselves at 25°, and is
+/// under 1 % on 171 of the 216 maps at ≤ 0.2 m/px within 0.5 %; a twin of √2 times the
+/// blur at a factor of 1 covered 279 and was under 1 % on 157).
+pub const MAP_ERROR_FACTOR: f64 = 3.0;
+
+/// The least geometry error bar of a course map, as a share of the lap time.
+pub const MAP_ERROR_FLOOR: f64 = 0.005;
+
 /// What the geometry estimator chose, and the track at the wide end of its plausible range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometryFit {
@@ -302,8 +317,12 @@ pub struct GeometryFit {
     /// Rate\` (deg/s, from its name) over speed \`GPS Speed\``); `None`: the points.
     pub curvature_from: Option<String>,
     /// The least error bar, as a share of the lap time: [`GEOMETRY_ERROR_FLOOR`] for a
-    /// fit of positions, [`CHANNEL_ERROR_FLOOR`] for curvature from a channel.
+    /// fit of positions, [`CHANNEL_ERROR_FLOOR`] for curvature from a channel,
+    /// [`MAP_ERROR_FLOOR`] for a course map.
     pub error_floor: f64,
+    /// The error bar over the lap-time change to the wider track:
+    /// [`GEOMETRY_ERROR_FACTOR`], or [`MAP_ERROR_FACTOR`] for a course map.
+    pub error_factor: f64,
 }
 
 /// A step between a line's points longer than this leaves a tight corner without points,
@@ -627,6 +646,7 @@ fn logged_track(
             wider,
             curvature_from: Some(channel.from.clone()),
             error_floor: CHANNEL_ERROR_FLOOR,
+            error_factor: GEOMETRY_ERROR_FACTOR,
         },
     ))
 }
@@ -807,6 +827,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 wider,
                                 curvature_from: None,
                                 error_floor: GEOMETRY_ERROR_FLOOR,
+                                error_factor: GEOMETRY_ERROR_FACTOR,
                             });
                             e.points_m
                         }

@@ -945,6 +945,21 @@ fn drawn_maps_lap_like_the_pieces_they_are_drawn_from() {
             .map(|e| e.radius_m().abs())
             .fold(f64::INFINITY, f64::min);
         assert!(end_r > 20.0, "{label}: R {end_r:.1} m at an end");
+        // The geometry error bar (issue 13, item 5) covers the true error and, on a map
+        // this good, is under 1 % of the lap.
+        let fit = loaded.built.fit.as_ref().expect("a map has an error bar");
+        let bar = lapsim::geometry_error_s(
+            &crate::common::my20(),
+            fit,
+            t,
+            &lapsim::RunOptions::default(),
+        )
+        .expect("its twin is drivable");
+        assert!(
+            bar >= (t - t_truth).abs() && bar < 0.01 * t,
+            "{label}: bar {bar:.3} s, error {:+.3} s",
+            t - t_truth
+        );
         noise.push(
             loaded
                 .source

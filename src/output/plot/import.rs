@@ -191,6 +191,11 @@ pub fn smoothing_png(loaded: &Loaded) -> Result<Vec<u8>> {
         .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
     let centre = main.elements[e_min].end;
     let used = match &loaded.built.fit {
+        // A course map: its own extraction, not the estimator.
+        Some(f) if loaded.map.is_some() => format!(
+            "used: the map's centre line, blur {:.1} m, pixel noise {:.2} m",
+            f.bandwidth_m, f.noise_m
+        ),
         Some(f) => format!(
             "used: auto, noise {:.2} m, bandwidth {:.1} m",
             f.noise_m, f.bandwidth_m
