@@ -165,10 +165,14 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
         lapsim::input::load_car(&Path::new(env!("CARGO_MANIFEST_DIR")).join("cars/my20.toml"))
             .ok()?;
     // Started as `lapsim run` starts it: standing on an open course, flying on a circuit.
-    let mut run = lapsim::RunOptions::default();
-    if spec.closed {
-        run.solver.start = lapsim::solver::Start::Flying;
-    }
+    let run_for = |closed: bool| {
+        let mut run = lapsim::RunOptions::default();
+        if closed {
+            run.solver.start = lapsim::solver::Start::Flying;
+        }
+        run
+    };
+    let run = run_for(spec.closed);
     let truth = Track::from_points(
         &spec.name,
         &spec.points(lapsim::DEFAULT_ELEMENT_LENGTH_M).ok()?,
@@ -233,6 +237,7 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
         }
     };
     let track = &loaded.built.track;
+    let run = run_for(track.closed);
     let t_map = lapsim::simulate(&car, track, &run)
         .map(|l| l.summary.lap_time_s)
         .unwrap_or(f64::NAN);
@@ -355,7 +360,9 @@ fn main() {
                         len_ok += usize::from(r.len.abs() <= 0.003);
                         hooks += usize::from(r.end_r < 4.0);
                         covered += usize::from(r.bar >= r.lap.abs());
-                        bars.push(r.bar);
+                        if r.bar.is_finite() {
+                            bars.push(r.bar);
+                        }
                         worst = worst.max(if r.lap.is_nan() {
                             f64::INFINITY
                         } else {

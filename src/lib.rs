@@ -148,7 +148,7 @@ pub fn simulate_with<V: vehicle::VehicleModel + ?Sized>(
 /// How far the lap time of `lap_time_s` on `fit`'s track could move from the geometry's
 /// uncertainty, s: the change of lap time on the track fitted at the wide end of the
 /// estimator's plausible range ([`track::source::GeometryFit::wider`], √2 times its
-/// bandwidth, or √2 times a course map's blur), times the fit's
+/// bandwidth; a course map's line at 1.12 times its blur), times the fit's
 /// [`track::source::GeometryFit::error_factor`], and never under the fit's
 /// [`track::source::GeometryFit::error_floor`] of the lap. One extra solve; `None`
 /// when there is no such track (an exact source, an explicit `--smoothing`) or it cannot

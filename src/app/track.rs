@@ -24,13 +24,14 @@ struct Summary<'a> {
     smoothing_m: f64,
     /// `auto`, `Gaussian M m` or `none`.
     smoothing: String,
-    /// The position noise the estimator used, m (auto only).
+    /// The position noise the estimator used, m (auto only; a course map's pixel noise).
     position_noise_m: Option<f64>,
-    /// The estimator's bandwidth, m (auto only).
+    /// The estimator's bandwidth, m (auto only; a course map's blur).
     smoothing_bandwidth_m: Option<f64>,
     /// The logged channel the curvature came from (auto, a log with one).
     curvature_from: Option<String>,
-    /// How much the default car's lap time could move from the geometry, s (auto only).
+    /// How much the default car's lap time could move from the geometry, s (auto only;
+    /// a course map at auto or 0).
     lap_time_geometry_s: Option<f64>,
     notes: &'a [String],
     /// Climb, grades, banking, grip range and the number of sectors.
@@ -174,8 +175,8 @@ fn road_text(s: &Summary) -> String {
     text
 }
 
-/// The geometry error bar with the default car, where the estimator ran and the car
-/// file is here.
+/// The geometry error bar with the default car, where the estimator ran (or a course
+/// map's own extraction) and the car file is here.
 fn geometry_error(loaded: &Loaded) -> Option<f64> {
     let fit = loaded.built.fit.as_ref()?;
     let car = lapsim::input::load_car(std::path::Path::new(crate::cli::DEFAULT_CAR)).ok()?;

@@ -187,20 +187,12 @@ pub fn from_bytes(
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
             built.track = straights_and_arcs(&built.track, blur_m, 2.0 * blur_m);
-            // The error bar's twin: the same line under a further Gaussian of
-            // MAP_TWIN_BLUR times the blur, its steps put back the same way.
-            let (closed, el) = (built.track.closed, processing.element_length_m);
-            let wider_blur_m = (1.0 + MAP_TWIN_BLUR * MAP_TWIN_BLUR).sqrt() * blur_m;
-            let line = gaussian(&built.points_m, closed, MAP_TWIN_BLUR * blur_m, el);
-            let wider = Track::from_points(&name, &resample_spline(&line, closed, el), closed)
-                .ok()
-                .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m));
             built.fit = Some(GeometryFit {
                 noise_m: found.position_noise_px * m_per_px,
                 noise_from_source: true,
                 bandwidth_m: blur_m,
                 passes: 1,
-                wider,
+                wider: None,
                 curvature_from: None,
                 error_floor: MAP_ERROR_FLOOR,
                 error_factor: MAP_ERROR_FACTOR,
@@ -223,6 +215,28 @@ pub fn from_bytes(
         built
             .notes
             .push(format!("scaled to {l} m: {m_per_px:.4} m per pixel"));
+    }
+    // The error bar's twin: the line under a further Gaussian of MAP_TWIN_BLUR times the
+    // blur, its steps put back the same way (scaled to the asked length, as the import
+    // would scale it).
+    if let Some(fit) = built.fit.as_mut() {
+        let (closed, el) = (built.track.closed, processing.element_length_m);
+        let blur_m = fit.bandwidth_m;
+        let wider_blur_m = (1.0 + MAP_TWIN_BLUR * MAP_TWIN_BLUR).sqrt() * blur_m;
+        let mut line = gaussian(&built.points_m, closed, MAP_TWIN_BLUR * blur_m, el);
+        if let Scale::TrackLength(l) = scale {
+            let got = crate::track::resample::length_m(&line, closed);
+            if got > 0.0 {
+                line.iter_mut().for_each(|p| p.coords *= l / got);
+            }
+        }
+        fit.wider = Track::from_points(
+            &built.track.name,
+            &resample_spline(&line, closed, el),
+            closed,
+        )
+        .ok()
+        .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m));
     }
     Ok(Loaded {
         source: source_at(m_per_px),

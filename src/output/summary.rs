@@ -27,7 +27,7 @@ pub struct RunInfo {
     /// The lap tolerance asked for with `--lap-tolerance`, s, if any.
     pub lap_tolerance_s: Option<f64>,
     /// How much the lap time could move from the geometry's uncertainty, s (`None` for
-    /// exact geometry or an explicit `--smoothing`).
+    /// exact geometry or an explicit `--smoothing`, except 0 on a course map).
     pub lap_time_geometry_s: Option<f64>,
     /// An engine car's fuel and CO2 over the lap (`None` for an electric car).
     pub fuel: Option<FuelUse>,
@@ -128,7 +128,7 @@ pub struct SummaryJson<'a> {
     /// The lap tolerance asked for, s (`null` without `--lap-tolerance`).
     pub lap_tolerance_s: Option<f64>,
     /// How much the lap time could move from the geometry's uncertainty, s (null for
-    /// exact geometry or an explicit `--smoothing`).
+    /// exact geometry or an explicit `--smoothing`, except 0 on a course map).
     pub lap_time_geometry_s: Option<f64>,
     /// The vehicle model: `single_mass` or `axle`.
     pub vehicle_model: &'a str,

@@ -412,8 +412,9 @@ impl Predictor {
 impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Set up a solve in the buffers of `ws` (taken for the solve, given back by
     /// [`Solver::finish`]); nothing is allocated when they are already large enough. On a
-    /// `flat` track `ws.curvature` holds the elements' curvatures. A `periodic` lap's line
-    /// node takes the limits of the last element and the first.
+    /// `flat` track `ws.curvature` holds the elements' curvatures. On a circuit the line's
+    /// first node also takes the last element's limit, and a `periodic` lap's last node
+    /// the first element's.
     fn new(
         track: &'a Track,
         vehicle: &'a V,
@@ -445,10 +446,14 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             }));
         }
         node_cap.push(before.min(vehicle.speed_cap_mps()));
-        if periodic {
-            let wrap = node_cap[0].min(node_cap[n]);
-            node_cap[0] = wrap;
-            node_cap[n] = wrap;
+        if track.closed {
+            // The line follows the last element on every lap of a circuit; only a
+            // flying lap's end is its start (any other ends where the car can still
+            // brake for what follows: `cap_line_by_what_follows`).
+            node_cap[0] = node_cap[0].min(node_cap[n]);
+            if periodic {
+                node_cap[n] = node_cap[0];
+            }
         }
         // Every node and element is written by the pass before it is read: no clearing.
         let mut v = std::mem::take(&mut ws.profile.v_mps);

@@ -292,8 +292,7 @@ pub const MAP_TWIN_BLUR: f64 = 0.5;
 /// A course map's geometry error bar is this many times the lap-time change to its twin
 /// (calibrated on the 302 maps of `examples/map_accuracy.rs`, with the floor: it covers
 /// the true error on 281, 257 of the 266 that do not cross themselves at 25°, and is
-/// under 1 % on 171 of the 216 maps at ≤ 0.2 m/px within 0.5 %; a twin of √2 times the
-/// blur at a factor of 1 covered 279 and was under 1 % on 157).
+/// under 1 % on 171 of the 216 maps at ≤ 0.2 m/px within 0.5 %).
 pub const MAP_ERROR_FACTOR: f64 = 3.0;
 
 /// The least geometry error bar of a course map, as a share of the lap time.
@@ -310,8 +309,9 @@ pub struct GeometryFit {
     pub bandwidth_m: f64,
     /// Passes of the line (laps) fitted together.
     pub passes: usize,
-    /// The track fitted at √2 times the bandwidth (for the geometry error bar); `None`
-    /// where it could not be built.
+    /// The track fitted at √2 times the bandwidth, or a course map's line at
+    /// [`MAP_TWIN_BLUR`] more blur (for the geometry error bar); `None` where it could
+    /// not be built.
     pub wider: Option<Track>,
     /// Where the curvature came from when a logged channel gave it (`yaw rate \`Yaw
     /// Rate\` (deg/s, from its name) over speed \`GPS Speed\``); `None`: the points.

@@ -304,3 +304,41 @@ fn a_standing_lap_of_a_circuit_crosses_the_line_no_faster_than_the_lap_can_go_on
         }
     }
 }
+
+#[test]
+fn a_lap_of_a_circuit_entered_too_fast_starts_no_faster_than_the_corner_before_the_line() {
+    // A stint's lap begins where the last one ended, coming out of the circuit's last
+    // element: an entry speed beyond what that element allows is cut to it (the car cannot
+    // have been faster there), as on the element after the line. The bound is the test's
+    // own steady-corner limit (envelope.rs), not the solver's.
+    use lapsim::prepared::Prepared;
+    use lapsim::vehicle::Vehicle;
+    let spec = my20();
+    let car = Physics::new(&spec);
+    for track in [
+        shipped("oval"),
+        figure_eight_from(0.0),
+        figure_eight_from(3.0),
+    ] {
+        let last = track.elements.last().unwrap().curvature_1pm;
+        let first = track.elements[0].curvature_1pm;
+        let bound = car.limit(last).min(car.limit(first));
+        let opts = RunOptions::default();
+        let prepared = Prepared::new(&track, opts);
+        let lap = prepared
+            .lap_with(
+                &mut lapsim::solver::Workspace::new(),
+                &Vehicle::new(&spec),
+                Some(100.0),
+                None,
+            )
+            .unwrap();
+        let v0 = lap.elements[0].v_in_mps;
+        assert!(
+            v0 <= bound + 1e-3,
+            "{}: entered at 100 m/s, starts at {v0:.3} m/s, limit {bound:.3} m/s",
+            track.name
+        );
+        assert_physical(&track.name, &track, &lap);
+    }
+}
