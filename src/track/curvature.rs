@@ -11,7 +11,9 @@ impl Track {
     /// `curvature_1pm` sampled at `distance_m` (increasing from 0, linear between samples;
     /// on a circuit the last sample joins the first at `length_m`). Each element takes the
     /// profile's mean over it, its own turning over its length (MODEL.md §3); positions
-    /// (for plots) come from integrating the heading exactly along each arc.
+    /// (for plots) come from integrating the heading exactly along each arc, and on a
+    /// circuit whose profile does not quite close (a logged channel's) the gap is spread
+    /// along the lap in proportion to distance, so its plotted line closes.
     pub fn from_curvature(
         name: &str,
         distance_m: &[f64],
@@ -176,6 +178,12 @@ impl Track {
             });
             s_start = s_end;
         }
+        if closed {
+            let gap = Point2::new(x, y).coords;
+            for e in &mut elements {
+                e.end -= gap * (e.end_distance_m / length_m);
+            }
+        }
         Ok(Track {
             name: name.to_string(),
             closed,
@@ -200,6 +208,26 @@ mod tests {
         assert!(t.elements.iter().all(|e| (e.radius_m() - r).abs() < 1e-9));
         let end = t.elements.last().unwrap().end;
         assert!(end.coords.norm() < 1e-6, "closes: {end}");
+    }
+
+    #[test]
+    fn a_circuit_that_does_not_quite_close_is_closed_by_spreading_its_gap() {
+        // A circle's curvature 1 % high turns 363.6°: integrated, it ends 1.6 m from where
+        // it began. Spread along the lap, the line ends at its start, and no point moves
+        // by more than the gap.
+        let r = 25.0;
+        let length = std::f64::consts::TAU * r;
+        let d: Vec<f64> = (0..100).map(|i| i as f64 * length / 100.0).collect();
+        let k = vec![1.01 / r; 100];
+        let open = Track::from_curvature("c", &d, &k, length, false, 0.5).unwrap();
+        let closed = Track::from_curvature("c", &d, &k, length, true, 0.5).unwrap();
+        let gap = open.elements.last().unwrap().end.coords.norm();
+        assert!(gap > 1.0, "{gap}");
+        assert!(closed.elements.last().unwrap().end.coords.norm() < 1e-9);
+        for (a, b) in open.elements.iter().zip(&closed.elements) {
+            assert!((a.end - b.end).norm() <= gap + 1e-9);
+            assert_eq!(a.curvature_1pm, b.curvature_1pm);
+        }
     }
 
     #[test]
