@@ -46,9 +46,17 @@ fn show(d: Duration) -> String {
 }
 
 fn solve_only(track: &Track, vehicle: &PointMass) {
+    solve_from(track, vehicle, solver::Start::Standing);
+}
+
+fn solve_from(track: &Track, vehicle: &PointMass, start: solver::Start) {
     let mut segments = lapsim::segment::split(track, &Default::default());
     lapsim::vision::mark_apexes(track, &mut segments);
-    black_box(solver::solve(track, &segments, vehicle, &SolverOptions::default()).unwrap());
+    let opts = SolverOptions {
+        start,
+        ..SolverOptions::default()
+    };
+    black_box(solver::solve(track, &segments, vehicle, &opts).unwrap());
 }
 
 /// A 4000 × 3000 course map in memory: white, a grey grid every 100 px, a closed wiggly
@@ -138,6 +146,24 @@ fn main() {
     case("solve: autocross", format!("{n} elements"), &mut || {
         solve_only(&autocross, &vehicle)
     });
+    // A circuit: a flying lap (periodic) and a standing one (one more backward pass, for
+    // the braking it owes the corners after the line).
+    let endurance = load_track(
+        Path::new("tracks/fsae_endurance.toml"),
+        &TrackOptions::default(),
+    )
+    .unwrap();
+    let n_end = endurance.elements.len();
+    for (label, start) in [
+        ("flying", solver::Start::Flying),
+        ("standing", solver::Start::Standing),
+    ] {
+        case(
+            &format!("solve: endurance circuit, {label}"),
+            format!("{n_end} elements"),
+            &mut || solve_from(&endurance, &vehicle, start),
+        );
+    }
     let n_long = long.elements.len();
     case(
         "solve: 20 km generated",
