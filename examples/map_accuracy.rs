@@ -346,6 +346,8 @@ fn main() {
         let mut hooks = 0;
         let mut bars: Vec<f64> = Vec::new();
         let mut covered = 0;
+        // Maps within the lap target whose bar is under 1 % of the lap.
+        let mut tight = 0;
         let lap_target = if scale <= 0.2 { 0.005 } else { 0.01 };
         for (k, c) in courses.iter().enumerate() {
             for (j, &w) in widths.iter().enumerate() {
@@ -360,6 +362,7 @@ fn main() {
                         len_ok += usize::from(r.len.abs() <= 0.003);
                         hooks += usize::from(r.end_r < 4.0);
                         covered += usize::from(r.bar >= r.lap.abs());
+                        tight += usize::from(r.lap.abs() <= lap_target && r.bar < 0.01);
                         if r.bar.is_finite() {
                             bars.push(r.bar);
                         }
@@ -375,13 +378,13 @@ fn main() {
         bars.sort_by(f64::total_cmp);
         let median_bar = bars.get(bars.len() / 2).copied().unwrap_or(f64::NAN);
         summary.push((
-            scale, n, lap_ok, r_ok, len_ok, worst, lap_target, hooks, covered, median_bar,
+            scale, n, lap_ok, r_ok, len_ok, worst, lap_target, hooks, covered, median_bar, tight,
         ));
     }
     println!();
-    for (scale, n, lap_ok, r_ok, len_ok, worst, target, hooks, covered, bar) in summary {
+    for (scale, n, lap_ok, r_ok, len_ok, worst, target, hooks, covered, bar, tight) in summary {
         println!(
-            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %; hooks (R < 4 m within 3 m of an end): {hooks}; geometry error bar covers {covered} (median {:.2} %)",
+            "{scale} m/px: {n} maps; lap within {:.1} %: {lap_ok}, tightest R within 5 %: {r_ok}, length within 0.3 %: {len_ok}; worst lap {:.2} %; hooks (R < 4 m within 3 m of an end): {hooks}; geometry error bar covers {covered} (median {:.2} %), under 1 % on {tight} of the {lap_ok} within the lap target",
             100.0 * target,
             100.0 * worst,
             100.0 * bar
