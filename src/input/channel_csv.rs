@@ -574,18 +574,15 @@ pub(crate) fn from_table(table: Table, opts: &ImportOptions) -> Result<TrackSour
 fn lap_column(lower: &[String]) -> Option<usize> {
     lower.iter().position(|h| {
         let mut parts = h.splitn(2, ['[', '(']);
-        let name: String = parts
-            .next()
-            .unwrap_or("")
-            .chars()
-            .filter(|c| c.is_alphanumeric())
-            .collect();
-        let unit: String = parts
-            .next()
-            .unwrap_or("")
-            .chars()
-            .filter(|c| c.is_alphanumeric())
-            .collect();
+        let mut next = || -> String {
+            parts
+                .next()
+                .unwrap_or("")
+                .chars()
+                .filter(|c| c.is_alphanumeric())
+                .collect()
+        };
+        let (name, unit) = (next(), next());
         matches!(
             name.as_str(),
             "lap" | "lapnumber" | "lapno" | "lapnum" | "lapcount" | "lapindex" | "laps"

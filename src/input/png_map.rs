@@ -10,7 +10,7 @@ use super::tracks::{
 use crate::error::{Error, Result};
 use crate::track::estimate::straights_and_arcs;
 use crate::track::raster::{self, Image, RasterOptions};
-use crate::track::resample::resample_spline;
+use crate::track::resample::{length_m, resample_spline};
 use crate::track::smooth::gaussian;
 use crate::track::source::{build, Built, Geometry, TrackSource};
 use crate::track::source::{GeometryFit, MAP_ERROR_FACTOR, MAP_ERROR_FLOOR, MAP_TWIN_BLUR};
@@ -179,24 +179,16 @@ pub fn from_bytes(
             l / px
         }
     };
+    let blur_at =
+        |m_per_px: f64| (found.smoothing_px * m_per_px).max(crate::track::estimate::MIN_BLUR_M);
     let build_at = |m_per_px: f64| -> Result<Built> {
         let mut built = build(source_at(m_per_px), &processing).map_err(|e| named(path, e))?;
         if sharpen {
-            let blur_m = (found.smoothing_px * m_per_px).max(crate::track::estimate::MIN_BLUR_M);
+            let blur_m = blur_at(m_per_px);
             // Runs of at least twice the blur (measured on the 302 maps of
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
             built.track = straights_and_arcs(&built.track, blur_m, 2.0 * blur_m);
-            built.fit = Some(GeometryFit {
-                noise_m: found.position_noise_px * m_per_px,
-                noise_from_source: true,
-                bandwidth_m: blur_m,
-                passes: 1,
-                wider: None,
-                curvature_from: None,
-                error_floor: MAP_ERROR_FLOOR,
-                error_factor: MAP_ERROR_FACTOR,
-            });
         }
         Ok(built)
     };
@@ -219,24 +211,34 @@ pub fn from_bytes(
     // The error bar's twin: the line under a further Gaussian of MAP_TWIN_BLUR times the
     // blur, its steps put back the same way (scaled to the asked length, as the import
     // would scale it).
-    if let Some(fit) = built.fit.as_mut() {
+    if sharpen {
         let (closed, el) = (built.track.closed, processing.element_length_m);
-        let blur_m = fit.bandwidth_m;
+        let blur_m = blur_at(m_per_px);
         let wider_blur_m = (1.0 + MAP_TWIN_BLUR * MAP_TWIN_BLUR).sqrt() * blur_m;
         let mut line = gaussian(&built.points_m, closed, MAP_TWIN_BLUR * blur_m, el);
         if let Scale::TrackLength(l) = scale {
-            let got = crate::track::resample::length_m(&line, closed);
+            let got = length_m(&line, closed);
             if got > 0.0 {
                 line.iter_mut().for_each(|p| p.coords *= l / got);
             }
         }
-        fit.wider = Track::from_points(
+        let wider = Track::from_points(
             &built.track.name,
             &resample_spline(&line, closed, el),
             closed,
         )
         .ok()
         .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m));
+        built.fit = Some(GeometryFit {
+            noise_m: found.position_noise_px * m_per_px,
+            noise_from_source: true,
+            bandwidth_m: blur_m,
+            passes: 1,
+            wider,
+            curvature_from: None,
+            error_floor: MAP_ERROR_FLOOR,
+            error_factor: MAP_ERROR_FACTOR,
+        });
     }
     Ok(Loaded {
         source: source_at(m_per_px),

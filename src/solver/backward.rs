@@ -28,8 +28,8 @@ impl<V: VehicleModel + ?Sized> Solver<'_, V> {
     /// start) by the braking envelope of the lap that follows: braking backwards from
     /// every node's limit over the whole lap gives the fastest the car may cross the
     /// line and still make every corner after it. (Capping by the first element alone
-    /// made a standing lap that starts on a corner 2 % slower than one started 0.1 m
-    /// earlier, on the straight before it.) One more backward pass of the lap (a standing
+    /// made a standing lap started 0.1 m before a corner 2 % faster than one started at
+    /// it: it crossed the line too fast to take the corner.) One more backward pass of the lap (a standing
     /// lap of `tracks/fsae_endurance.toml` solves in 0.22 ms, its flying lap in 0.24 ms:
     /// `cargo bench --bench lapsim -- "solve: endurance"`); flying laps, open courses and
     /// the events' stints (run on open tracks) do not make it.

@@ -259,9 +259,6 @@ impl Workspace {
         // still brake for what follows (MODEL.md §5).
         let periodic = entry_mps.is_none() && opts.start == Start::Flying && track.closed;
         let mut s = Solver::new(track, vehicle, opts.tolerance_mps, self, flat, periodic);
-        if track.closed && !periodic {
-            s.cap_line_by_what_follows();
-        }
         match (entry_mps, opts.start, track.closed) {
             (Some(v), _, _) => s.solve_open(segments, v),
             (None, Start::Standing, _) => s.solve_open(segments, 0.0),
@@ -413,8 +410,8 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
     /// Set up a solve in the buffers of `ws` (taken for the solve, given back by
     /// [`Solver::finish`]); nothing is allocated when they are already large enough. On a
     /// `flat` track `ws.curvature` holds the elements' curvatures. On a circuit the line's
-    /// first node also takes the last element's limit, and a `periodic` lap's last node
-    /// the first element's.
+    /// first node also takes the last element's limit, and its last node the first
+    /// element's on a `periodic` lap, else the braking envelope of the lap after it.
     fn new(
         track: &'a Track,
         vehicle: &'a V,
@@ -462,7 +459,7 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
         mode.resize(n, Mode::Forward);
         let mut held_gear = std::mem::take(&mut ws.profile.held_gear);
         held_gear.clear();
-        Solver {
+        let mut solver = Solver {
             track,
             vehicle,
             tol,
@@ -474,7 +471,11 @@ impl<'a, V: VehicleModel + ?Sized> Solver<'a, V> {
             stats: SolveStats::default(),
             guess_accel: Predictor::default(),
             guess_decel: Predictor::default(),
+        };
+        if track.closed && !periodic {
+            solver.cap_line_by_what_follows();
         }
+        solver
     }
 
     /// Give the buffers back to the workspace, the solved profile in it.
