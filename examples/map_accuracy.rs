@@ -173,12 +173,18 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
         run
     };
     let run = run_for(spec.closed);
-    let truth = Track::from_points(
-        &spec.name,
-        &spec.points(lapsim::DEFAULT_ELEMENT_LENGTH_M).ok()?,
-        spec.closed,
-    )
-    .ok()?;
+    // The truth: each piece's own curvature (points of the line would spread an arc
+    // shorter than their spacing into a wider corner).
+    let truth = if spec.points_m.is_none() {
+        spec.track(lapsim::DEFAULT_ELEMENT_LENGTH_M).ok()?
+    } else {
+        Track::from_points(
+            &spec.name,
+            &spec.points(lapsim::DEFAULT_ELEMENT_LENGTH_M).ok()?,
+            spec.closed,
+        )
+        .ok()?
+    };
     let t_truth = lapsim::simulate(&car, &truth, &run)
         .ok()?
         .summary

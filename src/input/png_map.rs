@@ -8,7 +8,7 @@ use super::tracks::{
     check_color_tolerance, named, processing, Loaded, MapImage, Scale, TrackOptions,
 };
 use crate::error::{Error, Result};
-use crate::track::estimate::straights_and_arcs;
+use crate::track::estimate::{straights_and_arcs, MAP_RUN_FLOOR_1PM2};
 use crate::track::raster::{self, Image, RasterOptions};
 use crate::track::resample::{length_m, resample_spline};
 use crate::track::smooth::gaussian;
@@ -188,7 +188,8 @@ pub fn from_bytes(
             // Runs of at least twice the blur (measured on the 302 maps of
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
-            built.track = straights_and_arcs(&built.track, blur_m, 2.0 * blur_m);
+            built.track =
+                straights_and_arcs(&built.track, blur_m, 2.0 * blur_m, MAP_RUN_FLOOR_1PM2);
         }
         Ok(built)
     };
@@ -228,7 +229,7 @@ pub fn from_bytes(
             closed,
         )
         .ok()
-        .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m));
+        .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m, MAP_RUN_FLOOR_1PM2));
         built.fit = Some(GeometryFit {
             noise_m: found.position_noise_px * m_per_px,
             noise_from_source: true,

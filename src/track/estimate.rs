@@ -30,7 +30,10 @@
 //!    bandwidth, and a spread corner is faster than a sharp one; [`straights_and_arcs`]
 //!    cuts the built line's curvature into runs of one curvature and puts each step back
 //!    where it keeps the turning (also for lines used as they are, whose spline spreads
-//!    steps over a spacing of their points, and for course maps).
+//!    steps over a spacing of their points, and for course maps). A run must pay for
+//!    itself against the curvature noise the fit leaves (σ²/(ρh⁵)), so a short gentle
+//!    bend beside straights is kept on a clean log and noise is not cut into runs on a
+//!    rounded one.
 //!
 //! Every step is O(n) in the points, plus O(K) in the grid nodes.
 
@@ -112,9 +115,17 @@ pub struct Estimate {
     pub passes: usize,
     /// Points used.
     pub samples: usize,
+    /// The curvature noise the fit leaves, 1/m: σ / √(ρ h⁵) for σ the noise, ρ the
+    /// points per metre and h the bandwidth (its scale, not a calibrated figure).
+    pub curvature_noise_1pm: f64,
 }
 
 impl Estimate {
+    /// The least cost of one more run when [`straights_and_arcs`] cuts this fit.
+    pub fn run_floor_1pm2(&self) -> f64 {
+        (FIT_NOISE_RUN_COST * self.curvature_noise_1pm.powi(2)).max(LEAST_RUN_FLOOR_1PM2)
+    }
+
     /// One line for the user: what was chosen and why.
     pub fn note(&self) -> String {
         format!(
@@ -660,6 +671,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         bandwidth_m,
         passes: lines.len(),
         samples,
+        curvature_noise_1pm: noise_m / (rho * bandwidth_m.powi(5)).sqrt(),
     })
 }
 
@@ -668,13 +680,20 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
 /// arc) over about its smoothing width `blur_m`, and a spread corner is faster than a sharp
 /// one (the friction circle is concave in curvature). The elements' curvature is cut into
 /// runs of one curvature each (least squares, a cost per run set by the curvature's own
-/// ripple, runs no shorter than `min_run_m`: the blur, or more); each run takes the mean of
-/// its core (its ends,
-/// within the blur of a neighbour, left out), and the step between two runs is placed
-/// where it keeps the turning of the stretch between their cores. A run's turning and the
-/// whole line's are kept, the length is unchanged, and a change of curvature slower than
-/// the blur (a clothoid) is kept as a staircase of runs.
-pub fn straights_and_arcs(track: &super::Track, blur_m: f64, min_run_m: f64) -> super::Track {
+/// ripple and never under `floor_1pm2` times the blur — [`MAP_RUN_FLOOR_1PM2`] for a
+/// course map, [`Estimate::run_floor_1pm2`] for a fit, [`LEAST_RUN_FLOOR_1PM2`] for a clean
+/// line — runs no shorter than `min_run_m`: the blur, or more); a short run on the ramp
+/// between two others is merged into one of them ([`merge_transitions`]); each run takes
+/// the mean of its core (its ends, within the blur of a neighbour, left out), and the step
+/// between two runs is placed where it keeps the turning of the stretch between their
+/// cores. A run's turning and the whole line's are kept, the length is unchanged, and a
+/// change of curvature slower than the blur (a clothoid) is kept as a staircase of runs.
+pub fn straights_and_arcs(
+    track: &super::Track,
+    blur_m: f64,
+    min_run_m: f64,
+    floor_1pm2: f64,
+) -> super::Track {
     let el = &track.elements;
     let n = el.len();
     let total_m = track.length_m();
@@ -735,7 +754,7 @@ pub fn straights_and_arcs(track: &super::Track, blur_m: f64, min_run_m: f64) -> 
         let mid = r2.len() / 2;
         *r2.select_nth_unstable_by(mid, f64::total_cmp).1 / 0.454_936
     };
-    let beta = (RUN_COST * ripple_var).max(RUN_COST_FLOOR_1PM2) * blur_m.max(1.0);
+    let beta = (RUN_COST * ripple_var).max(floor_1pm2) * blur_m.max(1.0);
     // Optimal partitioning (with PELT's pruning).
     let mut f = vec![f64::INFINITY; n + 1];
     let mut prev = vec![0usize; n + 1];
@@ -771,6 +790,7 @@ pub fn straights_and_arcs(track: &super::Track, blur_m: f64, min_run_m: f64) -> 
         cuts.push(prev[i]);
     }
     cuts.reverse();
+    merge_transitions(&mut cuts, &s, &t, TRANSITION_BLURS * blur_m);
     let runs: Vec<(f64, f64)> = cuts.windows(2).map(|w| (s[w[0]], s[w[1]])).collect();
     let m = runs.len();
     if m < 2 {
@@ -886,12 +906,60 @@ pub fn straights_and_arcs(track: &super::Track, blur_m: f64, min_run_m: f64) -> 
     }
 }
 
+/// A run shorter than this many blurs whose curvature lies between its neighbours' is a
+/// piece of the spread step between them, not a run of its own (see [`merge_transitions`]).
+const TRANSITION_BLURS: f64 = 2.0;
+
+/// Merge into a neighbour each run (between `cuts`, indices into the prefix sums of
+/// length `s` and turning `t`) shorter than `within_m` whose mean curvature lies between
+/// its two neighbours': a blurred step of curvature is a ramp about two blurs wide, and
+/// a run found on the ramp would keep part of the spread the step is put back from
+/// (the corner's entry is then faster than the truth). The step between the merged
+/// neighbours is placed by the turning as any other. The line's first and last runs stay.
+fn merge_transitions(cuts: &mut Vec<usize>, s: &[f64], t: &[f64], within_m: f64) {
+    let value = |c: &[usize], j: usize| (t[c[j + 1]] - t[c[j]]) / (s[c[j + 1]] - s[c[j]]);
+    loop {
+        let m = cuts.len() - 1;
+        let mut best: Option<(f64, usize)> = None;
+        for j in 1..m.saturating_sub(1) {
+            let len = s[cuts[j + 1]] - s[cuts[j]];
+            let (a, v, b) = (value(cuts, j - 1), value(cuts, j), value(cuts, j + 1));
+            if len < within_m && v > a.min(b) && v < a.max(b) && best.is_none_or(|x| len < x.0) {
+                // The cut towards the neighbour nearer in curvature goes.
+                let cut = if (v - a).abs() <= (v - b).abs() {
+                    j
+                } else {
+                    j + 1
+                };
+                best = Some((len, cut));
+            }
+        }
+        match best {
+            Some((_, cut)) => {
+                cuts.remove(cut);
+            }
+            None => return,
+        }
+    }
+}
+
 /// The cost of one more run, in units of the curvature's ripple variance times the blur.
 const RUN_COST: f64 = 8.0;
 
-/// The least cost of one more run, 1/m² (times the blur, m): a run whose curvature differs
-/// from its neighbours' by less than about √(this) over the blur is not worth its own.
-const RUN_COST_FLOOR_1PM2: f64 = 2e-3;
+/// The least cost of one more run on a course map's line, 1/m² (times the blur, m): a run
+/// whose curvature differs from its neighbours' by less than about √(this) over the blur
+/// is not worth its own. (The pixel staircase leaves a ripple the running median does not
+/// see; measured on the maps of `examples/map_accuracy.rs`.)
+pub const MAP_RUN_FLOOR_1PM2: f64 = 2e-3;
+
+/// The least cost of one more run on a fitted or clean line, 1/m² (times the blur): an
+/// R 25 m bend of 3 m (7°) beside straights is worth its own run (under the map's floor it
+/// was averaged into the straights around it, and the car took it flat out).
+pub const LEAST_RUN_FLOOR_1PM2: f64 = 5e-4;
+
+/// The cost of one more run on a fitted line, in units of the curvature noise variance the
+/// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]).
+const FIT_NOISE_RUN_COST: f64 = 1.0;
 
 #[cfg(test)]
 pub(crate) mod tests {
@@ -1007,6 +1075,99 @@ pub(crate) mod tests {
         assert!(given.bandwidth_m > e.bandwidth_m);
     }
 
+    /// A curvature profile: `exact(s)` under a Gaussian of `blur_m` (what a fit leaves),
+    /// plus a ripple of `ripple_1pm` at a 3 m period, every 0.1 m over `length_m`; the
+    /// open line built from it at 0.5 m elements.
+    fn blurred(
+        exact: impl Fn(f64) -> f64,
+        length_m: f64,
+        blur_m: f64,
+        ripple_1pm: f64,
+    ) -> crate::track::Track {
+        let n = (length_m / 0.1).round() as usize;
+        let d: Vec<f64> = (0..=n).map(|i| i as f64 * 0.1).collect();
+        let k: Vec<f64> = d
+            .iter()
+            .map(|&s| {
+                let (mut sum, mut w) = (0.0, 0.0);
+                for j in -40..=40 {
+                    let u = j as f64 * blur_m / 10.0;
+                    let g = (-0.5 * (u / blur_m).powi(2)).exp();
+                    sum += g * exact(s + u);
+                    w += g;
+                }
+                sum / w + ripple_1pm * (std::f64::consts::TAU * s / 3.0).sin()
+            })
+            .collect();
+        crate::track::Track::from_curvature("blurred", &d, &k, length_m, false, 0.5).unwrap()
+    }
+
+    #[test]
+    fn straights_and_arcs_keep_a_short_gentle_bend() {
+        // A 7° bend at R 25 m (3 m of arc) between straights, as a 0.9 m fit of a clean log
+        // leaves it (with a ripple of 0.0015 /m): at the fitted line's floor the bend is a
+        // run of its own over about its length, its radius up to 20 % wide (a run this
+        // short takes its value from a core still under the blur: R 28.6 m here). (On the
+        // GPS sweep's seed 1001 such a bend was averaged into the straights around it
+        // under the map's floor, and the car took it flat out:
+        // `geometry::gps_circuits_of_three_laps_come_out_near_the_true_lap`.)
+        let bend = |s: f64| {
+            if (35.0..38.0).contains(&s) {
+                1.0 / 25.0
+            } else {
+                0.0
+            }
+        };
+        let track = blurred(bend, 60.0, 0.9, 0.0015);
+        let kept = straights_and_arcs(&track, 0.9, 0.9, LEAST_RUN_FLOOR_1PM2);
+        let peak = kept
+            .elements
+            .iter()
+            .map(|e| e.curvature_1pm)
+            .fold(0.0, f64::max);
+        assert!(
+            peak * 25.0 > 0.8 && peak * 25.0 < 1.05,
+            "R {:.1} m",
+            1.0 / peak
+        );
+        let arc_m: f64 = kept
+            .elements
+            .iter()
+            .filter(|e| e.curvature_1pm > 0.02)
+            .map(|e| e.length_m)
+            .sum();
+        assert!((arc_m - 3.0).abs() < 1.0, "arc {arc_m} m");
+        assert!(kept
+            .elements
+            .iter()
+            .all(|e| e.curvature_1pm > 0.02 || e.curvature_1pm.abs() < 0.005));
+    }
+
+    #[test]
+    fn a_blurred_step_is_put_back_as_one_step() {
+        // Straight into R 5 m under a 1 m blur: the ramp between them is two blurs wide,
+        // and a run found on it would keep part of the spread. No element is left between
+        // the straight and the arc's curvature (merge_transitions), and the turning is kept.
+        let step = |s: f64| if s >= 20.0 { 0.2 } else { 0.0 };
+        let track = blurred(step, 40.0, 1.0, 0.0);
+        let turning = |t: &crate::track::Track| -> f64 {
+            t.elements
+                .iter()
+                .map(|e| e.curvature_1pm * e.length_m)
+                .sum()
+        };
+        let sharp = straights_and_arcs(&track, 1.0, 1.0, LEAST_RUN_FLOOR_1PM2);
+        assert!((turning(&sharp) - turning(&track)).abs() < 1e-6);
+        for e in &sharp.elements {
+            assert!(
+                e.curvature_1pm.abs() < 0.01 || (e.curvature_1pm / 0.2 - 1.0).abs() < 0.05,
+                "{:.4} /m at {:.1} m",
+                e.curvature_1pm,
+                e.end_distance_m
+            );
+        }
+    }
+
     #[test]
     fn straights_and_arcs_put_back_a_step_of_curvature() {
         // 10 m straight, R 5 m for 60° (5.236 m), 10 m straight, sampled every 0.5 m off
@@ -1048,7 +1209,7 @@ pub(crate) mod tests {
             spread >= 2,
             "the spline spreads the steps ({spread} elements)"
         );
-        let sharp = straights_and_arcs(&built, 1.0, 1.0);
+        let sharp = straights_and_arcs(&built, 1.0, 1.0, MAP_RUN_FLOOR_1PM2);
         assert!((sharp.length_m() - built.length_m()).abs() < 1e-9);
         assert!((turning(&sharp) - turning(&built)).abs() < 1e-6);
         let arc_m: f64 = sharp

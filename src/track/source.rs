@@ -630,8 +630,14 @@ fn logged_track(
             closed,
             p.element_length_m,
         )?;
+        // The elements built from the profile spread a step of curvature over one of
+        // them, whatever the kernel's width: the steps are put back from that.
+        let blur_m = blur_m.max(p.element_length_m);
         Ok(place(super::estimate::straights_and_arcs(
-            &t, blur_m, blur_m,
+            &t,
+            blur_m,
+            blur_m,
+            super::estimate::LEAST_RUN_FLOOR_1PM2,
         )))
     };
     let track = make(&profile.curvature_1pm, blur_m)?;
@@ -809,13 +815,18 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             let wider = wider.map(|t| {
                                 if sharpen {
                                     let blur_m = super::estimate::RANGE_FACTOR * e.bandwidth_m;
-                                    super::estimate::straights_and_arcs(&t, blur_m, blur_m)
+                                    super::estimate::straights_and_arcs(
+                                        &t,
+                                        blur_m,
+                                        blur_m,
+                                        e.run_floor_1pm2(),
+                                    )
                                 } else {
                                     t
                                 }
                             });
                             if sharpen {
-                                blur_m = Some(e.bandwidth_m);
+                                blur_m = Some((e.bandwidth_m, e.run_floor_1pm2()));
                             }
                             refit = Some((e.wider_m.clone(), e.bandwidth_m));
                             fit = Some(GeometryFit {
@@ -838,10 +849,11 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             );
                             // The spline through clean points spreads a step of
                             // curvature over about one spacing of them.
-                            blur_m = Some(
+                            blur_m = Some((
                                 super::estimate::sample_spacing_m(&points, closed)
                                     .max(super::estimate::MIN_BLUR_M),
-                            );
+                                super::estimate::LEAST_RUN_FLOOR_1PM2,
+                            ));
                             points
                         }
                     }
@@ -931,7 +943,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 other => other,
             })?;
             let track = match blur_m {
-                Some(b) => super::estimate::straights_and_arcs(&track, b, b),
+                Some((b, floor)) => super::estimate::straights_and_arcs(&track, b, b, floor),
                 None => track,
             };
             (track, resampled)

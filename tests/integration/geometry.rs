@@ -60,8 +60,12 @@ pub enum Channel {
     Yaw { noise_degps: f64 },
 }
 
+/// Shortest fillet of a generated circuit, m.
+const MIN_ARC_M: f64 = 3.0;
+
 /// A random FSAE-like circuit: a star-shaped polygon whose corners are filleted with arcs
-/// (R 5–20 m, at least one at 5 m), joined by straights.
+/// (R 5–20 m, the sharpest corner at 5 m, a shallow one wider so that no arc is shorter
+/// than [`MIN_ARC_M`]), joined by straights.
 pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
     'retry: loop {
         let n = 6 + rng.below(5);
@@ -85,13 +89,22 @@ pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
         {
             continue;
         }
-        let tight = rng.below(n);
+        // The hairpin is the sharpest corner (a tight arc on a shallow vertex is a kink
+        // a fraction of a metre long: see [`exact`]). A draw is kept so that the courses
+        // of the other seeds stay as they were.
+        let _ = rng.below(n);
+        let tight = (0..n)
+            .max_by(|&a, &b| turn[a].abs().total_cmp(&turn[b].abs()))
+            .unwrap_or(0);
+        // No fillet shorter than MIN_ARC_M: a real course's centre line does not turn a
+        // few degrees in less than a car's length.
+        let least = |i: usize| (MIN_ARC_M / turn[i].abs()).max(5.0);
         let mut radius: Vec<f64> = (0..n)
             .map(|i| {
                 if i == tight {
                     5.0
                 } else {
-                    rng.range(5.0, 20.0)
+                    rng.range(5.0, 20.0).max(least(i))
                 }
             })
             .collect();
@@ -103,8 +116,8 @@ pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
                 let len = (v[j] - v[i]).norm();
                 if len - tangent(i, &radius) - tangent(j, &radius) < 3.0 {
                     ok = false;
-                    radius[i] = (radius[i] * 0.8).max(5.0);
-                    radius[j] = (radius[j] * 0.8).max(5.0);
+                    radius[i] = (radius[i] * 0.8).max(least(i));
+                    radius[j] = (radius[j] * 0.8).max(least(j));
                 }
             }
             if ok {
@@ -191,14 +204,13 @@ fn random_open_once(rng: &mut Rng) -> TrackSpec {
     }
 }
 
-/// The exact track and its points at `element_length_m`.
-fn exact(spec: &TrackSpec, element_length_m: f64) -> Track {
-    Track::from_points(
-        &spec.name,
-        &spec.points(element_length_m).unwrap(),
-        spec.closed,
-    )
-    .unwrap()
+/// The exact track: each piece's own curvature, in elements of about `element_length_m`
+/// (a piece shorter than that is one element of its own). Not from points of the line:
+/// a polygon filleted at a shallow vertex has arcs under a metre long (a 7° turn at R 5 m
+/// is 0.63 m of arc), which points 0.5 m apart spread into a wider corner — the truth of
+/// such a circuit came out up to 1.5 % fast.
+pub fn exact(spec: &TrackSpec, element_length_m: f64) -> Track {
+    spec.track(element_length_m).unwrap()
 }
 
 /// A generated piece's curvature (left positive), 1/m.
