@@ -633,9 +633,9 @@ fn xy_accuracy_sweep() {
             let mut errs: Vec<f64> = o.iter().map(|x| x.lap_err.abs()).collect();
             errs.sort_by(f64::total_cmp);
             // A clean line (used as it is, its steps of curvature put back): worst
-            // 0.20 % at 0.5 m, 0.99 % at 2 m (before straights and arcs 0.74 % and 1.65 %).
+            // 0.02 % at 0.5 m, 0.55 % at 2 m.
             if sigma_m == 0.0 {
-                let bound = if spacing_m <= 0.5 { 0.003 } else { 0.012 };
+                let bound = if spacing_m <= 0.5 { 0.001 } else { 0.008 };
                 assert!(
                     errs[errs.len() - 1] < bound,
                     "clean x/y every {spacing_m} m: worst {:.2} %",
@@ -700,9 +700,9 @@ fn gps_accuracy_sweep() {
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
-    // driven; it covers 95 % (152 of 160 at 4 seeds; 88 % without the bar's floor of 0.5 %
-    // of the lap, 84 % before straights and arcs), missing on 5 Hz noise-free logs, whose
-    // corners have two or three points.
+    // driven; it covers 94 % (151 of 160 at 4 seeds), missing on five clean circuits
+    // rounded to 1e-6°, one 5 Hz noise-free circuit (its corners have two or three
+    // points) and three logs at σ = 2 m.
     let driven: Vec<&Outcome> = r
         .iter()
         .map(|x| &x.1)
@@ -780,16 +780,15 @@ fn circuit(seed: u64, sigma_m: f64, drift_m: f64) -> Case {
 }
 
 /// Three laps at 10 Hz, noise-free to σ = 1 m with a drift, at the default settings:
-/// within 0.6 % noise-free (issue 13 asks 0.5 %), 4–5 % at σ 0.3–1 m (it asks 1–2 %: not
-/// reached; held at what the estimator achieves against pieces whose elements are cut at
-/// their joins), its
+/// within issue 13's 0.5 % noise-free (measured −0.01 and +0.17 %), 4 and 5 % at σ 0.3 and
+/// 1 m (measured 1.1–2.2 % and 1.4–3.1 %; it asks 1 and 2 %: not reached), its
 /// length within 0.5 %, never refused, and the reported geometry error bar covers the
 /// error. (Before the estimator these logs were +190 % at σ = 0.3 m and refused at
 /// σ = 1 m.)
 #[test]
 fn gps_circuits_of_three_laps_come_out_near_the_true_lap() {
     for seed in [1000, 1001] {
-        for (sigma_m, drift_m, bound) in [(0.0, 0.0, 0.006), (0.3, 0.3, 0.04), (1.0, 0.5, 0.05)] {
+        for (sigma_m, drift_m, bound) in [(0.0, 0.0, 0.005), (0.3, 0.3, 0.04), (1.0, 0.5, 0.05)] {
             let case = circuit(seed, sigma_m, drift_m);
             let o = measure(&case, "geometry_circuit");
             assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
@@ -997,8 +996,8 @@ fn channel_accuracy_sweep() {
 /// Issue 13, item 3: a log with speed and lateral acceleration (0.05 g of white noise)
 /// at GPS σ = 2 m, 10 Hz: the curvature from the channel (κ = a_y / v²) along the
 /// distance from the speed comes out within 1 % of the exact track's lap, circuits and
-/// an open course (from the positions alone these two circuits are 1.9 % and 2.0 % off,
-/// and the sweep's logs at σ = 2 m a median of 4.3 %); the same log with the channel's sign the other way gives
+/// an open course (measured 0.07–0.14 %; from the positions alone these two circuits are
+/// −10.9 % and +1.1 % off, and the sweep's circuits at σ = 2 m a median of 3.1 %); the same log with the channel's sign the other way gives
 /// the same lap (the sign is read off the GPS path), and a yaw-rate channel (κ = r / v)
 /// does as well.
 #[test]
@@ -1103,9 +1102,9 @@ fn the_cli_says_the_curvature_came_from_the_channel() {
 /// The real Terps Racing endurance lap (5 Hz GNSS, `gps_speed_mps`, `accel_y_mps2`,
 /// `angular_rate_z_degps`): the curvature from the yaw rate and, in a copy without the
 /// yaw rate, from the lateral acceleration — two independent sensors — give laps within
-/// 3 % of each other (measured: 54.1 s and 55.2 s with my20), the length from the speed
+/// 3 % of each other (measured: 55.0 s and 56.0 s with my20), the length from the speed
 /// is within 1 % of the GPS path's, and both laps lie inside the geometry error bar of the
-/// positions alone (a copy without either channel: 49.9 s ± 22.6 s, the 5 Hz fixes do
+/// positions alone (a copy without either channel: 50.5 s ± 17.6 s, the 5 Hz fixes do
 /// not pin the corners down).
 #[test]
 #[ignore = "needs ../shared/data"]
