@@ -329,6 +329,8 @@ fn main() {
     );
     let scales = [0.05, 0.1, 0.2, 0.5];
     let mut summary = Vec::new();
+    // Every map's lap error, for the overall line.
+    let mut all_laps: Vec<f64> = Vec::new();
     for &scale in &scales {
         // Line widths from 2 px to 30 px, about 0.4–3 m wide on the ground.
         let widths: Vec<f64> = [2.0, 3.0, 6.0, 10.0, 20.0, 30.0]
@@ -363,6 +365,7 @@ fn main() {
                     }
                     if let Some(r) = measure(c, scale, w, aa, true) {
                         n += 1;
+                        all_laps.push(r.lap);
                         lap_ok += usize::from(r.lap.abs() <= lap_target);
                         r_ok += usize::from(r.radius.abs() <= 0.05);
                         len_ok += usize::from(r.len.abs() <= 0.003);
@@ -396,4 +399,13 @@ fn main() {
             100.0 * bar
         );
     }
+    let mut abs: Vec<f64> = all_laps.iter().map(|e| e.abs()).collect();
+    abs.sort_by(f64::total_cmp);
+    println!(
+        "all: {} maps; lap within 1 %: {}; median |lap error| {:.2} %; fast: {:.0} %",
+        abs.len(),
+        abs.iter().filter(|&&e| e <= 0.01).count(),
+        100.0 * abs.get(abs.len() / 2).copied().unwrap_or(f64::NAN),
+        100.0 * all_laps.iter().filter(|&&e| e < 0.0).count() as f64 / all_laps.len().max(1) as f64
+    );
 }

@@ -31,9 +31,9 @@
 //!    cuts the built line's curvature into runs of one curvature and puts each step back
 //!    where it keeps the turning (also for lines used as they are, whose spline spreads
 //!    steps over a spacing of their points, and for course maps). A run must pay for
-//!    itself against the curvature noise the fit leaves (σ²/(ρh⁵)), so a short gentle
-//!    bend beside straights is kept on a clean log and noise is not cut into runs on a
-//!    rounded one.
+//!    itself against the curvature noise the fit leaves (σ²/(ρh⁵): a constant at the
+//!    bandwidth law's h, lower where h is held at its floor), so a short gentle bend beside
+//!    straights is kept on a clean log and noise is not cut into runs on a noisier one.
 //!
 //! Every step is O(n) in the points, plus O(K) in the grid nodes.
 
@@ -115,15 +115,26 @@ pub struct Estimate {
     pub passes: usize,
     /// Points used.
     pub samples: usize,
-    /// The curvature noise the fit leaves, 1/m: σ / √(ρ h⁵) for σ the noise, ρ the
-    /// points per metre and h the bandwidth (its scale, not a calibrated figure).
-    pub curvature_noise_1pm: f64,
+    /// Points per metre of line, all passes together.
+    pub points_per_m: f64,
 }
 
 impl Estimate {
-    /// The least cost of one more run when [`straights_and_arcs`] cuts this fit.
-    pub fn run_floor_1pm2(&self) -> f64 {
-        (FIT_NOISE_RUN_COST * self.curvature_noise_1pm.powi(2)).max(LEAST_RUN_FLOOR_1PM2)
+    /// The curvature noise a fit of bandwidth `bandwidth_m` leaves, 1/m: σ / √(ρ h⁵) for
+    /// σ the noise and ρ the points per metre (its scale, not a calibrated figure). At the
+    /// chosen bandwidth, h = C (σ²/ρ)^(1/5), this is C^−2.5 (0.064 /m) whatever the log; it
+    /// is smaller only where h is held at its floor (a clean log, whose points resolve more
+    /// than the bandwidth law asks), and 2^1.25 times smaller for the wider twin.
+    pub fn curvature_noise_1pm(&self, bandwidth_m: f64) -> f64 {
+        self.noise_m / (self.points_per_m * bandwidth_m.powi(5)).sqrt()
+    }
+
+    /// The least cost of one more run when [`straights_and_arcs`] cuts a fit of bandwidth
+    /// `bandwidth_m` (this one's, or its wider twin's): 4.1e-3 /m² at an unheld bandwidth,
+    /// down to [`LEAST_RUN_FLOOR_1PM2`] on a clean log.
+    pub fn run_floor_1pm2(&self, bandwidth_m: f64) -> f64 {
+        (FIT_NOISE_RUN_COST * self.curvature_noise_1pm(bandwidth_m).powi(2))
+            .max(LEAST_RUN_FLOOR_1PM2)
     }
 
     /// One line for the user: what was chosen and why.
@@ -671,7 +682,7 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         bandwidth_m,
         passes: lines.len(),
         samples,
-        curvature_noise_1pm: noise_m / (rho * bandwidth_m.powi(5)).sqrt(),
+        points_per_m: rho,
     })
 }
 
@@ -915,7 +926,9 @@ const TRANSITION_BLURS: f64 = 2.0;
 /// its two neighbours': a blurred step of curvature is a ramp about two blurs wide, and
 /// a run found on the ramp would keep part of the spread the step is put back from
 /// (the corner's entry is then faster than the truth). The step between the merged
-/// neighbours is placed by the turning as any other. The line's first and last runs stay.
+/// neighbours is placed by the turning as any other. The line's first and last runs stay
+/// (on a circuit, a ramp at the seam is not merged: the seam is at the straightest place).
+/// On a course map, whose runs are at least two blurs long, it never applies.
 fn merge_transitions(cuts: &mut Vec<usize>, s: &[f64], t: &[f64], within_m: f64) {
     let value = |c: &[usize], j: usize| (t[c[j + 1]] - t[c[j]]) / (s[c[j + 1]] - s[c[j]]);
     loop {
@@ -1104,27 +1117,32 @@ pub(crate) mod tests {
 
     #[test]
     fn straights_and_arcs_keep_a_short_gentle_bend() {
-        // A 7° bend at R 25 m (3 m of arc) between straights, as a 0.9 m fit of a clean log
-        // leaves it (with a ripple of 0.0015 /m): at the fitted line's floor the bend is a
-        // run of its own over about its length, its radius up to 20 % wide (a run this
-        // short takes its value from a core still under the blur: R 28.6 m here). (On the
-        // GPS sweep's seed 1001 such a bend was averaged into the straights around it
-        // under the map's floor, and the car took it flat out:
-        // `geometry::gps_circuits_of_three_laps_come_out_near_the_true_lap`.)
-        let bend = |s: f64| {
+        // A 7° bend at R 25 m (3 m of arc) between straights, then an R 10 m corner, as a
+        // 0.9 m fit of a clean log leaves them (with a ripple of 0.0015 /m): at the floor of
+        // a fit held at its narrowest bandwidth the bend is a run of its own over about its
+        // length, its radius up to 20 % wide (a run this short takes its value from a core
+        // still under the blur: R 28.6 m here); at a map's floor it is averaged into the
+        // straights around it and the car would take it flat out (seed 1001 of the GPS
+        // sweep, `geometry::gps_circuits_of_three_laps_come_out_near_the_true_lap`).
+        let line = |s: f64| {
             if (35.0..38.0).contains(&s) {
                 1.0 / 25.0
+            } else if (70.0..80.0).contains(&s) {
+                0.1
             } else {
                 0.0
             }
         };
-        let track = blurred(bend, 60.0, 0.9, 0.0015);
+        let track = blurred(line, 100.0, 0.9, 0.0015);
+        let bend = |t: &crate::track::Track| -> f64 {
+            t.elements
+                .iter()
+                .filter(|e| e.end_distance_m < 55.0)
+                .map(|e| e.curvature_1pm)
+                .fold(0.0, f64::max)
+        };
         let kept = straights_and_arcs(&track, 0.9, 0.9, LEAST_RUN_FLOOR_1PM2);
-        let peak = kept
-            .elements
-            .iter()
-            .map(|e| e.curvature_1pm)
-            .fold(0.0, f64::max);
+        let peak = bend(&kept);
         assert!(
             peak * 25.0 > 0.8 && peak * 25.0 < 1.05,
             "R {:.1} m",
@@ -1133,14 +1151,17 @@ pub(crate) mod tests {
         let arc_m: f64 = kept
             .elements
             .iter()
-            .filter(|e| e.curvature_1pm > 0.02)
+            .filter(|e| e.end_distance_m < 55.0 && e.curvature_1pm > 0.02)
             .map(|e| e.length_m)
             .sum();
         assert!((arc_m - 3.0).abs() < 1.0, "arc {arc_m} m");
         assert!(kept
             .elements
             .iter()
+            .filter(|e| e.end_distance_m < 55.0)
             .all(|e| e.curvature_1pm > 0.02 || e.curvature_1pm.abs() < 0.005));
+        let lost = bend(&straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2));
+        assert!(lost < 0.01, "at the map's floor: R {:.1} m", 1.0 / lost);
     }
 
     #[test]
@@ -1160,7 +1181,7 @@ pub(crate) mod tests {
         assert!((turning(&sharp) - turning(&track)).abs() < 1e-6);
         for e in &sharp.elements {
             assert!(
-                e.curvature_1pm.abs() < 0.01 || (e.curvature_1pm / 0.2 - 1.0).abs() < 0.05,
+                e.curvature_1pm.abs() < 0.003 || (e.curvature_1pm / 0.2 - 1.0).abs() < 0.01,
                 "{:.4} /m at {:.1} m",
                 e.curvature_1pm,
                 e.end_distance_m

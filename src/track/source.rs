@@ -819,14 +819,14 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                         &t,
                                         blur_m,
                                         blur_m,
-                                        e.run_floor_1pm2(),
+                                        e.run_floor_1pm2(blur_m),
                                     )
                                 } else {
                                     t
                                 }
                             });
                             if sharpen {
-                                blur_m = Some((e.bandwidth_m, e.run_floor_1pm2()));
+                                blur_m = Some((e.bandwidth_m, e.run_floor_1pm2(e.bandwidth_m)));
                             }
                             refit = Some((e.wider_m.clone(), e.bandwidth_m));
                             fit = Some(GeometryFit {

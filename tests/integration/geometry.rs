@@ -90,8 +90,8 @@ pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
             continue;
         }
         // The hairpin is the sharpest corner (a tight arc on a shallow vertex is a kink
-        // a fraction of a metre long: see [`exact`]). A draw is kept so that the courses
-        // of the other seeds stay as they were.
+        // a fraction of a metre long: see [`exact`]). The draw that chose it is kept, so
+        // the random stream (each seed's polygon) is as it was.
         let _ = rng.below(n);
         let tight = (0..n)
             .max_by(|&a, &b| turn[a].abs().total_cmp(&turn[b].abs()))
@@ -206,7 +206,7 @@ fn random_open_once(rng: &mut Rng) -> TrackSpec {
 
 /// The exact track: each piece's own curvature, in elements of about `element_length_m`
 /// (a piece shorter than that is one element of its own). Not from points of the line:
-/// a polygon filleted at a shallow vertex has arcs under a metre long (a 7° turn at R 5 m
+/// a polygon filleted at a shallow vertex has arcs under a metre long (a 7.2° turn at R 5 m
 /// is 0.63 m of arc), which points 0.5 m apart spread into a wider corner — the truth of
 /// such a circuit came out up to 1.5 % fast.
 pub fn exact(spec: &TrackSpec, element_length_m: f64) -> Track {
@@ -700,7 +700,7 @@ fn gps_accuracy_sweep() {
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
-    // driven; it covers 94 % (151 of 160 at 4 seeds), missing on five clean circuits
+    // driven; it covers 96 % (153 of 160 at 4 seeds), missing on three clean circuits
     // rounded to 1e-6°, one 5 Hz noise-free circuit (its corners have two or three
     // points) and three logs at σ = 2 m.
     let driven: Vec<&Outcome> = r
