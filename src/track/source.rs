@@ -802,12 +802,27 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     match super::estimate::estimate(&lines, closed, position_noise_m) {
                         Some(e) => {
                             notes.push(e.note());
-                            let wider = Track::from_points(
-                                &name,
-                                &resample_spline(&e.wider_m, closed, p.element_length_m),
-                                closed,
-                            )
-                            .ok();
+                            // The wider fit; where it folds (noise its wider bandwidth
+                            // still leaves, somewhere), the same under a Gaussian of one,
+                            // two or three bandwidths, as for a fit that folds (below).
+                            let wider = (0..=3).find_map(|j| {
+                                let line = if j == 0 {
+                                    e.wider_m.clone()
+                                } else {
+                                    gaussian(
+                                        &e.wider_m,
+                                        closed,
+                                        f64::from(j) * e.bandwidth_m,
+                                        p.element_length_m,
+                                    )
+                                };
+                                Track::from_points(
+                                    &name,
+                                    &resample_spline(&line, closed, p.element_length_m),
+                                    closed,
+                                )
+                                .ok()
+                            });
                             // Straights and arcs where the noise is small: on noisier
                             // logs it was measured to move the lap both ways (README),
                             // so those are left as fitted.
@@ -881,26 +896,48 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             if let (Err(Error::Track { message, .. }), Some((wide, h))) = (&built, &refit) {
                 let message = message.clone();
                 // The wider fit, then that with a Gaussian of one and two bandwidths
-                // (which rounds the corner the fit overshot).
-                for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
+                // (which rounds the corner the fit overshot). The error bar's twin is the
+                // next line of that chain (one bandwidth smoother, or two or three where
+                // that folds), its steps put back as the used line's are: how much further
+                // smoothing moves the lap.
+                let chain = |sigma_m: f64| -> (Vec<Point2<f64>>, Result<Track>) {
                     let line = if sigma_m > 0.0 {
                         gaussian(wide, closed, sigma_m, p.element_length_m)
                     } else {
                         wide.clone()
                     };
                     let again = resample_spline(&line, closed, p.element_length_m);
-                    if let Ok(t) = Track::from_points(&name, &again, closed) {
+                    let t = Track::from_points(&name, &again, closed);
+                    (again, t)
+                };
+                for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
+                    let (again, t) = chain(sigma_m);
+                    if let Ok(t) = t {
+                        // (Further still where that folds too.)
+                        let twin = (1..=3)
+                            .find_map(|j| chain(sigma_m + f64::from(j) * h).1.ok())
+                            .map(|w| match blur_m {
+                                Some((b, floor)) => {
+                                    super::estimate::straights_and_arcs(&w, b, b, floor)
+                                }
+                                None => w,
+                            });
                         notes.push(format!(
-                            "smoothing auto: the fit {message}; the fit at {:.2} times the bandwidth{} is used instead (no geometry error bar)",
+                            "smoothing auto: the fit {message}; the fit at {:.2} times the bandwidth{} is used instead ({})",
                             super::estimate::RANGE_FACTOR,
                             if k > 0 {
                                 format!(", smoothed by a {sigma_m:.1} m Gaussian,")
                             } else {
                                 String::new()
+                            },
+                            if twin.is_some() {
+                                format!("its geometry error bar from the same smoothed by a further {h:.1} m")
+                            } else {
+                                "no geometry error bar".to_string()
                             }
                         ));
                         if let Some(f) = fit.as_mut() {
-                            f.wider = None;
+                            f.wider = twin;
                         }
                         resampled = again;
                         built = Ok(t);

@@ -700,9 +700,9 @@ fn gps_accuracy_sweep() {
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
-    // driven; it covers 96 % (153 of 160 at 4 seeds), missing on three clean circuits
-    // rounded to 1e-6°, one 5 Hz noise-free circuit (its corners have two or three
-    // points) and three logs at σ = 2 m.
+    // driven; it covers 98 % (156 of 160 at 4 seeds), missing on three clean circuits
+    // rounded to 1e-6° and one 5 Hz noise-free circuit (its corners have two or three
+    // points).
     let driven: Vec<&Outcome> = r
         .iter()
         .map(|x| &x.1)
@@ -809,6 +809,47 @@ fn gps_circuits_of_three_laps_come_out_near_the_true_lap() {
                 o.lap_err
             );
         }
+    }
+}
+
+/// A log whose fit folds (a circuit at σ = 2 m, 10 Hz, seed 1000 of the sweep) is driven
+/// on the smoother fit, says so, and still reports a geometry error bar — from the same
+/// line smoothed one bandwidth further — which covers its error (−10.9 %, bar 22.7 %); and
+/// a log whose fit holds but whose wider twin folds (an open course at σ = 2 m, 20 Hz,
+/// seed 1001) gets its bar from the twin smoothed until it holds (+11.4 %, bar 53 %).
+/// Before, both bars were null.
+#[test]
+fn a_log_whose_fit_or_its_twin_folds_still_has_an_error_bar() {
+    let case = |kind, seed, rate_hz| Case {
+        kind,
+        seed,
+        rate_hz,
+        sigma_m: 2.0,
+        drift_m: 0.5,
+        quantum_deg: 1e-7,
+        speed_column: true,
+        channel: Channel::None,
+    };
+    let folded = case(Kind::Circuit, 1000, 10.0);
+    let g = generate(&folded, "geometry_folded");
+    let loaded = load(&g.path, &TrackOptions::default()).unwrap();
+    assert!(
+        loaded
+            .built
+            .notes
+            .iter()
+            .any(|n| n.contains("is used instead (its geometry error bar from the same smoothed")),
+        "{:?}",
+        loaded.built.notes
+    );
+    for c in [folded, case(Kind::Open, 1001, 20.0)] {
+        let o = measure(&c, "geometry_folded");
+        let bar = o.bar.expect("a folded fit still has an error bar");
+        assert!(
+            bar >= o.lap_err.abs(),
+            "{c:?}: bar {bar} under the error {}",
+            o.lap_err
+        );
     }
 }
 
