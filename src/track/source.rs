@@ -601,6 +601,25 @@ fn laid_on_fixes(t: Track, fixes: &[Point2<f64>], distance_m: &[f64]) -> Track {
     }
 }
 
+/// A fitted line under a Gaussian of `sigma_m` (none at 0), resampled to the elements and
+/// built: the steps a fit that folds (or its wider twin) is smoothed by until it holds.
+fn smoothed_build(
+    name: &str,
+    line: &[Point2<f64>],
+    closed: bool,
+    sigma_m: f64,
+    element_length_m: f64,
+) -> (Vec<Point2<f64>>, Result<Track>) {
+    let line = if sigma_m > 0.0 {
+        gaussian(line, closed, sigma_m, element_length_m)
+    } else {
+        line.to_vec()
+    };
+    let again = resample_spline(&line, closed, element_length_m);
+    let t = Track::from_points(name, &again, closed);
+    (again, t)
+}
+
 /// A track from a logged channel's curvature profile: elements from the curvature (its
 /// steps put back, as for a fitted line), laid on the first pass's fixes
 /// ([`laid_on_fixes`]); the same at the kernel's wide end for the geometry error bar.
@@ -806,22 +825,11 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             // still leaves, somewhere), the same under a Gaussian of one,
                             // two or three bandwidths, as for a fit that folds (below).
                             let wider = (0..=3).find_map(|j| {
-                                let line = if j == 0 {
-                                    e.wider_m.clone()
-                                } else {
-                                    gaussian(
-                                        &e.wider_m,
-                                        closed,
-                                        f64::from(j) * e.bandwidth_m,
-                                        p.element_length_m,
-                                    )
-                                };
-                                Track::from_points(
-                                    &name,
-                                    &resample_spline(&line, closed, p.element_length_m),
-                                    closed,
-                                )
-                                .ok()
+                                let sigma_m = f64::from(j) * e.bandwidth_m;
+                                let line = &e.wider_m;
+                                smoothed_build(&name, line, closed, sigma_m, p.element_length_m)
+                                    .1
+                                    .ok()
                             });
                             // Straights and arcs where the noise is small: on noisier
                             // logs it was measured to move the lap both ways (README),
@@ -900,27 +908,25 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 // next line of that chain (one bandwidth smoother, or two or three where
                 // that folds), its steps put back as the used line's are: how much further
                 // smoothing moves the lap.
-                let chain = |sigma_m: f64| -> (Vec<Point2<f64>>, Result<Track>) {
-                    let line = if sigma_m > 0.0 {
-                        gaussian(wide, closed, sigma_m, p.element_length_m)
-                    } else {
-                        wide.clone()
-                    };
-                    let again = resample_spline(&line, closed, p.element_length_m);
-                    let t = Track::from_points(&name, &again, closed);
-                    (again, t)
-                };
+                let chain =
+                    |sigma_m: f64| smoothed_build(&name, wide, closed, sigma_m, p.element_length_m);
                 for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
                     let (again, t) = chain(sigma_m);
                     if let Ok(t) = t {
                         // (Further still where that folds too.)
                         let twin = (1..=3)
-                            .find_map(|j| chain(sigma_m + f64::from(j) * h).1.ok())
-                            .map(|w| match blur_m {
-                                Some((b, floor)) => {
-                                    super::estimate::straights_and_arcs(&w, b, b, floor)
-                                }
-                                None => w,
+                            .find_map(|j| {
+                                let further_m = f64::from(j) * h;
+                                chain(sigma_m + further_m).1.ok().map(|w| (w, further_m))
+                            })
+                            .map(|(w, further_m)| {
+                                let w = match blur_m {
+                                    Some((b, floor)) => {
+                                        super::estimate::straights_and_arcs(&w, b, b, floor)
+                                    }
+                                    None => w,
+                                };
+                                (w, further_m)
                             });
                         notes.push(format!(
                             "smoothing auto: the fit {message}; the fit at {:.2} times the bandwidth{} is used instead ({})",
@@ -930,14 +936,13 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             } else {
                                 String::new()
                             },
-                            if twin.is_some() {
-                                format!("its geometry error bar from the same smoothed by a further {h:.1} m")
-                            } else {
-                                "no geometry error bar".to_string()
+                            match &twin {
+                                Some((_, further_m)) => format!("its geometry error bar from the same smoothed by a further {further_m:.1} m"),
+                                None => "no geometry error bar".to_string(),
                             }
                         ));
                         if let Some(f) = fit.as_mut() {
-                            f.wider = twin;
+                            f.wider = twin.map(|(w, _)| w);
                         }
                         resampled = again;
                         built = Ok(t);
