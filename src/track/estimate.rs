@@ -24,8 +24,12 @@
 //! 4. **The penalty from the noise.** With ρ points per metre (all laps), the fit's
 //!    bandwidth is h = C (σ²/ρ)^(1/5) (the bandwidth that balances the curvature's noise,
 //!    ∝ σ/√(ρ h⁵), against its bias), λ = (ρ/σ²) h⁶, so more noise or fewer samples
-//!    smooth more; never narrower than 1.5 sample spacings (0.5 m at least). The same fit
-//!    at h√2 shows what the geometry's uncertainty can do to the lap.
+//!    smooth more; never narrower than 1.5 sample spacings (0.5 m at least) — but half a
+//!    spacing where the points are far apart for their noise ([`followed_spacing_m`]: a
+//!    clean log at 5–10 Hz), which the fit then follows; a GPS jump it would follow too is
+//!    found by the importer from the logged speed ([`implausible`]) and fitted without
+//!    its points ([`Unreliable`]). The same fit at h√2 shows what the geometry's
+//!    uncertainty can do to the lap.
 //! 5. **Straights and arcs.** Any fit spreads a step of curvature over about its
 //!    bandwidth, and a spread corner is faster than a sharp one; [`straights_and_arcs`]
 //!    cuts the built line's curvature into runs of one curvature and puts each step back
@@ -46,6 +50,11 @@ pub const BANDWIDTH_CONSTANT: f64 = 3.0;
 
 /// Narrowest bandwidth in sample spacings (of all passes together).
 pub const SPACING_FLOOR: f64 = 1.5;
+
+/// Narrowest bandwidth in sample spacings where the samples are far apart for their noise
+/// (at least [`followed_spacing_m`]): the fit follows them. (On the GPS sweep's
+/// noise-free logs, 12 seeds: 0.3–0.7 spacings alike, 1.0 loses 5 Hz open courses.)
+pub const FOLLOWED_SPACING_FLOOR: f64 = 0.5;
 
 /// Narrowest bandwidth, m: below it the fit follows the points. (1 m before the
 /// straights-and-arcs stage: 0.5 m takes noise-free circuits' median lap error from 0.57 %
@@ -117,6 +126,9 @@ pub struct Estimate {
     pub samples: usize,
     /// Points per metre of line, all passes together.
     pub points_per_m: f64,
+    /// Whether the points were far apart for their noise and followed (bandwidth floor
+    /// [`FOLLOWED_SPACING_FLOOR`] spacings, not [`SPACING_FLOOR`]).
+    pub followed: bool,
 }
 
 impl Estimate {
@@ -321,16 +333,29 @@ impl Reference {
         }
     }
 
-    /// Each point of `line` as (s, offset), by following the line along the reference
-    /// from the node nearest its first point. Points beyond an open line's ends are left
-    /// out.
-    fn project(&self, line: &[Point2<f64>], out: &mut Vec<(f64, f64)>) {
+    /// Each point of `line` as (s, offset, weight), by following the line along the
+    /// reference from the node nearest its first point; `weights` scales each point's
+    /// (1 without). Points beyond an open line's ends are left out.
+    fn project(
+        &self,
+        line: &[Point2<f64>],
+        weights: Option<&[f64]>,
+        out: &mut Vec<(f64, f64, f64)>,
+    ) {
+        self.each(line, |i, s, e| {
+            out.push((s, e, weights.map_or(1.0, |w| w[i])))
+        });
+    }
+
+    /// Call `f` with the index, distance along and offset across of each point of `line`
+    /// (see [`Reference::project`]).
+    fn each(&self, line: &[Point2<f64>], mut f: impl FnMut(usize, f64, f64)) {
         let Some(first) = line.first() else { return };
         let d2 = |i: usize, q: &Point2<f64>| (self.p[i] - q).norm_squared();
         let mut c = (0..self.len())
             .min_by(|&a, &b| d2(a, first).total_cmp(&d2(b, first)))
             .unwrap_or(0);
-        for q in line {
+        for (i, q) in line.iter().enumerate() {
             // Hill-climb along the reference, a few nodes' patience for flat stretches.
             loop {
                 let mut best = c;
@@ -356,7 +381,7 @@ impl Reference {
             } else {
                 s
             };
-            out.push((s, r.dot(&self.normal(c))));
+            f(i, s, r.dot(&self.normal(c)));
         }
     }
 }
@@ -364,7 +389,7 @@ impl Reference {
 /// Fit the normal offset on the reference's nodes; the moved nodes.
 fn solve(
     reference: &Reference,
-    data: &[(f64, f64)],
+    data: &[(f64, f64, f64)],
     weight: f64,
     lambda: f64,
     pad_m: f64,
@@ -392,7 +417,8 @@ fn solve(
         let (hi, lo) = if i >= j { (i, j) } else { (j, i) };
         a[hi][hi - lo] += v;
     };
-    let place = |s: f64, e: f64, a: &mut Vec<[f64; B + 1]>, b: &mut Vec<f64>| {
+    let place = |s: f64, e: f64, scale: f64, a: &mut Vec<[f64; B + 1]>, b: &mut Vec<f64>| {
+        let weight = weight * scale;
         let x = s / d + pad as f64;
         if x < 0.0 || x > (m - 1) as f64 {
             return;
@@ -406,11 +432,11 @@ fn solve(
         b[u] += weight * c0 * e;
         b[u + 1] += weight * c1 * e;
     };
-    for &(s, e) in data {
-        place(s, e, &mut a, &mut b);
+    for &(s, e, scale) in data {
+        place(s, e, scale, &mut a, &mut b);
         if reference.closed {
-            place(s - l, e, &mut a, &mut b);
-            place(s + l, e, &mut a, &mut b);
+            place(s - l, e, scale, &mut a, &mut b);
+            place(s + l, e, scale, &mut a, &mut b);
         }
     }
     let inv_d2 = 1.0 / (d * d);
@@ -577,6 +603,40 @@ fn straight_ends(points: &[Point2<f64>], reach_m: f64) -> Vec<Point2<f64>> {
 /// importer's noise figure, if it has one. `None` for fewer than 4 points, and for a line
 /// whose points show no measurable noise (2 mm at most), which is used as it is.
 pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) -> Option<Estimate> {
+    estimate_with(lines, closed, noise_m, SparsePoints::Follow, None)
+}
+
+/// Stretches of a line whose points are not to be followed (a GPS jump), as distances
+/// along `line_m` (an earlier estimate's line), m.
+#[derive(Debug, Clone, Copy)]
+pub struct Unreliable<'a> {
+    /// The line the distances are along.
+    pub line_m: &'a [Point2<f64>],
+    /// Where its points are unreliable, (from, to) m.
+    pub spans_m: &'a [(f64, f64)],
+}
+
+/// The weight of an unreliable point against a reliable one: as if its noise were 100 σ.
+const UNRELIABLE_WEIGHT: f64 = 1e-4;
+
+/// What the fit does with points far apart for their noise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SparsePoints {
+    /// Follows them (bandwidth floor [`FOLLOWED_SPACING_FLOOR`] spacings).
+    Follow,
+    /// Holds the bandwidth at [`SPACING_FLOOR`] spacings, as for any points (where
+    /// following them would turn the car harder than any car can: a GPS jump).
+    Hold,
+}
+
+/// [`estimate`], choosing what to do with points far apart for their noise.
+pub fn estimate_with(
+    lines: &[&[Point2<f64>]],
+    closed: bool,
+    noise_m: Option<f64>,
+    sparse: SparsePoints,
+    unreliable: Option<Unreliable>,
+) -> Option<Estimate> {
     let first = lines.first()?;
     if first.len() < 4 {
         return None;
@@ -604,18 +664,46 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         lines.to_vec()
     };
     let lines = lines.as_slice();
+    // Each point's weight: UNRELIABLE_WEIGHT within an unreliable stretch.
+    let weights: Vec<Option<Vec<f64>>> = match unreliable {
+        Some(u) if !u.spans_m.is_empty() && u.line_m.len() >= 4 => {
+            let r = Reference::new(u.line_m, closed);
+            lines
+                .iter()
+                .map(|line| {
+                    let mut w = vec![1.0; line.len()];
+                    r.each(line, |i, s, _| {
+                        if u.spans_m.iter().any(|&(a, b)| s >= a && s <= b) {
+                            w[i] = UNRELIABLE_WEIGHT;
+                        }
+                    });
+                    Some(w)
+                })
+                .collect()
+        }
+        _ => vec![None; lines.len()],
+    };
     let samples: usize = lines.iter().map(|l| l.len()).sum();
     let spacing_m = sample_spacing_m(first, closed);
     if !(spacing_m.is_finite() && spacing_m > 0.0) {
         return None;
     }
     let rho = samples as f64 / (spacing_m * first.len() as f64);
-    // Never narrower than the samples' own spacing: between samples only the penalty
-    // decides, and a fit narrower than that follows each sample's rounding.
-    // (A line with no measurable noise, written to the millimetre, has no rounding to
-    // follow: only the absolute floor.)
+    // Never narrower than the samples' own spacing where they are close for their
+    // noise: between samples only the penalty decides, and a fit narrower than that
+    // follows each sample's rounding. Points far apart for their noise (a clean log at a
+    // low rate) are followed: half a spacing, and the fit keeps a corner that a bandwidth
+    // of one and a half spacings spread (a clean 5 Hz open course: −3 % at the wider
+    // floor). (A line with no measurable noise, written to the millimetre, has no rounding
+    // to follow: only the absolute floor.)
+    let followed = sparse == SparsePoints::Follow && 1.0 / rho >= followed_spacing_m(noise_m);
+    let spacings = if followed {
+        FOLLOWED_SPACING_FLOOR
+    } else {
+        SPACING_FLOOR
+    };
     let floor_m = if noise_m > 2.0 * MIN_NOISE_M {
-        (SPACING_FLOOR / rho).max(MIN_BANDWIDTH_M)
+        (spacings / rho).max(MIN_BANDWIDTH_M)
     } else {
         MIN_BANDWIDTH_M
     };
@@ -646,8 +734,8 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     let mut fitted = reference.p.clone();
     for _ in 0..ROUNDS {
         data.clear();
-        for line in lines {
-            reference.project(line, &mut data);
+        for (line, w) in lines.iter().zip(&weights) {
+            reference.project(line, w.as_deref(), &mut data);
         }
         fitted = solve(
             &reference,
@@ -662,8 +750,8 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
     }
     // The wide end of the plausible range: the last round at √2 times the bandwidth.
     data.clear();
-    for line in lines {
-        reference.project(line, &mut data);
+    for (line, w) in lines.iter().zip(&weights) {
+        reference.project(line, w.as_deref(), &mut data);
     }
     let wider = solve(
         &reference,
@@ -683,7 +771,118 @@ pub fn estimate(lines: &[&[Point2<f64>]], closed: bool, noise_m: Option<f64>) ->
         passes: lines.len(),
         samples,
         points_per_m: rho,
+        followed,
     })
+}
+
+/// The least spacing of points with noise `noise_m` that a line through them follows with
+/// no more curvature noise than the straights-and-arcs stage leaves uncut (√ of
+/// [`LEAST_RUN_FLOOR_1PM2`], 0.022 /m), m: a second difference of points `d` apart has a
+/// noise of √6 σ / d². A log rounded to 1e-7° (σ ≈ 3 mm) has it at 0.6 m, one rounded to
+/// 1e-6° at 1.9 m, one with σ = 0.3 m at 5.8 m.
+pub fn followed_spacing_m(noise_m: f64) -> f64 {
+    (6f64.sqrt() * noise_m / LEAST_RUN_FLOOR_1PM2.sqrt()).sqrt()
+}
+
+/// The most lateral acceleration a logged line is believed to ask of its car, m/s²: 4 g,
+/// about twice what an FSAE car corners at (the sweep's followed logs ask 2.4 g at most,
+/// the fit's overshoot included). A line that asks more at the logged speed follows
+/// something the car did not do: the Terps lap's GPS jumps 2 m sideways between two fixes
+/// in a chicane, which a line through the fixes turns at 7.3 g.
+pub const PLAUSIBLE_LATERAL_MPS2: f64 = 4.0 * 9.80665;
+
+/// Where a line asks too much of its car: a stretch where the car, at its logged speed,
+/// would corner harder than [`PLAUSIBLE_LATERAL_MPS2`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Implausible {
+    /// From and to, m along the line (padded by the points' spacing each side).
+    pub span_m: (f64, f64),
+    /// Where it asks most, m along the line.
+    pub at_m: f64,
+    /// The most it asks, m/s².
+    pub lateral_mps2: f64,
+    /// The logged speed there, m/s.
+    pub speed_mps: f64,
+}
+
+/// The stretches of `points` (evenly spaced, a circuit's not repeating its first) where
+/// the car, at the speeds `speed_mps` logged at distances `distance_m` along the same
+/// line, would corner harder than [`PLAUSIBLE_LATERAL_MPS2`]: each from where it asks more
+/// than half that to where it asks less again, widened by `pad_m` each side. Curvature
+/// from points 1 m apart either side; distances matched by share of the length.
+pub fn implausible(
+    points: &[Point2<f64>],
+    closed: bool,
+    distance_m: &[f64],
+    speed_mps: &[f64],
+    pad_m: f64,
+) -> Vec<Implausible> {
+    let n = points.len();
+    let Some(&log_total) = distance_m.last() else {
+        return Vec::new();
+    };
+    if n < 8 || distance_m.len() != speed_mps.len() || log_total.is_nan() || log_total <= 0.0 {
+        return Vec::new();
+    }
+    let total = length_m(points, closed);
+    let step = total / if closed { n } else { n - 1 } as f64;
+    let k = ((1.0 / step).round() as usize).max(1);
+    let speed_at = |s: f64| -> f64 {
+        let x = s * log_total / total;
+        let i = distance_m
+            .partition_point(|&d| d <= x)
+            .clamp(1, distance_m.len() - 1);
+        let (d0, d1) = (distance_m[i - 1], distance_m[i]);
+        let f = if d1 > d0 {
+            ((x - d0) / (d1 - d0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        speed_mps[i - 1] + f * (speed_mps[i] - speed_mps[i - 1])
+    };
+    let lateral: Vec<f64> = (0..n)
+        .map(|i| {
+            let (a, c) = if closed {
+                (points[(i + n - k) % n], points[(i + k) % n])
+            } else if i >= k && i + k < n {
+                (points[i - k], points[i + k])
+            } else {
+                return 0.0;
+            };
+            let v = speed_at(i as f64 * step);
+            let a = v * v * super::curvature(a, points[i], c).abs();
+            if a.is_finite() {
+                a
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut out: Vec<Implausible> = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if lateral[i] <= 0.5 * PLAUSIBLE_LATERAL_MPS2 {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        let mut peak = i;
+        while i < n && lateral[i] > 0.5 * PLAUSIBLE_LATERAL_MPS2 {
+            if lateral[i] > lateral[peak] {
+                peak = i;
+            }
+            i += 1;
+        }
+        if lateral[peak] > PLAUSIBLE_LATERAL_MPS2 {
+            out.push(Implausible {
+                span_m: (start as f64 * step - pad_m, i as f64 * step + pad_m),
+                at_m: peak as f64 * step,
+                lateral_mps2: lateral[peak],
+                speed_mps: speed_at(peak as f64 * step),
+            });
+        }
+    }
+    out
 }
 
 /// Straights and arcs from a line's elements (issue 13, item 1: "a fit of straights, arcs
@@ -1086,6 +1285,123 @@ pub(crate) mod tests {
         assert_eq!(given.noise_m, 0.8);
         assert_eq!(given.noise_from, NoiseFrom::Source);
         assert!(given.bandwidth_m > e.bandwidth_m);
+    }
+
+    /// A stadium of R `r` and straights of `straight`, a point every `step_m` (a circuit).
+    fn stadium(r: f64, straight: f64, step_m: f64) -> Vec<Point2<f64>> {
+        let arc = std::f64::consts::PI * r;
+        let total = 2.0 * (straight + arc);
+        let n = (total / step_m).round() as usize;
+        (0..n)
+            .map(|i| {
+                let s = total * i as f64 / n as f64;
+                let (s, flip) = if s < straight + arc {
+                    (s, 1.0)
+                } else {
+                    (s - straight - arc, -1.0)
+                };
+                let p = if s < straight {
+                    Point2::new(s, -r)
+                } else {
+                    let a = (s - straight) / r;
+                    Point2::new(straight + r * a.sin(), -r * a.cos())
+                };
+                if flip > 0.0 {
+                    p
+                } else {
+                    Point2::new(straight - p.x, -p.y)
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn points_far_apart_for_their_noise_are_followed() {
+        // A stadium of R 8 m and 40 m straights, a point every 3 m (a 5 Hz log): rounded
+        // to 3 mm the points are far apart for their noise, and the fit follows them (half
+        // a spacing); at σ = 0.3 m the same points are not (one and a half spacings and
+        // more). Followed, the arcs' middle keeps 1/R within 2 % (7.96 and 7.99 m; at one
+        // and a half spacings, 8.19 m).
+        let truth = stadium(8.0, 40.0, 3.0);
+        let clean = noisy(&truth, 0.003, 3);
+        let e = estimate(&[&clean], true, None).unwrap();
+        let spacing_m = 1.0 / e.points_per_m;
+        assert!((spacing_m / 3.0 - 1.0).abs() < 0.1, "{spacing_m}");
+        assert!(
+            (e.bandwidth_m / spacing_m - FOLLOWED_SPACING_FLOOR).abs() < 0.01,
+            "{} m",
+            e.bandwidth_m
+        );
+        let noisy_points = noisy(&truth, 0.3, 3);
+        let n = estimate(&[&noisy_points], true, None).unwrap();
+        assert!(
+            n.bandwidth_m * n.points_per_m >= SPACING_FLOOR - 0.01,
+            "{} m",
+            n.bandwidth_m
+        );
+        let t = crate::track::Track::from_points("s", &e.points_m, true).unwrap();
+        let t = straights_and_arcs(
+            &t,
+            e.bandwidth_m,
+            e.bandwidth_m,
+            e.run_floor_1pm2(e.bandwidth_m),
+        );
+        // The middle 10 m of each arc (at 40 + 4π ± 5 m and 2·40 + 12π ± 5 m from the start).
+        let arc = std::f64::consts::PI * 8.0;
+        for mid in [40.0 + 0.5 * arc, 80.0 + 1.5 * arc] {
+            let k: Vec<f64> = t
+                .elements
+                .iter()
+                .filter(|el| (el.end_distance_m - 0.5 * el.length_m - mid).abs() < 5.0)
+                .map(|el| el.curvature_1pm)
+                .collect();
+            let mean = k.iter().sum::<f64>() / k.len() as f64;
+            assert!(
+                (mean * 8.0 - 1.0).abs() < 0.02,
+                "arc at {mid} m: R {}",
+                1.0 / mean
+            );
+        }
+    }
+
+    #[test]
+    fn a_line_asks_too_much_of_the_car_where_v2_kappa_is_over_4_g() {
+        // A straight of 50 m, a quarter circle of R 10 m, a straight of 50 m, a point
+        // every 0.5 m; logged at 15 m/s (22.5 m/s² on the arc) nothing is implausible; at
+        // 20.5 m/s on the arc (42 m/s² > 4 g) the arc is, and only the arc (± the pad).
+        let r = 10.0;
+        let arc = 0.5 * std::f64::consts::PI * r;
+        let total = 100.0 + arc;
+        let n = (total / 0.5).round() as usize;
+        let points: Vec<Point2<f64>> = (0..=n)
+            .map(|i| {
+                let s = total * i as f64 / n as f64;
+                if s < 50.0 {
+                    Point2::new(s, 0.0)
+                } else if s < 50.0 + arc {
+                    let a = (s - 50.0) / r;
+                    Point2::new(50.0 + r * a.sin(), r - r * a.cos())
+                } else {
+                    Point2::new(50.0 + r, r + s - 50.0 - arc)
+                }
+            })
+            .collect();
+        let distance_m: Vec<f64> = (0..=100).map(|i| total * i as f64 / 100.0).collect();
+        let slow = vec![15.0; distance_m.len()];
+        assert!(implausible(&points, false, &distance_m, &slow, 1.0).is_empty());
+        let fast = vec![20.5; distance_m.len()];
+        let found = implausible(&points, false, &distance_m, &fast, 1.0);
+        assert_eq!(found.len(), 1, "{found:?}");
+        let f = found[0];
+        assert!(
+            (f.lateral_mps2 / (20.5 * 20.5 / r) - 1.0).abs() < 0.02,
+            "{f:?}"
+        );
+        // From the arc's start to its end, within the 1 m points' reach and the pad.
+        assert!(
+            (f.span_m.0 - 49.0).abs() < 1.1 && (f.span_m.1 - (51.0 + arc)).abs() < 1.1,
+            "{f:?}"
+        );
     }
 
     /// A curvature profile: `exact(s)` under a Gaussian of `blur_m` (what a fit leaves),

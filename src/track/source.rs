@@ -818,7 +818,74 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
                     lines.extend(others.iter().map(|l| l.as_slice()));
-                    match super::estimate::estimate(&lines, closed, position_noise_m) {
+                    let mut estimate = super::estimate::estimate(&lines, closed, position_noise_m);
+                    // Points followed where the car would have to corner harder than any
+                    // car can at its logged speed: a jump of the GPS, not a corner. Those
+                    // stretches are fitted without their points; where the line still
+                    // asks too much, the fit is held at its usual bandwidth.
+                    if let (Some(e), Some(log)) = (&estimate, &log) {
+                        let implausible = |line: &[Point2<f64>]| {
+                            super::estimate::implausible(
+                                line,
+                                closed,
+                                &log.distance_m,
+                                &log.speed_mps,
+                                2.0 / e.points_per_m,
+                            )
+                        };
+                        let found = if e.followed {
+                            implausible(&e.points_m)
+                        } else {
+                            Vec::new()
+                        };
+                        if let Some(worst) = found
+                            .iter()
+                            .max_by(|a, b| a.lateral_mps2.total_cmp(&b.lateral_mps2))
+                        {
+                            let spans: Vec<(f64, f64)> = found.iter().map(|f| f.span_m).collect();
+                            let told = format!(
+                                "smoothing auto: the points are far apart for their noise and followed, but through {} stretch{} ({:.0} m in all) the line would turn the car harder than any car (at most {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
+                                spans.len(),
+                                if spans.len() == 1 { "" } else { "es" },
+                                spans.iter().map(|s| s.1 - s.0).sum::<f64>(),
+                                worst.lateral_mps2 / 9.80665,
+                                worst.at_m,
+                                worst.speed_mps
+                            );
+                            let bridged = super::estimate::estimate_with(
+                                &lines,
+                                closed,
+                                position_noise_m,
+                                super::estimate::SparsePoints::Follow,
+                                Some(super::estimate::Unreliable {
+                                    line_m: &e.points_m,
+                                    spans_m: &spans,
+                                }),
+                            );
+                            let held = bridged
+                                .as_ref()
+                                .is_none_or(|b| !implausible(&b.points_m).is_empty());
+                            if held {
+                                notes.push(format!(
+                                    "{told}; without their points it still would: the fit is held at {} spacings of the points",
+                                    super::estimate::SPACING_FLOOR
+                                ));
+                                estimate = super::estimate::estimate_with(
+                                    &lines,
+                                    closed,
+                                    position_noise_m,
+                                    super::estimate::SparsePoints::Hold,
+                                    None,
+                                );
+                            } else {
+                                notes.push(format!(
+                                    "{told}; those stretches are fitted without their points"
+                                ));
+                                estimate = bridged;
+                            }
+                        }
+                    }
+                    match estimate {
                         Some(e) => {
                             notes.push(e.note());
                             // The wider fit; where it folds (noise its wider bandwidth

@@ -885,6 +885,106 @@ fn gps_open_courses_come_out_near_the_true_lap() {
     }
 }
 
+/// Noise-free logs at 5 Hz (a fix every 3 m or so, rounded to 1e-7°): the points are far
+/// apart for their noise, so the fit follows them instead of holding its bandwidth at one
+/// and a half spacings, which spread an open course's corners (−3.25, +0.18, −2.72 and
+/// −2.92 % on these four; now +0.12, +0.04, +0.06, −0.09 %). Open courses within issue
+/// 13's 0.5 %, the error bar covering; three laps of a circuit interleave to a fix every
+/// metre and are held at 1.5 % (measured −0.23, +0.38, −0.24 and −1.47 %: the last misses
+/// the issue's 0.5 %, its short R 13–18 m bends read wider).
+#[test]
+fn noise_free_logs_at_5_hz_keep_their_corners() {
+    for kind in [Kind::Open, Kind::Circuit] {
+        for seed in 1000..1004 {
+            let case = Case {
+                kind,
+                seed,
+                rate_hz: 5.0,
+                sigma_m: 0.0,
+                drift_m: 0.0,
+                quantum_deg: 1e-7,
+                speed_column: seed.is_multiple_of(2),
+                channel: Channel::None,
+            };
+            let o = measure(&case, "geometry_5hz");
+            let bound = if kind == Kind::Open { 0.005 } else { 0.015 };
+            assert!(
+                o.lap_err.abs() < bound,
+                "{case:?}: lap {:+.2} %",
+                100.0 * o.lap_err
+            );
+            assert!(
+                o.length_err.abs() < 0.003,
+                "{case:?}: length {:+.2} %",
+                100.0 * o.length_err
+            );
+            if kind == Kind::Open {
+                let bar = o.bar.expect("auto smoothing reports an error bar");
+                assert!(
+                    bar >= o.lap_err.abs(),
+                    "{case:?}: bar {bar} under {}",
+                    o.lap_err
+                );
+            }
+        }
+    }
+}
+
+/// A clean 5 Hz log whose GPS jumps 2 m sideways for two fixes (multipath; the Terps lap
+/// has such jumps): followed as it is, the line through the fixes would turn the car at
+/// many g there. The import finds the stretch from the logged speed, fits it without its
+/// points, says so, and the lap stays within 1 % of the truth with the course's tightest
+/// radius (R 5 m) within 10 %.
+#[test]
+fn a_gps_jump_in_a_clean_sparse_log_is_not_followed() {
+    let case = Case {
+        kind: Kind::Open,
+        seed: 1000,
+        rate_hz: 5.0,
+        sigma_m: 0.0,
+        drift_m: 0.0,
+        quantum_deg: 1e-7,
+        speed_column: true,
+        channel: Channel::None,
+    };
+    let g = generate(&case, "geometry_jump");
+    let text = std::fs::read_to_string(&g.path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    // Two fixes a third of the way along, 2 m north (latitude: 2 m / R in degrees).
+    let at = lines.len() / 3;
+    let shift_deg = (2.0 / EARTH_RADIUS_M).to_degrees();
+    for line in &mut lines[at..at + 2] {
+        let mut cells: Vec<String> = line.split(',').map(String::from).collect();
+        let lat: f64 = cells[1].parse().unwrap();
+        cells[1] = format!("{:.7}", lat + shift_deg);
+        *line = cells.join(",");
+    }
+    std::fs::write(&g.path, lines.join("\n") + "\n").unwrap();
+    let loaded = load(&g.path, &TrackOptions::default()).unwrap();
+    let notes = loaded.built.notes.join("\n");
+    assert!(notes.contains("a jump of the GPS"), "{notes}");
+    assert!(notes.contains("fitted without their points"), "{notes}");
+    let track = &loaded.built.track;
+    let lap = lapsim::simulate(&my20(), track, &run_options(false))
+        .unwrap()
+        .summary
+        .lap_time_s;
+    assert!(
+        rel(lap, g.true_lap_s) < 0.01,
+        "{lap} against {}",
+        g.true_lap_s
+    );
+    let tightest_m = track
+        .elements
+        .iter()
+        .map(|e| 1.0 / e.curvature_1pm.abs())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (tightest_m / 5.0 - 1.0).abs() < 0.1,
+        "tightest R {tightest_m} m"
+    );
+}
+
 /// `lapsim run` reports the geometry error bar (text and JSON) and `lapsim track` the
 /// chosen smoothing and noise; an explicit `--smoothing` has no bar.
 #[test]
@@ -1145,8 +1245,11 @@ fn the_cli_says_the_curvature_came_from_the_channel() {
 /// yaw rate, from the lateral acceleration — two independent sensors — give laps within
 /// 3 % of each other (measured: 55.0 s and 56.0 s with my20), the length from the speed
 /// is within 1 % of the GPS path's, and both laps lie inside the geometry error bar of the
-/// positions alone (a copy without either channel: 50.5 s ± 17.6 s, the 5 Hz fixes do
-/// not pin the corners down).
+/// positions alone (a copy without either channel: 57.1 s ± 2.4 s), which is within 5 % of
+/// both. The fixes are far apart for their noise and followed, but for three stretches
+/// where the GPS jumps (the line through them would turn the car at 7.3 g at the logged
+/// speed), fitted without their points. (Before, the fit was held at one and a half
+/// spacings, which spread the corners: 50.5 s ± 17.6 s.)
 #[test]
 #[ignore = "needs ../shared/data"]
 fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
@@ -1209,7 +1312,12 @@ fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
             (lap - positions).abs() < bar,
             "{lap} outside {positions} ± {bar}"
         );
+        assert!(rel(positions, lap) < 0.05, "{positions} against {lap}");
     }
+    assert!(
+        position_notes.contains("a jump of the GPS"),
+        "{position_notes}"
+    );
     // The GPS path's own length (trip distance 989 m; the fixes' polyline 993.8 m).
     for len in [yaw_len, lateral_len] {
         assert!(rel(len, 993.8) < 0.01, "{len}");
