@@ -21,9 +21,11 @@
 //!    reference is the first pass smoothed in sample order, then along its length. A circuit is fitted as
 //!    periodic (the data wrap around), so its ends are matched, never joined by a false
 //!    hairpin.
-//! 4. **The penalty from the noise.** With ρ points per metre (all laps), the fit's
-//!    bandwidth is h = C (σ²/ρ)^(1/5) (the bandwidth that balances the curvature's noise,
-//!    ∝ σ/√(ρ h⁵), against its bias), λ = (ρ/σ²) h⁶, so more noise or fewer samples
+//! 4. **The penalty from the noise.** With ρ points per metre (all laps; one lap's where
+//!    the noise is of the place, [`PLACE_NOISE_MAX_M`]: a logger's rounding is the same on
+//!    every lap), the fit's bandwidth is h = C (σ²/ρ)^(1/5) (the bandwidth that balances
+//!    the curvature's noise, ∝ σ/√(ρ h⁵), against its bias), λ = (ρ/σ²) h⁶ with all laps'
+//!    ρ (the points the fit weighs), so more noise or fewer samples
 //!    smooth more; never narrower than 1.5 sample spacings (0.5 m at least) — but half a
 //!    spacing where the points are far apart for their noise ([`followed_spacing_m`]: a
 //!    clean log at 5–10 Hz), which the fit then follows; a GPS jump it would follow too is
@@ -55,6 +57,11 @@ pub const SPACING_FLOOR: f64 = 1.5;
 /// (at least [`followed_spacing_m`]): the fit follows them. (On the GPS sweep's
 /// noise-free logs, 12 seeds: 0.3–0.7 spacings alike, 1.0 loses 5 Hz open courses.)
 pub const FOLLOWED_SPACING_FLOOR: f64 = 0.5;
+
+/// Most position noise taken to be of the place rather than of the lap, m: a logger's
+/// rounding (to 1e-7° or 1e-6°: 3 or 32 mm) is a function of the position, the same on
+/// every lap; RTK's error drifts slowly. (The regime of [`SHARPEN_MAX_NOISE_M`].)
+pub const PLACE_NOISE_MAX_M: f64 = 0.15;
 
 /// Narrowest bandwidth, m: below it the fit follows the points. (1 m before the
 /// straights-and-arcs stage: 0.5 m takes noise-free circuits' median lap error from 0.57 %
@@ -689,6 +696,17 @@ pub fn estimate_with(
         return None;
     }
     let rho = samples as f64 / (spacing_m * first.len() as f64);
+    // The bandwidth law's ρ counts the points whose noise is independent: all passes'
+    // for noise drawn afresh each lap, one pass's for noise of the place — rounding is a
+    // function of the position, the same on every lap, and more laps do not calm it (the
+    // sweep's circuits rounded to 1e-6°, 12 seeds: 18 of 48 within 0.5 % with all laps'
+    // density, 24 with one lap's). (The run cost of straights and arcs keeps all passes'
+    // ρ: with one pass's, 15 of 48.)
+    let independent = if noise_m <= PLACE_NOISE_MAX_M {
+        1.0 / spacing_m
+    } else {
+        rho
+    };
     // Never narrower than the samples' own spacing where they are close for their
     // noise: between samples only the penalty decides, and a fit narrower than that
     // follows each sample's rounding. Points far apart for their noise (a clean log at a
@@ -707,7 +725,7 @@ pub fn estimate_with(
     } else {
         MIN_BANDWIDTH_M
     };
-    let bandwidth_m = (BANDWIDTH_CONSTANT * (noise_m * noise_m / rho).powf(0.2))
+    let bandwidth_m = (BANDWIDTH_CONSTANT * (noise_m * noise_m / independent).powf(0.2))
         .clamp(floor_m, MAX_BANDWIDTH_M.max(floor_m));
     // The first reference: the first pass smoothed in sample order (noise larger than
     // the spacing makes the samples step back and forth, which a window along the

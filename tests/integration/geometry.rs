@@ -930,6 +930,38 @@ fn noise_free_logs_at_5_hz_keep_their_corners() {
     }
 }
 
+/// Three laps at 25 Hz rounded to 1e-6° (0.11 m of latitude): the rounding is a function
+/// of the position, the same staircase on every lap, so the bandwidth law counts one lap's
+/// points, not three laps': within issue 13's 0.5 % (measured +0.01, −0.34, +0.35,
+/// +0.15 %; with all laps' density −0.04, −1.44, +0.80, −2.85 %).
+#[test]
+fn laps_rounded_alike_are_not_counted_as_independent() {
+    for seed in 1000..1004 {
+        let case = Case {
+            kind: Kind::Circuit,
+            seed,
+            rate_hz: 25.0,
+            sigma_m: 0.0,
+            drift_m: 0.0,
+            quantum_deg: 1e-6,
+            speed_column: seed.is_multiple_of(2),
+            channel: Channel::None,
+        };
+        let o = measure(&case, "geometry_rounded");
+        assert!(
+            o.lap_err.abs() < 0.005,
+            "{case:?}: lap {:+.2} %",
+            100.0 * o.lap_err
+        );
+        let bar = o.bar.expect("auto smoothing reports an error bar");
+        assert!(
+            bar >= o.lap_err.abs(),
+            "{case:?}: bar {bar} under {}",
+            o.lap_err
+        );
+    }
+}
+
 /// A clean 5 Hz log whose GPS jumps 2 m sideways for two fixes (multipath; the Terps lap
 /// has such jumps): followed as it is, the line through the fixes would turn the car at
 /// many g there. The import finds the stretch from the logged speed, fits it without its
