@@ -159,7 +159,7 @@ impl Estimate {
     /// One line for the user: what was chosen and why.
     pub fn note(&self) -> String {
         format!(
-            "smoothing auto: position noise {:.2} m ({}), {} pass{} of the line ({} points), fitted with a {:.1} m bandwidth (corners kept: the fit penalises change of curvature)",
+            "smoothing auto: position noise {:.2} m ({}), {} pass{} of the line ({} points{}), fitted with a {:.1} m bandwidth (corners kept: the fit penalises change of curvature)",
             self.noise_m,
             match self.noise_from {
                 NoiseFrom::Source => "from the source",
@@ -168,6 +168,11 @@ impl Estimate {
             self.passes,
             if self.passes == 1 { "" } else { "es" },
             self.samples,
+            if self.followed {
+                ", far apart for their noise: followed"
+            } else {
+                ""
+            },
             self.bandwidth_m
         )
     }
@@ -892,12 +897,24 @@ pub fn implausible(
             i += 1;
         }
         if lateral[peak] > PLAUSIBLE_LATERAL_MPS2 {
-            out.push(Implausible {
+            let found = Implausible {
                 span_m: (start as f64 * step - pad_m, i as f64 * step + pad_m),
                 at_m: peak as f64 * step,
                 lateral_mps2: lateral[peak],
                 speed_mps: speed_at(peak as f64 * step),
-            });
+            };
+            // Stretches that overlap once padded are one (a jump bends the line both
+            // ways, and each bend is a stretch).
+            match out.last_mut() {
+                Some(last) if last.span_m.1 >= found.span_m.0 => {
+                    last.span_m.1 = found.span_m.1;
+                    if found.lateral_mps2 > last.lateral_mps2 {
+                        (last.at_m, last.lateral_mps2, last.speed_mps) =
+                            (found.at_m, found.lateral_mps2, found.speed_mps);
+                    }
+                }
+                _ => out.push(found),
+            }
         }
     }
     out

@@ -844,10 +844,15 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                         {
                             let spans: Vec<(f64, f64)> = found.iter().map(|f| f.span_m).collect();
                             let told = format!(
-                                "smoothing auto: the points are far apart for their noise and followed, but through {} stretch{} ({:.0} m in all) the line would turn the car harder than any car (at most {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
-                                spans.len(),
-                                if spans.len() == 1 { "" } else { "es" },
-                                spans.iter().map(|s| s.1 - s.0).sum::<f64>(),
+                                "smoothing auto: the points are far apart for their noise and followed, but through {} the line would turn the car harder than any car (at most {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
+                                {
+                                    let total_m = spans.iter().map(|s| s.1 - s.0).sum::<f64>();
+                                    if spans.len() == 1 {
+                                        format!("a stretch of {total_m:.0} m")
+                                    } else {
+                                        format!("{} stretches ({total_m:.0} m in all)", spans.len())
+                                    }
+                                },
                                 worst.lateral_mps2 / 9.80665,
                                 worst.at_m,
                                 worst.speed_mps
@@ -879,7 +884,13 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 );
                             } else {
                                 notes.push(format!(
-                                    "{told}; those stretches are fitted without their points"
+                                    "{told}; {} fitted without {} points",
+                                    if spans.len() == 1 {
+                                        "that stretch is"
+                                    } else {
+                                        "those stretches are"
+                                    },
+                                    if spans.len() == 1 { "its" } else { "their" }
                                 ));
                                 estimate = bridged;
                             }

@@ -995,7 +995,7 @@ fn a_gps_jump_in_a_clean_sparse_log_is_not_followed() {
     let loaded = load(&g.path, &TrackOptions::default()).unwrap();
     let notes = loaded.built.notes.join("\n");
     assert!(notes.contains("a jump of the GPS"), "{notes}");
-    assert!(notes.contains("fitted without their points"), "{notes}");
+    assert!(notes.contains("that stretch is fitted without its points"), "{notes}");
     let track = &loaded.built.track;
     let lap = lapsim::simulate(&my20(), track, &run_options(false))
         .unwrap()
@@ -1278,7 +1278,7 @@ fn the_cli_says_the_curvature_came_from_the_channel() {
 /// 3 % of each other (measured: 55.0 s and 56.0 s with my20), the length from the speed
 /// is within 1 % of the GPS path's, and both laps lie inside the geometry error bar of the
 /// positions alone (a copy without either channel: 57.1 s ± 2.4 s), which is within 5 % of
-/// both. The fixes are far apart for their noise and followed, but for three stretches
+/// both. The fixes are far apart for their noise and followed, but for two stretches
 /// where the GPS jumps (the line through them would turn the car at 7.3 g at the logged
 /// speed), fitted without their points. (Before, the fit was held at one and a half
 /// spacings, which spread the corners: 50.5 s ± 17.6 s.)
