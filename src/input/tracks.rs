@@ -399,14 +399,26 @@ pub fn reversed(mut source: TrackSource) -> TrackSource {
         };
         source.surface = Some(surface.reversed(length_m));
     }
+    // A circuit's line keeps its first point: the gap from its last point back to it.
+    let mut closing_m = None;
     match &mut source.geometry {
         source::Geometry::Points(p) => {
-            p.reverse();
-            if source.closed == Some(true) || source::detect_closed(p) {
+            // (A log's circuit that does not close — it runs on past its start, or pulls
+            // away off the line — is reversed as it is, and joined as any: turned to keep
+            // its first point, its first step would be the gap.)
+            if source.closed == Some(true) || source::closes_within_a_step(p) {
+                closing_m = p.first().zip(p.last()).map(|(a, b)| (a - b).norm());
+                p.reverse();
                 p.rotate_right(1);
+            } else {
+                p.reverse();
             }
         }
         source::Geometry::Laps(laps) => {
+            closing_m = laps
+                .first()
+                .and_then(|p| p.first().zip(p.last()))
+                .map(|(a, b)| (a - b).norm());
             for p in laps.iter_mut() {
                 p.reverse();
                 p.rotate_right(1);
@@ -441,6 +453,8 @@ pub fn reversed(mut source: TrackSource) -> TrackSource {
             *curvature_1pm = k;
         }
     }
+    // The logged speeds stay where they were logged along the line.
+    source.log = source.log.as_ref().map(|log| log.reversed(closing_m));
     source.notes.push("driven in reverse".into());
     source
 }

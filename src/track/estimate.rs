@@ -684,8 +684,11 @@ pub fn estimate_with(
                 .iter()
                 .map(|line| {
                     let mut w = vec![1.0; line.len()];
+                    let total = r.length_m();
                     r.each(line, |i, s, _| {
-                        if u.spans_m.iter().any(|&(a, b)| s >= a && s <= b) {
+                        // (A circuit's span may run below 0 or past its length.)
+                        let inside = |x: f64| u.spans_m.iter().any(|&(a, b)| x >= a && x <= b);
+                        if inside(s) || (closed && (inside(s + total) || inside(s - total))) {
                             w[i] = UNRELIABLE_WEIGHT;
                         }
                     });
@@ -811,14 +814,18 @@ pub fn followed_spacing_m(noise_m: f64) -> f64 {
 /// about twice what an FSAE car corners at (the sweep's followed logs ask 2.4 g at most,
 /// the fit's overshoot included). A line that asks more at the logged speed follows
 /// something the car did not do: the Terps lap's GPS jumps 2 m sideways between two fixes
-/// in a chicane, which a line through the fixes turns at 7.3 g.
-pub const PLAUSIBLE_LATERAL_MPS2: f64 = 4.0 * 9.80665;
+/// in a chicane, which a line through the fixes turns at 6.2 g.
+pub const PLAUSIBLE_LATERAL_MPS2: f64 = 4.0 * STANDARD_GRAVITY_MPS2;
+
+/// Standard gravity, m/s².
+pub const STANDARD_GRAVITY_MPS2: f64 = 9.806_65;
 
 /// Where a line asks too much of its car: a stretch where the car, at its logged speed,
 /// would corner harder than [`PLAUSIBLE_LATERAL_MPS2`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Implausible {
-    /// From and to, m along the line (padded by the points' spacing each side).
+    /// From and to, m along the line (padded each side; on a circuit it may run below 0
+    /// or past the length).
     pub span_m: (f64, f64),
     /// Where it asks most, m along the line.
     pub at_m: f64,
@@ -828,30 +835,53 @@ pub struct Implausible {
     pub speed_mps: f64,
 }
 
+/// Where the samples of a speed log lie along a fitted line: the log's distances of its
+/// samples, their speeds, and the stretch of the log's distance the line spans (a
+/// circuit's joined log has dropped some of its start and end).
+#[derive(Debug, Clone, Copy)]
+pub struct LoggedSpeed<'a> {
+    /// Distance of each sample along the logged line, m (increasing).
+    pub distance_m: &'a [f64],
+    /// Speed of each sample, m/s.
+    pub speed_mps: &'a [f64],
+    /// The log's distance where the fitted line starts, m.
+    pub from_m: f64,
+    /// The length of log the fitted line spans, m.
+    pub length_m: f64,
+}
+
 /// The stretches of `points` (evenly spaced, a circuit's not repeating its first) where
-/// the car, at the speeds `speed_mps` logged at distances `distance_m` along the same
-/// line, would corner harder than [`PLAUSIBLE_LATERAL_MPS2`]: each from where it asks more
-/// than half that to where it asks less again, widened by `pad_m` each side. Curvature
-/// from points 1 m apart either side; distances matched by share of the length.
+/// the car, at the logged speeds, would corner harder than [`PLAUSIBLE_LATERAL_MPS2`]:
+/// each from where it asks more than half that to where it asks less again, widened by
+/// `pad_m` each side, and stretches that then overlap merged (on a circuit, also across
+/// its start: a span may run below 0 or past the length). Curvature from points 1 m apart
+/// either side; a point's distance along the line is matched to the log's by share of the
+/// length the line spans.
 pub fn implausible(
     points: &[Point2<f64>],
     closed: bool,
-    distance_m: &[f64],
-    speed_mps: &[f64],
+    log: &LoggedSpeed,
     pad_m: f64,
 ) -> Vec<Implausible> {
     let n = points.len();
-    let Some(&log_total) = distance_m.last() else {
-        return Vec::new();
-    };
-    if n < 8 || distance_m.len() != speed_mps.len() || log_total.is_nan() || log_total <= 0.0 {
+    let (distance_m, speed_mps) = (log.distance_m, log.speed_mps);
+    if n < 8
+        || distance_m.len() < 2
+        || distance_m.len() != speed_mps.len()
+        || log.length_m.is_nan()
+        || log.length_m <= 0.0
+    {
         return Vec::new();
     }
     let total = length_m(points, closed);
     let step = total / if closed { n } else { n - 1 } as f64;
-    let k = ((1.0 / step).round() as usize).max(1);
+    if step.is_nan() || step <= 0.0 {
+        return Vec::new();
+    }
+    let k = ((1.0 / step).round() as usize).clamp(1, (n - 1) / 2);
     let speed_at = |s: f64| -> f64 {
-        let x = s * log_total / total;
+        let s = if closed { s.rem_euclid(total) } else { s };
+        let x = log.from_m + s * log.length_m / total;
         let i = distance_m
             .partition_point(|&d| d <= x)
             .clamp(1, distance_m.len() - 1);
@@ -861,7 +891,12 @@ pub fn implausible(
         } else {
             0.0
         };
-        speed_mps[i - 1] + f * (speed_mps[i] - speed_mps[i - 1])
+        let v = speed_mps[i - 1] + f * (speed_mps[i] - speed_mps[i - 1]);
+        if v.is_finite() {
+            v
+        } else {
+            0.0
+        }
     };
     let lateral: Vec<f64> = (0..n)
         .map(|i| {
@@ -881,27 +916,54 @@ pub fn implausible(
             }
         })
         .collect();
+    let half = 0.5 * PLAUSIBLE_LATERAL_MPS2;
+    // A circuit is scanned from a point that asks little, once round, so no stretch is
+    // cut in two by its start.
+    let first = if closed {
+        match (0..n).find(|&i| lateral[i] <= half) {
+            Some(i) => i,
+            None => {
+                let peak = (0..n)
+                    .max_by(|&a, &b| lateral[a].total_cmp(&lateral[b]))
+                    .unwrap_or(0);
+                return if lateral[peak] > PLAUSIBLE_LATERAL_MPS2 {
+                    vec![Implausible {
+                        span_m: (0.0, total),
+                        at_m: peak as f64 * step,
+                        lateral_mps2: lateral[peak],
+                        speed_mps: speed_at(peak as f64 * step),
+                    }]
+                } else {
+                    Vec::new()
+                };
+            }
+        }
+    } else {
+        0
+    };
+    let at = |j: usize| lateral[(first + j) % n];
     let mut out: Vec<Implausible> = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if lateral[i] <= 0.5 * PLAUSIBLE_LATERAL_MPS2 {
-            i += 1;
+    let mut j = 0;
+    while j < n {
+        if at(j) <= half {
+            j += 1;
             continue;
         }
-        let start = i;
-        let mut peak = i;
-        while i < n && lateral[i] > 0.5 * PLAUSIBLE_LATERAL_MPS2 {
-            if lateral[i] > lateral[peak] {
-                peak = i;
+        let start = j;
+        let mut peak = j;
+        while j < n && at(j) > half {
+            if at(j) > at(peak) {
+                peak = j;
             }
-            i += 1;
+            j += 1;
         }
-        if lateral[peak] > PLAUSIBLE_LATERAL_MPS2 {
+        if at(peak) > PLAUSIBLE_LATERAL_MPS2 {
+            let u = |j: usize| (first + j) as f64 * step;
             let found = Implausible {
-                span_m: (start as f64 * step - pad_m, i as f64 * step + pad_m),
-                at_m: peak as f64 * step,
-                lateral_mps2: lateral[peak],
-                speed_mps: speed_at(peak as f64 * step),
+                span_m: (u(start) - pad_m, u(j) + pad_m),
+                at_m: u(peak).rem_euclid(total),
+                lateral_mps2: at(peak),
+                speed_mps: speed_at(u(peak)),
             };
             // Stretches that overlap once padded are one (a jump bends the line both
             // ways, and each bend is a stretch).
@@ -915,6 +977,16 @@ pub fn implausible(
                 }
                 _ => out.push(found),
             }
+        }
+    }
+    // (Round a circuit, the last may reach the first.)
+    if closed && out.len() > 1 && out[out.len() - 1].span_m.1 >= out[0].span_m.0 + total {
+        let head = out.remove(0);
+        let last = out.last_mut().expect("two or more");
+        last.span_m.1 = head.span_m.1 + total;
+        if head.lateral_mps2 > last.lateral_mps2 {
+            (last.at_m, last.lateral_mps2, last.speed_mps) =
+                (head.at_m, head.lateral_mps2, head.speed_mps);
         }
     }
     out
@@ -1422,10 +1494,21 @@ pub(crate) mod tests {
             })
             .collect();
         let distance_m: Vec<f64> = (0..=100).map(|i| total * i as f64 / 100.0).collect();
-        let slow = vec![15.0; distance_m.len()];
-        assert!(implausible(&points, false, &distance_m, &slow, 1.0).is_empty());
-        let fast = vec![20.5; distance_m.len()];
-        let found = implausible(&points, false, &distance_m, &fast, 1.0);
+        let logged = |speed_mps: &[f64]| {
+            implausible(
+                &points,
+                false,
+                &LoggedSpeed {
+                    distance_m: &distance_m,
+                    speed_mps,
+                    from_m: 0.0,
+                    length_m: total,
+                },
+                1.0,
+            )
+        };
+        assert!(logged(&vec![15.0; distance_m.len()]).is_empty());
+        let found = logged(&vec![20.5; distance_m.len()]);
         assert_eq!(found.len(), 1, "{found:?}");
         let f = found[0];
         assert!(
@@ -1433,10 +1516,48 @@ pub(crate) mod tests {
             "{f:?}"
         );
         // From the arc's start to its end, within the 1 m points' reach and the pad.
+        // (And round a circuit: a stadium of such arcs started in the middle of one has
+        // two stretches, the one across its start whole; see below.)
         assert!(
             (f.span_m.0 - 49.0).abs() < 1.1 && (f.span_m.1 - (51.0 + arc)).abs() < 1.1,
             "{f:?}"
         );
+    }
+
+    #[test]
+    fn a_stretch_across_a_circuits_start_is_one() {
+        // A stadium of R 10 m and 30 m straights, a point every 0.5 m, started in the
+        // middle of an arc and logged at 20.5 m/s (42 m/s² on the arcs): two stretches,
+        // one per arc, the first running across the start (its span below 0 or past the
+        // length), each as long as its arc and the pads.
+        let pts = stadium(10.0, 30.0, 0.5);
+        let arc = std::f64::consts::PI * 10.0;
+        let shift = ((30.0 + 0.5 * arc) / 0.5).round() as usize;
+        let mut points = pts.clone();
+        points.rotate_left(shift);
+        let total = 2.0 * (30.0 + arc);
+        let distance_m = vec![0.0, total];
+        let speed = vec![20.5, 20.5];
+        let found = implausible(
+            &points,
+            true,
+            &LoggedSpeed {
+                distance_m: &distance_m,
+                speed_mps: &speed,
+                from_m: 0.0,
+                length_m: total,
+            },
+            1.0,
+        );
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!(
+            found.iter().any(|f| f.span_m.0 < 0.0 || f.span_m.1 > total),
+            "{found:?}"
+        );
+        for f in &found {
+            let len = f.span_m.1 - f.span_m.0;
+            assert!((len - (arc + 2.0)).abs() < 1.1, "{f:?}: {len} m");
+        }
     }
 
     /// A curvature profile: `exact(s)` under a Gaussian of `blur_m` (what a fit leaves),

@@ -384,6 +384,12 @@ pub fn detect_closed(points: &[Point2<f64>]) -> bool {
     }
 }
 
+/// Whether a line ends where it began to within about one of its steps (1.5 median steps):
+/// its last point is its first's neighbour.
+pub fn closes_within_a_step(points: &[Point2<f64>]) -> bool {
+    closing_gap(points).is_some_and(|(gap, median)| gap <= 1.5 * median)
+}
+
 /// The gap from a line's last point back to its first, and its median step, m (`None`
 /// for fewer than four points).
 fn closing_gap(points: &[Point2<f64>]) -> Option<(f64, f64)> {
@@ -401,11 +407,11 @@ fn closing_gap(points: &[Point2<f64>]) -> Option<(f64, f64)> {
 /// are, the ends make a false hairpin. So the circuit is joined where its last 5 % and
 /// its first 5 % meet best: the shortest chord that runs within 30° of the heading at
 /// both of its ends; the points beyond are dropped (with a note).
-fn trim_overlap(points: &mut Vec<Point2<f64>>, notes: &mut Vec<String>) {
+fn trim_overlap(points: &mut Vec<Point2<f64>>, notes: &mut Vec<String>) -> f64 {
     const MAX_POINTS: usize = 400;
     let n = points.len();
     if n < 12 {
-        return;
+        return 0.0;
     }
     let total_m = length_m(points, false);
     let reach_m = 0.05 * total_m;
@@ -464,13 +470,13 @@ fn trim_overlap(points: &mut Vec<Point2<f64>>, notes: &mut Vec<String>) {
             }
         }
     }
-    let Some((d, e, s0)) = best else { return };
+    let Some((d, e, s0)) = best else { return 0.0 };
     if e == n - 1 && s0 == 0 {
-        return;
+        return 0.0;
     }
     // Only when the join is no worse a gap than the ends as they are.
     if d > direct.max(1.0) * 1.5 {
-        return;
+        return 0.0;
     }
     let cut_end_m = length_m(&points[e..], false).abs();
     let cut_start_m = length_m(&points[..=s0], false).abs();
@@ -479,6 +485,7 @@ fn trim_overlap(points: &mut Vec<Point2<f64>>, notes: &mut Vec<String>) {
     ));
     points.truncate(e + 1);
     points.drain(..s0);
+    cut_start_m
 }
 
 /// A circuit closed across a gap much wider than its steps (forced by `--closed`) gets a
@@ -774,8 +781,11 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             if closed && points.len() > 1 && (points[0] - points[points.len() - 1]).norm() < 1e-9 {
                 points.pop();
             }
+            // How far into the log its first point now is (a speed log's distances start
+            // at its first fix).
+            let mut dropped_start_m = 0.0;
             if closed && others.is_empty() {
-                trim_overlap(&mut points, &mut notes);
+                dropped_start_m = trim_overlap(&mut points, &mut notes);
                 gap_note(&points, &mut notes);
             }
             // Three points make one radius: fewer is not a track to import.
@@ -823,15 +833,22 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     // car can at its logged speed: a jump of the GPS, not a corner. Those
                     // stretches are fitted without their points; where the line still
                     // asks too much, the fit is held at its usual bandwidth.
+                    if let (Some(e), None) = (&estimate, &log) {
+                        if e.followed {
+                            notes.push("smoothing auto: the points are far apart for their noise and followed unchecked: the log has no speed or time to tell a jump of the GPS from a corner".into());
+                        }
+                    }
                     if let (Some(e), Some(log)) = (&estimate, &log) {
+                        let logged = super::estimate::LoggedSpeed {
+                            distance_m: &log.distance_m,
+                            speed_mps: &log.speed_mps,
+                            from_m: dropped_start_m,
+                            length_m: length_m(&points, false),
+                        };
+                        // Padded by two fixes of the first pass either side.
+                        let pad_m = 2.0 * super::estimate::sample_spacing_m(&points, closed);
                         let implausible = |line: &[Point2<f64>]| {
-                            super::estimate::implausible(
-                                line,
-                                closed,
-                                &log.distance_m,
-                                &log.speed_mps,
-                                2.0 / e.points_per_m,
-                            )
+                            super::estimate::implausible(line, closed, &logged, pad_m)
                         };
                         let found = if e.followed {
                             implausible(&e.points_m)
@@ -844,7 +861,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                         {
                             let spans: Vec<(f64, f64)> = found.iter().map(|f| f.span_m).collect();
                             let told = format!(
-                                "smoothing auto: the points are far apart for their noise and followed, but through {} the line would turn the car harder than any car (at most {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
+                                "smoothing auto: the points are far apart for their noise and followed, but through {} the line would turn the car harder than any car (up to {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
                                 {
                                     let total_m = spans.iter().map(|s| s.1 - s.0).sum::<f64>();
                                     if spans.len() == 1 {
@@ -853,7 +870,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                         format!("{} stretches ({total_m:.0} m in all)", spans.len())
                                     }
                                 },
-                                worst.lateral_mps2 / 9.80665,
+                                worst.lateral_mps2 / super::estimate::STANDARD_GRAVITY_MPS2,
                                 worst.at_m,
                                 worst.speed_mps
                             );
@@ -872,7 +889,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 .is_none_or(|b| !implausible(&b.points_m).is_empty());
                             if held {
                                 notes.push(format!(
-                                    "{told}; without their points it still would: the fit is held at {} spacings of the points",
+                                    "{told}; without their points it still would: the fit's bandwidth is held at no less than {} spacings of the points",
                                     super::estimate::SPACING_FLOOR
                                 ));
                                 estimate = super::estimate::estimate_with(

@@ -966,7 +966,8 @@ fn laps_rounded_alike_are_not_counted_as_independent() {
 /// has such jumps): followed as it is, the line through the fixes would turn the car at
 /// many g there. The import finds the stretch from the logged speed, fits it without its
 /// points, says so, and the lap stays within 1 % of the truth with the course's tightest
-/// radius (R 5 m) within 10 %.
+/// radius (R 5 m) within 10 % — driven either way (`--reverse` reverses the logged speeds
+/// with the line).
 #[test]
 fn a_gps_jump_in_a_clean_sparse_log_is_not_followed() {
     let case = Case {
@@ -992,29 +993,53 @@ fn a_gps_jump_in_a_clean_sparse_log_is_not_followed() {
         *line = cells.join(",");
     }
     std::fs::write(&g.path, lines.join("\n") + "\n").unwrap();
-    let loaded = load(&g.path, &TrackOptions::default()).unwrap();
-    let notes = loaded.built.notes.join("\n");
-    assert!(notes.contains("a jump of the GPS"), "{notes}");
-    assert!(notes.contains("that stretch is fitted without its points"), "{notes}");
-    let track = &loaded.built.track;
-    let lap = lapsim::simulate(&my20(), track, &run_options(false))
+    // Driven either way: the logged speeds are reversed with the line.
+    let mut back = g.spec.clone();
+    back.piece.reverse();
+    for p in back.piece.iter_mut() {
+        if let Piece::Arc { turn, .. } = p {
+            *turn = if *turn == Turn::Left {
+                Turn::Right
+            } else {
+                Turn::Left
+            };
+        }
+    }
+    let back_s = lapsim::simulate(&my20(), &exact(&back, 0.5), &run_options(false))
         .unwrap()
         .summary
         .lap_time_s;
-    assert!(
-        rel(lap, g.true_lap_s) < 0.01,
-        "{lap} against {}",
-        g.true_lap_s
-    );
-    let tightest_m = track
-        .elements
-        .iter()
-        .map(|e| 1.0 / e.curvature_1pm.abs())
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        (tightest_m / 5.0 - 1.0).abs() < 0.1,
-        "tightest R {tightest_m} m"
-    );
+    for (reverse, truth_s) in [(false, g.true_lap_s), (true, back_s)] {
+        let opts = TrackOptions {
+            reverse: Some(reverse),
+            ..TrackOptions::default()
+        };
+        let loaded = load(&g.path, &opts).unwrap();
+        let notes = loaded.built.notes.join("\n");
+        assert!(
+            notes.contains("a jump of the GPS")
+                && notes.contains("that stretch is fitted without its points"),
+            "reverse {reverse}: {notes}"
+        );
+        let track = &loaded.built.track;
+        let lap = lapsim::simulate(&my20(), track, &run_options(false))
+            .unwrap()
+            .summary
+            .lap_time_s;
+        assert!(
+            rel(lap, truth_s) < 0.01,
+            "reverse {reverse}: {lap} against {truth_s}"
+        );
+        let tightest_m = track
+            .elements
+            .iter()
+            .map(|e| 1.0 / e.curvature_1pm.abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (tightest_m / 5.0 - 1.0).abs() < 0.1,
+            "reverse {reverse}: tightest R {tightest_m} m"
+        );
+    }
 }
 
 /// `lapsim run` reports the geometry error bar (text and JSON) and `lapsim track` the
@@ -1277,11 +1302,12 @@ fn the_cli_says_the_curvature_came_from_the_channel() {
 /// yaw rate, from the lateral acceleration — two independent sensors — give laps within
 /// 3 % of each other (measured: 55.0 s and 56.0 s with my20), the length from the speed
 /// is within 1 % of the GPS path's, and both laps lie inside the geometry error bar of the
-/// positions alone (a copy without either channel: 57.1 s ± 2.4 s), which is within 5 % of
-/// both. The fixes are far apart for their noise and followed, but for two stretches
-/// where the GPS jumps (the line through them would turn the car at 7.3 g at the logged
-/// speed), fitted without their points. (Before, the fit was held at one and a half
-/// spacings, which spread the corners: 50.5 s ± 17.6 s.)
+/// positions alone (a copy without either channel: 55.7 s ± 1.6 s), which is within 3 % of
+/// both. The fixes are far apart for their noise and followed, but for three stretches
+/// (50 m) where the GPS jumps (the line through them would turn the car at up to 6.2 g at
+/// the logged speed), fitted without their points. (Before, the fit was held at one and a
+/// half spacings, which spread the corners: 50.5 s ± 17.6 s; with the speeds read 8.7 m
+/// off — the log's start the join dropped — 57.1 s.)
 #[test]
 #[ignore = "needs ../shared/data"]
 fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
@@ -1344,7 +1370,7 @@ fn terps_lap_curvature_from_yaw_rate_and_from_lateral_acceleration_agree() {
             (lap - positions).abs() < bar,
             "{lap} outside {positions} ± {bar}"
         );
-        assert!(rel(positions, lap) < 0.05, "{positions} against {lap}");
+        assert!(rel(positions, lap) < 0.03, "{positions} against {lap}");
     }
     assert!(
         position_notes.contains("a jump of the GPS"),
