@@ -1428,7 +1428,7 @@ pub(crate) mod tests {
         // to 3 mm the points are far apart for their noise, and the fit follows them (half
         // a spacing); at σ = 0.3 m the same points are not (one and a half spacings and
         // more). Followed, the arcs' middle keeps 1/R within 2 % (7.96 and 7.99 m; at one
-        // and a half spacings, 8.19 m).
+        // and a half spacings, 8.19 and 7.98 m: the first arc is out).
         let truth = stadium(8.0, 40.0, 3.0);
         let clean = noisy(&truth, 0.003, 3);
         let e = estimate(&[&clean], true, None).unwrap();

@@ -890,8 +890,9 @@ fn gps_open_courses_come_out_near_the_true_lap() {
 /// and a half spacings, which spread an open course's corners (−3.25, +0.18, −2.72 and
 /// −2.92 % on these four; now +0.12, +0.04, +0.06, −0.09 %). Open courses within issue
 /// 13's 0.5 %, the error bar covering; three laps of a circuit interleave to a fix every
-/// metre and are held at 1.5 % (measured −0.23, +0.38, −0.24 and −1.47 %: the last misses
-/// the issue's 0.5 %, its short R 13–18 m bends read wider).
+/// metre, and are asserted within 1.5 % only (measured −0.23, +0.38, −0.24 and −1.47 %:
+/// the last misses the issue's 0.5 %, and its bar, 0.49 %, does not cover it; its short
+/// R 13–18 m bends read wider).
 #[test]
 fn noise_free_logs_at_5_hz_keep_their_corners() {
     for kind in [Kind::Open, Kind::Circuit] {
