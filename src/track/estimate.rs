@@ -801,6 +801,34 @@ pub fn estimate_with(
     })
 }
 
+/// How far the points of `others` lie across `line` (a fit of one pass), m: 1.4826 times
+/// their median distance from it, a robust standard deviation. `None` without points.
+pub fn scatter_about_m(
+    line: &[Point2<f64>],
+    closed: bool,
+    others: &[&[Point2<f64>]],
+) -> Option<f64> {
+    if line.len() < 4 {
+        return None;
+    }
+    let r = Reference::new(line, closed);
+    let mut across: Vec<f64> = Vec::new();
+    for other in others {
+        r.each(other, |_, _, e| across.push(e.abs()));
+    }
+    if across.is_empty() {
+        return None;
+    }
+    let mid = across.len() / 2;
+    Some(1.4826 * *across.select_nth_unstable_by(mid, f64::total_cmp).1)
+}
+
+/// Laps that lie further apart than this many times the noise within each are not
+/// measurements of one line (a GPS whose error wanders from lap to lap, a driver who moves
+/// the line): the first is fitted alone. (The generated logs' laps: 1.1–3.1 times; the
+/// LHR drive day's 14 laps: 57 times, and fitted together they fold.)
+pub const PASSES_APART: f64 = 10.0;
+
 /// The least spacing of points with noise `noise_m` that a line through them follows with
 /// no more curvature noise than the straights-and-arcs stage leaves uncut (√ of
 /// [`LEAST_RUN_FLOOR_1PM2`], 0.022 /m), m: a second difference of points `d` apart has a

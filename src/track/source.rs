@@ -828,6 +828,28 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
                     lines.extend(others.iter().map(|l| l.as_slice()));
+                    // Laps that lie much further apart than the noise within each are
+                    // not measurements of one line: the first is fitted alone.
+                    if lines.len() > 1 && position_noise_m.is_none() {
+                        if let Some(one) = super::estimate::estimate(&lines[..1], closed, None) {
+                            let scatter_m = super::estimate::scatter_about_m(
+                                &one.points_m,
+                                closed,
+                                &lines[1..],
+                            );
+                            if let Some(scatter_m) = scatter_m
+                                .filter(|&x| x > super::estimate::PASSES_APART * one.noise_m)
+                            {
+                                notes.push(format!(
+                                    "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",
+                                    lines.len() - 1,
+                                    scatter_m / one.noise_m,
+                                    one.noise_m
+                                ));
+                                lines.truncate(1);
+                            }
+                        }
+                    }
                     let mut estimate = super::estimate::estimate(&lines, closed, position_noise_m);
                     // Points followed where the car would have to corner harder than any
                     // car can at its logged speed: a jump of the GPS, not a corner. Those

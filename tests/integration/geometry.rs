@@ -963,6 +963,41 @@ fn laps_rounded_alike_are_not_counted_as_independent() {
     }
 }
 
+/// Three laps of a clean log (rounded to 1e-7°, no white noise) whose GPS wanders by a
+/// metre between laps (the drift's two slow sines, 1 m): within each lap the fixes are
+/// millimetre-clean, but the laps lie about a metre apart, far more than that noise — not
+/// three measurements of one line. The first lap is fitted alone and the note says so;
+/// the lap within 2 % of the truth (measured −0.43, −1.77, −1.59, −0.75 %: one lap at 10 Hz
+/// loses some of three laps' detail), its length within 0.3 %. Fitted together as one line
+/// they were +32.5, −0.51, +44.8 and +28.5 %.
+#[test]
+fn laps_that_wander_apart_are_not_fitted_as_one_line() {
+    for seed in 1000..1004 {
+        let case = Case {
+            drift_m: 1.0,
+            ..circuit(seed, 0.0, 0.0)
+        };
+        let g = generate(&case, "geometry_wander");
+        let loaded = load(&g.path, &TrackOptions::default()).unwrap();
+        let notes = loaded.built.notes.join("\n");
+        assert!(
+            notes.contains("they are not measurements of one line, and the first is fitted alone"),
+            "{case:?}: {notes}"
+        );
+        let o = measure(&case, "geometry_wander");
+        assert!(
+            o.lap_err.abs() < 0.02,
+            "{case:?}: lap {:+.2} %",
+            100.0 * o.lap_err
+        );
+        assert!(
+            o.length_err.abs() < 0.003,
+            "{case:?}: length {:+.2} %",
+            100.0 * o.length_err
+        );
+    }
+}
+
 /// A clean 5 Hz log whose GPS jumps 2 m sideways for two fixes (multipath; the Terps lap
 /// has such jumps): followed as it is, the line through the fixes would turn the car at
 /// many g there. The import finds the stretch from the logged speed, fits it without its

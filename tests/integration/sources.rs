@@ -261,7 +261,7 @@ fn terps_first_lap_imports_at_its_trip_distance_with_its_speed_log() {
 
 #[test]
 #[ignore = "needs ../shared/data"]
-fn lhr_drive_day_splits_into_laps_of_one_loop() {
+fn lhr_drive_day_splits_into_laps_of_one_loop_and_imports_at_auto() {
     let path = shared("lhr-jomama-lapsim/racing_lines/drive_day_2023.csv");
     // The corrupt cell (`136+E85:E96`, line 96) is in the unused `y` column.
     let log = gps_csv::read(&path, &ImportOptions::default()).unwrap();
@@ -289,6 +289,10 @@ fn lhr_drive_day_splits_into_laps_of_one_loop() {
     // The middle half of the complete laps agree within 1 %.
     let (q1, q3) = (c[c.len() / 4], c[3 * c.len() / 4]);
     assert!((q3 - q1) / median < 0.01, "{c:?}");
+    let auto_source = gps_csv::read(&path, &ImportOptions::default())
+        .unwrap()
+        .lap_source(&ImportOptions::default())
+        .unwrap();
     let source = log.lap_source(&ImportOptions::default()).unwrap();
     let b = build(source, &processing(2.0)).unwrap();
     assert!(b.track.closed);
@@ -299,6 +303,26 @@ fn lhr_drive_day_splits_into_laps_of_one_loop() {
         lap_log.time_s[lap_log.len() - 1]
     );
     assert!(rel(b.track.length_m(), median) < 0.05);
+    // At the default (auto) the laps lie about a metre apart, dozens of times the noise
+    // within each (0.02 m): not measurements of one line. Fitted together they folded and
+    // the log was refused; the first lap alone imports, its length within 1 % of the
+    // complete laps' median.
+    let auto = Processing {
+        smoothing: lapsim::track::source::Smoothing::Auto,
+        ..processing(0.0)
+    };
+    let b = build(auto_source, &auto).unwrap();
+    let notes = b.notes.join("\n");
+    assert!(
+        notes.contains("they are not measurements of one line, and the first is fitted alone"),
+        "{notes}"
+    );
+    assert!(b.track.closed);
+    assert!(
+        rel(b.track.length_m(), median) < 0.01,
+        "{} against {median}",
+        b.track.length_m()
+    );
 }
 
 #[test]
