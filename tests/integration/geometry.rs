@@ -521,6 +521,30 @@ pub fn measure(case: &Case, dir: &str) -> Outcome {
     }
 }
 
+/// Assert that a measured log's lap is within `lap` of the truth (a share), its length
+/// within `length`, and, with `bar`, that its geometry error bar covers its lap error.
+fn assert_outcome(case: &Case, o: &Outcome, lap: f64, length: f64, bar: bool) {
+    assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
+    assert!(
+        o.lap_err.abs() < lap,
+        "{case:?}: lap {:+.2} %",
+        100.0 * o.lap_err
+    );
+    assert!(
+        o.length_err.abs() < length,
+        "{case:?}: length {:+.2} %",
+        100.0 * o.length_err
+    );
+    if bar {
+        let b = o.bar.expect("auto smoothing reports an error bar");
+        assert!(
+            b >= o.lap_err.abs(),
+            "{case:?}: bar {b} under the error {}",
+            o.lap_err
+        );
+    }
+}
+
 /// The noise settings of the issue: (σ, drift, quantum) and the lap-time target.
 const NOISE: [(f64, f64, f64, f64); 5] = [
     (0.0, 0.0, 1e-7, 0.005),
@@ -791,23 +815,7 @@ fn gps_circuits_of_three_laps_come_out_near_the_true_lap() {
         for (sigma_m, drift_m, bound) in [(0.0, 0.0, 0.005), (0.3, 0.3, 0.04), (1.0, 0.5, 0.05)] {
             let case = circuit(seed, sigma_m, drift_m);
             let o = measure(&case, "geometry_circuit");
-            assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
-            assert!(
-                o.lap_err.abs() < bound,
-                "{case:?}: lap {:+.2} %",
-                100.0 * o.lap_err
-            );
-            assert!(
-                o.length_err.abs() < 0.005,
-                "{case:?}: length {:+.2} %",
-                100.0 * o.length_err
-            );
-            let bar = o.bar.expect("auto smoothing reports an error bar");
-            assert!(
-                bar >= o.lap_err.abs(),
-                "{case:?}: bar {bar} under the error {}",
-                o.lap_err
-            );
+            assert_outcome(&case, &o, bound, 0.005, true);
         }
     }
 }
@@ -870,17 +878,7 @@ fn gps_open_courses_come_out_near_the_true_lap() {
                 channel: Channel::None,
             };
             let o = measure(&case, "geometry_open");
-            assert!(o.refused.is_none(), "{case:?}: {:?}", o.refused);
-            assert!(
-                o.lap_err.abs() < bound,
-                "{case:?}: lap {:+.2} %",
-                100.0 * o.lap_err
-            );
-            assert!(
-                o.length_err.abs() < length_bound,
-                "{case:?}: length {:+.2} %",
-                100.0 * o.length_err
-            );
+            assert_outcome(&case, &o, bound, length_bound, false);
         }
     }
 }
@@ -908,25 +906,8 @@ fn noise_free_logs_at_5_hz_keep_their_corners() {
                 channel: Channel::None,
             };
             let o = measure(&case, "geometry_5hz");
-            let bound = if kind == Kind::Open { 0.005 } else { 0.015 };
-            assert!(
-                o.lap_err.abs() < bound,
-                "{case:?}: lap {:+.2} %",
-                100.0 * o.lap_err
-            );
-            assert!(
-                o.length_err.abs() < 0.003,
-                "{case:?}: length {:+.2} %",
-                100.0 * o.length_err
-            );
-            if kind == Kind::Open {
-                let bar = o.bar.expect("auto smoothing reports an error bar");
-                assert!(
-                    bar >= o.lap_err.abs(),
-                    "{case:?}: bar {bar} under {}",
-                    o.lap_err
-                );
-            }
+            let open = kind == Kind::Open;
+            assert_outcome(&case, &o, if open { 0.005 } else { 0.015 }, 0.003, open);
         }
     }
 }
@@ -949,17 +930,7 @@ fn laps_rounded_alike_are_not_counted_as_independent() {
             channel: Channel::None,
         };
         let o = measure(&case, "geometry_rounded");
-        assert!(
-            o.lap_err.abs() < 0.005,
-            "{case:?}: lap {:+.2} %",
-            100.0 * o.lap_err
-        );
-        let bar = o.bar.expect("auto smoothing reports an error bar");
-        assert!(
-            bar >= o.lap_err.abs(),
-            "{case:?}: bar {bar} under {}",
-            o.lap_err
-        );
+        assert_outcome(&case, &o, 0.005, 0.003, true);
     }
 }
 
@@ -985,16 +956,7 @@ fn laps_that_wander_apart_are_not_fitted_as_one_line() {
             "{case:?}: {notes}"
         );
         let o = measure(&case, "geometry_wander");
-        assert!(
-            o.lap_err.abs() < 0.02,
-            "{case:?}: lap {:+.2} %",
-            100.0 * o.lap_err
-        );
-        assert!(
-            o.length_err.abs() < 0.003,
-            "{case:?}: length {:+.2} %",
-            100.0 * o.length_err
-        );
+        assert_outcome(&case, &o, 0.02, 0.003, false);
     }
 }
 
