@@ -857,7 +857,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     // asks too much, the fit is held at its usual bandwidth.
                     if let (Some(e), None) = (&estimate, &log) {
                         if e.followed {
-                            notes.push("smoothing auto: the points are far apart for their noise and followed unchecked: the log has no speed or time to tell a jump of the GPS from a corner".into());
+                            notes.push("smoothing auto: the points are far apart for their noise and followed unchecked: the source has no speed or time to tell a jump of the GPS from a corner".into());
                         }
                     }
                     if let (Some(e), Some(log)) = (&estimate, &log) {
