@@ -202,9 +202,7 @@ pub fn noise_from_points(lines: &[&[Point2<f64>]]) -> Option<f64> {
     if d3.len() < 8 {
         return None;
     }
-    let mid = d3.len() / 2;
-    let (_, median, _) = d3.select_nth_unstable_by(mid, f64::total_cmp);
-    Some((*median / (20.0 * CHI2_1_MEDIAN)).sqrt())
+    Some((middle(&mut d3) / (20.0 * CHI2_1_MEDIAN)).sqrt())
 }
 
 /// The spacing of consecutive samples, m, from chords ten samples long: a noisy
@@ -217,9 +215,14 @@ pub fn sample_spacing_m(points: &[Point2<f64>], closed: bool) -> f64 {
     if c.is_empty() {
         length_m(points, closed) / points.len().max(1) as f64
     } else {
-        let mid = c.len() / 2;
-        *c.select_nth_unstable_by(mid, f64::total_cmp).1
+        middle(&mut c)
     }
+}
+
+/// The median of `v` (the upper one of an even count), reordering it; `v` not empty.
+fn middle(v: &mut [f64]) -> f64 {
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 /// The line smoothed enough that noise of `noise_m` no longer steps it back and forth
@@ -458,12 +461,7 @@ fn solve(
     let steps: Vec<f64> = (0..n)
         .map(|i| (reference.kappa[reference.wrap(i as isize + 1)] - reference.kappa[i]).abs())
         .collect();
-    let eps = {
-        let mut v = steps.clone();
-        let mid = v.len() / 2;
-        let (_, m, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
-        (EDGE_FACTOR * *m).max(1e-6)
-    };
+    let eps = (EDGE_FACTOR * middle(&mut steps.clone())).max(1e-6);
     for u in 1..m.saturating_sub(2) {
         let (k0, k1) = (reference.kappa[node(u)], reference.kappa[node(u + 1)]);
         let step = steps[node(u)];
@@ -680,14 +678,14 @@ pub fn estimate_with(
     let weights: Vec<Option<Vec<f64>>> = match unreliable {
         Some(u) if !u.spans_m.is_empty() && u.line_m.len() >= 4 => {
             let r = Reference::new(u.line_m, closed);
+            let total = r.length_m();
+            let inside = |x: f64| u.spans_m.iter().any(|&(a, b)| x >= a && x <= b);
             lines
                 .iter()
                 .map(|line| {
                     let mut w = vec![1.0; line.len()];
-                    let total = r.length_m();
                     r.each(line, |i, s, _| {
                         // (A circuit's span may run below 0 or past its length.)
-                        let inside = |x: f64| u.spans_m.iter().any(|&(a, b)| x >= a && x <= b);
                         if inside(s) || (closed && (inside(s + total) || inside(s - total))) {
                             w[i] = UNRELIABLE_WEIGHT;
                         }
@@ -819,8 +817,7 @@ pub fn scatter_about_m(
     if across.is_empty() {
         return None;
     }
-    let mid = across.len() / 2;
-    Some(1.4826 * *across.select_nth_unstable_by(mid, f64::total_cmp).1)
+    Some(1.4826 * middle(&mut across))
 }
 
 /// Laps that lie further apart than this many times the noise within each are not
@@ -861,6 +858,19 @@ pub struct Implausible {
     pub lateral_mps2: f64,
     /// The logged speed there, m/s.
     pub speed_mps: f64,
+}
+
+impl Implausible {
+    /// Take in `next`, the stretch that follows and overlaps this one (its span shifted
+    /// by `shift_m`: a circuit's length, where it is the first stretch again): one span,
+    /// the harder of the two peaks.
+    fn absorb(&mut self, next: Implausible, shift_m: f64) {
+        self.span_m.1 = next.span_m.1 + shift_m;
+        if next.lateral_mps2 > self.lateral_mps2 {
+            (self.at_m, self.lateral_mps2, self.speed_mps) =
+                (next.at_m, next.lateral_mps2, next.speed_mps);
+        }
+    }
 }
 
 /// Where the samples of a speed log lie along a fitted line: the log's distances of its
@@ -996,13 +1006,7 @@ pub fn implausible(
             // Stretches that overlap once padded are one (a jump bends the line both
             // ways, and each bend is a stretch).
             match out.last_mut() {
-                Some(last) if last.span_m.1 >= found.span_m.0 => {
-                    last.span_m.1 = found.span_m.1;
-                    if found.lateral_mps2 > last.lateral_mps2 {
-                        (last.at_m, last.lateral_mps2, last.speed_mps) =
-                            (found.at_m, found.lateral_mps2, found.speed_mps);
-                    }
-                }
+                Some(last) if last.span_m.1 >= found.span_m.0 => last.absorb(found, 0.0),
                 _ => out.push(found),
             }
         }
@@ -1010,12 +1014,7 @@ pub fn implausible(
     // (Round a circuit, the last may reach the first.)
     if closed && out.len() > 1 && out[out.len() - 1].span_m.1 >= out[0].span_m.0 + total {
         let head = out.remove(0);
-        let last = out.last_mut().expect("two or more");
-        last.span_m.1 = head.span_m.1 + total;
-        if head.lateral_mps2 > last.lateral_mps2 {
-            (last.at_m, last.lateral_mps2, last.speed_mps) =
-                (head.at_m, head.lateral_mps2, head.speed_mps);
-        }
+        out.last_mut().expect("two or more").absorb(head, total);
     }
     out
 }
@@ -1090,15 +1089,11 @@ pub fn straights_and_arcs(
             let lo = k.saturating_sub(half);
             let hi = (k + half + 1).min(n);
             let mut w: Vec<f64> = (lo..hi).map(|j| at(j).curvature_1pm).collect();
-            let mid = w.len() / 2;
-            let med = *w.select_nth_unstable_by(mid, f64::total_cmp).1;
+            let med = middle(&mut w);
             (at(k).curvature_1pm - med).powi(2)
         })
         .collect();
-    let ripple_var = {
-        let mid = r2.len() / 2;
-        *r2.select_nth_unstable_by(mid, f64::total_cmp).1 / 0.454_936
-    };
+    let ripple_var = middle(&mut r2) / 0.454_936;
     let beta = (RUN_COST * ripple_var).max(floor_1pm2) * blur_m.max(1.0);
     // Optimal partitioning (with PELT's pruning).
     let mut f = vec![f64::INFINITY; n + 1];

@@ -627,6 +627,107 @@ fn smoothed_build(
     (again, t)
 }
 
+/// The estimator's fit of `lines` (the first pass first) at `--smoothing auto`, with its
+/// notes:
+/// - laps that lie much further apart than the noise within each (over
+///   [`super::estimate::PASSES_APART`] times, about the first lap's own fit) are not
+///   measurements of one line: the first is fitted alone;
+/// - where the points were followed ([`super::estimate::SparsePoints`]), a stretch where
+///   the car would corner harder than any car at its logged `speeds` is a jump of the GPS,
+///   not a corner: it is fitted without its points (stretches padded by `pad_m`), and
+///   where the line still asks too much the fit's bandwidth is held at its usual floor.
+fn auto_estimate(
+    mut lines: Vec<&[Point2<f64>]>,
+    closed: bool,
+    noise_m: Option<f64>,
+    speeds: Option<&super::estimate::LoggedSpeed>,
+    pad_m: f64,
+    notes: &mut Vec<String>,
+) -> Option<super::estimate::Estimate> {
+    use super::estimate::{estimate, estimate_with, SparsePoints, Unreliable};
+    let mut first_alone = None;
+    if lines.len() > 1 && noise_m.is_none() {
+        if let Some(one) = estimate(&lines[..1], closed, None) {
+            let scatter_m = super::estimate::scatter_about_m(&one.points_m, closed, &lines[1..])
+                .filter(|&x| x > super::estimate::PASSES_APART * one.noise_m);
+            if let Some(scatter_m) = scatter_m {
+                notes.push(format!(
+                    "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",
+                    lines.len() - 1,
+                    scatter_m / one.noise_m,
+                    one.noise_m
+                ));
+                lines.truncate(1);
+                first_alone = Some(one);
+            }
+        }
+    }
+    // (The first lap alone was fitted just now.)
+    let e = first_alone.or_else(|| estimate(&lines, closed, noise_m))?;
+    if !e.followed {
+        return Some(e);
+    }
+    let Some(speeds) = speeds else {
+        notes.push("smoothing auto: the points are far apart for their noise and followed unchecked: the source has no speed or time to tell a jump of the GPS from a corner".into());
+        return Some(e);
+    };
+    let implausible =
+        |line: &[Point2<f64>]| super::estimate::implausible(line, closed, speeds, pad_m);
+    let found = implausible(&e.points_m);
+    let Some(worst) = found
+        .iter()
+        .max_by(|a, b| a.lateral_mps2.total_cmp(&b.lateral_mps2))
+    else {
+        return Some(e);
+    };
+    let spans: Vec<(f64, f64)> = found.iter().map(|f| f.span_m).collect();
+    let total_m = spans.iter().map(|s| s.1 - s.0).sum::<f64>();
+    let told = format!(
+        "smoothing auto: the points are far apart for their noise and followed, but through {} the line would turn the car harder than any car (up to {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
+        if spans.len() == 1 {
+            format!("a stretch of {total_m:.0} m")
+        } else {
+            format!("{} stretches ({total_m:.0} m in all)", spans.len())
+        },
+        worst.lateral_mps2 / super::estimate::STANDARD_GRAVITY_MPS2,
+        worst.at_m,
+        worst.speed_mps
+    );
+    let unreliable = Unreliable {
+        line_m: &e.points_m,
+        spans_m: &spans,
+    };
+    let bridged = estimate_with(
+        &lines,
+        closed,
+        noise_m,
+        SparsePoints::Follow,
+        Some(unreliable),
+    )
+    .filter(|b| implausible(&b.points_m).is_empty());
+    match bridged {
+        Some(b) => {
+            notes.push(format!(
+                "{told}; {} fitted without {} points",
+                if spans.len() == 1 {
+                    "that stretch is"
+                } else {
+                    "those stretches are"
+                },
+                if spans.len() == 1 { "its" } else { "their" }
+            ));
+            Some(b)
+        }
+        None => {
+            notes.push(format!(
+                "{told}; without their points it still would: the fit's bandwidth is held at no less than {} spacings of the points",
+                super::estimate::SPACING_FLOOR
+            ));
+            estimate_with(&lines, closed, noise_m, SparsePoints::Hold, None)
+        }
+    }
+}
+
 /// A track from a logged channel's curvature profile: elements from the curvature (its
 /// steps put back, as for a fitted line), laid on the first pass's fixes
 /// ([`laid_on_fixes`]); the same at the kernel's wide end for the geometry error bar.
@@ -828,113 +929,22 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
                     lines.extend(others.iter().map(|l| l.as_slice()));
-                    // Laps that lie much further apart than the noise within each are
-                    // not measurements of one line: the first is fitted alone.
-                    if lines.len() > 1 && position_noise_m.is_none() {
-                        if let Some(one) = super::estimate::estimate(&lines[..1], closed, None) {
-                            let scatter_m = super::estimate::scatter_about_m(
-                                &one.points_m,
-                                closed,
-                                &lines[1..],
-                            );
-                            if let Some(scatter_m) = scatter_m
-                                .filter(|&x| x > super::estimate::PASSES_APART * one.noise_m)
-                            {
-                                notes.push(format!(
-                                    "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",
-                                    lines.len() - 1,
-                                    scatter_m / one.noise_m,
-                                    one.noise_m
-                                ));
-                                lines.truncate(1);
-                            }
-                        }
-                    }
-                    let mut estimate = super::estimate::estimate(&lines, closed, position_noise_m);
-                    // Points followed where the car would have to corner harder than any
-                    // car can at its logged speed: a jump of the GPS, not a corner. Those
-                    // stretches are fitted without their points; where the line still
-                    // asks too much, the fit is held at its usual bandwidth.
-                    if let (Some(e), None) = (&estimate, &log) {
-                        if e.followed {
-                            notes.push("smoothing auto: the points are far apart for their noise and followed unchecked: the source has no speed or time to tell a jump of the GPS from a corner".into());
-                        }
-                    }
-                    if let (Some(e), Some(log)) = (&estimate, &log) {
-                        let logged = super::estimate::LoggedSpeed {
-                            distance_m: &log.distance_m,
-                            speed_mps: &log.speed_mps,
-                            from_m: dropped_start_m,
-                            length_m: length_m(&points, false),
-                        };
-                        // Padded by two fixes of the first pass either side.
-                        let pad_m = 2.0 * super::estimate::sample_spacing_m(&points, closed);
-                        let implausible = |line: &[Point2<f64>]| {
-                            super::estimate::implausible(line, closed, &logged, pad_m)
-                        };
-                        let found = if e.followed {
-                            implausible(&e.points_m)
-                        } else {
-                            Vec::new()
-                        };
-                        if let Some(worst) = found
-                            .iter()
-                            .max_by(|a, b| a.lateral_mps2.total_cmp(&b.lateral_mps2))
-                        {
-                            let spans: Vec<(f64, f64)> = found.iter().map(|f| f.span_m).collect();
-                            let told = format!(
-                                "smoothing auto: the points are far apart for their noise and followed, but through {} the line would turn the car harder than any car (up to {:.1} g, {:.0} m from the start at the logged {:.1} m/s): a jump of the GPS",
-                                {
-                                    let total_m = spans.iter().map(|s| s.1 - s.0).sum::<f64>();
-                                    if spans.len() == 1 {
-                                        format!("a stretch of {total_m:.0} m")
-                                    } else {
-                                        format!("{} stretches ({total_m:.0} m in all)", spans.len())
-                                    }
-                                },
-                                worst.lateral_mps2 / super::estimate::STANDARD_GRAVITY_MPS2,
-                                worst.at_m,
-                                worst.speed_mps
-                            );
-                            let bridged = super::estimate::estimate_with(
-                                &lines,
-                                closed,
-                                position_noise_m,
-                                super::estimate::SparsePoints::Follow,
-                                Some(super::estimate::Unreliable {
-                                    line_m: &e.points_m,
-                                    spans_m: &spans,
-                                }),
-                            );
-                            let held = bridged
-                                .as_ref()
-                                .is_none_or(|b| !implausible(&b.points_m).is_empty());
-                            if held {
-                                notes.push(format!(
-                                    "{told}; without their points it still would: the fit's bandwidth is held at no less than {} spacings of the points",
-                                    super::estimate::SPACING_FLOOR
-                                ));
-                                estimate = super::estimate::estimate_with(
-                                    &lines,
-                                    closed,
-                                    position_noise_m,
-                                    super::estimate::SparsePoints::Hold,
-                                    None,
-                                );
-                            } else {
-                                notes.push(format!(
-                                    "{told}; {} fitted without {} points",
-                                    if spans.len() == 1 {
-                                        "that stretch is"
-                                    } else {
-                                        "those stretches are"
-                                    },
-                                    if spans.len() == 1 { "its" } else { "their" }
-                                ));
-                                estimate = bridged;
-                            }
-                        }
-                    }
+                    let speeds = log.as_ref().map(|log| super::estimate::LoggedSpeed {
+                        distance_m: &log.distance_m,
+                        speed_mps: &log.speed_mps,
+                        from_m: dropped_start_m,
+                        length_m: length_m(&points, false),
+                    });
+                    // Jumps are padded by two fixes of the first pass either side.
+                    let pad_m = 2.0 * super::estimate::sample_spacing_m(&points, closed);
+                    let estimate = auto_estimate(
+                        lines,
+                        closed,
+                        position_noise_m,
+                        speeds.as_ref(),
+                        pad_m,
+                        &mut notes,
+                    );
                     match estimate {
                         Some(e) => {
                             notes.push(e.note());
