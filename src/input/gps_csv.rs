@@ -724,30 +724,15 @@ impl GpsLog {
             (0..points_m.len(), opts.closed)
         } else {
             let complete = split.complete();
-            let list: Vec<String> = split
-                .laps
-                .iter()
-                .enumerate()
-                .map(|(i, l)| {
-                    format!(
-                        "{}: {:.1} m{}",
-                        i + 1,
-                        l.length_m,
-                        if complete.contains(&i) {
-                            ""
-                        } else {
-                            " (incomplete)"
-                        }
-                    )
-                })
-                .collect();
+            let lengths: Vec<f64> = split.laps.iter().map(|l| l.length_m).collect();
+            let list = lap_list(&lengths, &complete);
             notes.push(format!(
                 "{} lap{} found (start gate {:.1} m after the first moving sample, line {}): {}",
                 split.laps.len(),
                 if split.laps.len() == 1 { "" } else { "s" },
                 split.gate_distance_m,
                 split.gate.map_or(0, |g| lines[g.index]),
-                list.join(", ")
+                list
             ));
             let chosen = match opts.lap {
                 Some(n) if n >= 1 && n <= split.laps.len() => n - 1,
@@ -1068,9 +1053,59 @@ fn parse_iso8601_s(text: &str) -> Option<f64> {
     Some(days as f64 * 86_400.0 + hh * 3600.0 + mm * 60.0 + ss - offset_s)
 }
 
+/// Most laps listed one by one in the import note; a longer log (a day's running) is
+/// summarised: its first laps, its last, and the spread of their lengths.
+const LISTED_LAPS: usize = 12;
+
+/// The laps of a log for the import note, "1: 627.8 m, 2: 627.8 m (incomplete)".
+fn lap_list(lengths_m: &[f64], complete: &[usize]) -> String {
+    let item = |i: usize| {
+        format!(
+            "{}: {:.1} m{}",
+            i + 1,
+            lengths_m[i],
+            if complete.contains(&i) {
+                ""
+            } else {
+                " (incomplete)"
+            }
+        )
+    };
+    let n = lengths_m.len();
+    if n <= LISTED_LAPS {
+        return (0..n).map(item).collect::<Vec<_>>().join(", ");
+    }
+    let (lo, hi) = lengths_m
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| {
+            (a.min(l), b.max(l))
+        });
+    format!(
+        "{}, … {} (complete laps {} of {n}, lengths {lo:.1}–{hi:.1} m; --lap N picks one)",
+        (0..3).map(item).collect::<Vec<_>>().join(", "),
+        item(n - 1),
+        complete.len(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_day_of_laps_is_summarised_not_listed() {
+        let few = lap_list(&[627.8, 627.9, 300.0], &[0, 1]);
+        assert_eq!(few, "1: 627.8 m, 2: 627.9 m, 3: 300.0 m (incomplete)");
+        let mut day: Vec<f64> = (0..249).map(|i| 620.0 + f64::from(i % 7)).collect();
+        day[248] = 100.0;
+        let complete: Vec<usize> = (0..248).collect();
+        let note = lap_list(&day, &complete);
+        assert_eq!(
+            note,
+            "1: 620.0 m, 2: 621.0 m, 3: 622.0 m, … 249: 100.0 m (incomplete) \
+             (complete laps 248 of 249, lengths 100.0–626.0 m; --lap N picks one)"
+        );
+    }
 
     #[test]
     fn iso_times_are_seconds_since_1970() {
