@@ -189,7 +189,7 @@ pub fn from_bytes(
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
             built.track =
-                straights_and_arcs(&built.track, blur_m, 2.0 * blur_m, MAP_RUN_FLOOR_1PM2);
+                straights_and_arcs(&built.track, blur_m, 2.0 * blur_m, MAP_RUN_FLOOR_1PM2, None);
         }
         Ok(built)
     };
@@ -229,7 +229,15 @@ pub fn from_bytes(
             closed,
         )
         .ok()
-        .map(|t| straights_and_arcs(&t, wider_blur_m, 2.0 * wider_blur_m, MAP_RUN_FLOOR_1PM2));
+        .map(|t| {
+            straights_and_arcs(
+                &t,
+                wider_blur_m,
+                2.0 * wider_blur_m,
+                MAP_RUN_FLOOR_1PM2,
+                None,
+            )
+        });
         built.fit = Some(GeometryFit {
             noise_m: found.position_noise_px * m_per_px,
             noise_from_source: true,

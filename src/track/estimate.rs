@@ -40,6 +40,11 @@
 //!    itself against the curvature noise the fit leaves (σ²/(ρh⁵): a constant at the
 //!    bandwidth law's h, lower where h is held at its floor), so a short gentle bend beside
 //!    straights is kept on a clean log and noise is not cut into runs on a noisier one.
+//!    A bend that is still averaged into a straight shows in position: the runs' line
+//!    then leaves the fit by far more than the fit's own uncertainty across it
+//!    ([`Estimate::wander_tolerance_m`]), and that run is cut again at a lower price.
+//!    Fits up to σ = 0.5 m are cut so ([`SHARPEN_MAX_NOISE_M`]); noisier ones are used as
+//!    fitted.
 //!
 //! Every step is O(n) in the points, plus O(K) in the grid nodes.
 
@@ -68,9 +73,12 @@ pub const PLACE_NOISE_MAX_M: f64 = 0.15;
 /// to 0.45 % and leaves noisy logs as they were.)
 pub const MIN_BANDWIDTH_M: f64 = 0.5;
 
-/// Most position noise whose fit [`straights_and_arcs`] sharpens, m (a logger's rounding,
-/// RTK, a surveyed line; at σ ≥ 0.3 m the sweeps' errors moved both ways).
-pub const SHARPEN_MAX_NOISE_M: f64 = 0.15;
+/// Most position noise whose fit [`straights_and_arcs`] sharpens, m: a logger's rounding,
+/// RTK, a surveyed line, and GPS of σ 0.3 m (on the sweep's σ 0.3 m logs the fit's
+/// curvature noise, taken as corners, made open courses 5 % slow in median, 1.5 % cut;
+/// at σ 1 and 2 m cutting made circuits faster than the truth, median 3.1 → 3.7 and
+/// 3.1 → 4.4 %, so those are left as fitted).
+pub const SHARPEN_MAX_NOISE_M: f64 = 0.5;
 
 /// Narrowest blur assumed of a line used as it is (the spline through its points), m.
 pub const MIN_BLUR_M: f64 = 1.0;
@@ -154,6 +162,14 @@ impl Estimate {
     pub fn run_floor_1pm2(&self, bandwidth_m: f64) -> f64 {
         (FIT_NOISE_RUN_COST * self.curvature_noise_1pm(bandwidth_m).powi(2))
             .max(LEAST_RUN_FLOOR_1PM2)
+    }
+
+    /// How far across the line a fit of bandwidth `bandwidth_m` is sure of, m:
+    /// [`WANDER_NOISES`] times its position noise, σ / √(ρ h) (the noise averaged over the
+    /// points within a bandwidth). [`straights_and_arcs`] cuts again a run that leaves the
+    /// fit by more.
+    pub fn wander_tolerance_m(&self, bandwidth_m: f64) -> f64 {
+        (WANDER_NOISES * self.noise_m / (self.points_per_m * bandwidth_m).sqrt()).max(MIN_WANDER_M)
     }
 
     /// One line for the user: what was chosen and why.
@@ -1032,11 +1048,15 @@ pub fn implausible(
 /// between two runs is placed where it keeps the turning of the stretch between their
 /// cores. A run's turning and the whole line's are kept, the length is unchanged, and a
 /// change of curvature slower than the blur (a clothoid) is kept as a staircase of runs.
+/// With `within_m` (a fit's [`Estimate::wander_tolerance_m`]), a run whose line leaves
+/// the given one by more than that across it ([`wandering_runs`]: a bend priced out and
+/// averaged into a straight) is cut again at a quarter of the price, up to four times.
 pub fn straights_and_arcs(
     track: &super::Track,
     blur_m: f64,
     min_run_m: f64,
     floor_1pm2: f64,
+    within_m: Option<f64>,
 ) -> super::Track {
     let el = &track.elements;
     let n = el.len();
@@ -1095,45 +1115,53 @@ pub fn straights_and_arcs(
         .collect();
     let ripple_var = middle(&mut r2) / 0.454_936;
     let beta = (RUN_COST * ripple_var).max(floor_1pm2) * blur_m.max(1.0);
-    // Optimal partitioning (with PELT's pruning).
-    let mut f = vec![f64::INFINITY; n + 1];
-    let mut prev = vec![0usize; n + 1];
-    f[0] = 0.0;
-    let mut candidates: Vec<usize> = vec![0];
-    for i in 1..=n {
-        let mut best = f64::INFINITY;
-        let mut arg = 0;
-        for &j in &candidates {
-            if s[i] - s[j] + 1e-9 < min_run_m {
-                continue;
+    // Optimal partitioning (with PELT's pruning) of the elements lo..hi: the cut indices
+    // from lo to hi.
+    let partition = |lo: usize, hi: usize, beta: f64| -> Option<Vec<usize>> {
+        let len = hi - lo;
+        let mut f = vec![f64::INFINITY; len + 1];
+        let mut prev = vec![0usize; len + 1];
+        f[0] = 0.0;
+        let mut candidates: Vec<usize> = vec![0];
+        for i in 1..=len {
+            let mut best = f64::INFINITY;
+            let mut arg = 0;
+            for &j in &candidates {
+                if s[lo + i] - s[lo + j] + 1e-9 < min_run_m {
+                    continue;
+                }
+                let v = f[j] + cost(lo + j, lo + i) + beta;
+                if v < best {
+                    (best, arg) = (v, j);
+                }
             }
-            let v = f[j] + cost(j, i) + beta;
-            if v < best {
-                (best, arg) = (v, j);
+            f[i] = best;
+            prev[i] = arg;
+            if best.is_finite() {
+                candidates.retain(|&j| {
+                    s[lo + i] - s[lo + j] + 1e-9 < min_run_m || f[j] + cost(lo + j, lo + i) <= best
+                });
+                candidates.push(i);
             }
         }
-        f[i] = best;
-        prev[i] = arg;
-        if best.is_finite() {
-            candidates.retain(|&j| s[i] - s[j] + 1e-9 < min_run_m || f[j] + cost(j, i) <= best);
-            candidates.push(i);
+        if !f[len].is_finite() {
+            return None;
         }
-    }
-    if !f[n].is_finite() {
+        let mut cuts = vec![len];
+        while let Some(&i) = cuts.last() {
+            if i == 0 {
+                break;
+            }
+            cuts.push(prev[i]);
+        }
+        cuts.reverse();
+        Some(cuts.into_iter().map(|c| c + lo).collect())
+    };
+    let Some(mut cuts) = partition(0, n, beta) else {
         return track.clone();
-    }
-    let mut cuts = vec![n];
-    while let Some(&i) = cuts.last() {
-        if i == 0 {
-            break;
-        }
-        cuts.push(prev[i]);
-    }
-    cuts.reverse();
+    };
     merge_transitions(&mut cuts, &s, &t, TRANSITION_BLURS * blur_m);
-    let runs: Vec<(f64, f64)> = cuts.windows(2).map(|w| (s[w[0]], s[w[1]])).collect();
-    let m = runs.len();
-    if m < 2 {
+    if cuts.len() < 3 {
         return track.clone();
     }
     // Turning from the (rotated) start to x, exact within elements; x may pass the end on
@@ -1149,44 +1177,94 @@ pub fn straights_and_arcs(
         let k = s.partition_point(|&v| v <= x).clamp(1, n) - 1;
         wraps + t[k] + at(k).curvature_1pm * (x - s[k])
     };
-    let excl = |j: usize, at_start: bool| -> f64 {
-        if !closed && ((at_start && j == 0) || (!at_start && j == m - 1)) {
-            0.0
-        } else {
-            blur_m.min(0.25 * (runs[j].1 - runs[j].0))
-        }
+    // Each run's curvature and where it ends (rotated distance; a circuit's last ends past
+    // the length), from the cuts.
+    let model = |cuts: &[usize]| -> (Vec<f64>, Vec<f64>) {
+        let runs: Vec<(f64, f64)> = cuts.windows(2).map(|w| (s[w[0]], s[w[1]])).collect();
+        let m = runs.len();
+        let excl = |j: usize, at_start: bool| -> f64 {
+            if !closed && ((at_start && j == 0) || (!at_start && j == m - 1)) {
+                0.0
+            } else {
+                blur_m.min(0.25 * (runs[j].1 - runs[j].0))
+            }
+        };
+        let core: Vec<(f64, f64)> = (0..m)
+            .map(|j| (runs[j].0 + excl(j, true), runs[j].1 - excl(j, false)))
+            .collect();
+        let value: Vec<f64> = core
+            .iter()
+            .map(|&(a, b)| (theta(b) - theta(a)) / (b - a))
+            .collect();
+        // The step between run j and the next, where it keeps the turning between the cores.
+        let step_at = |j: usize| -> f64 {
+            let k = (j + 1) % m;
+            let z0 = core[j].1;
+            let z1 = core[k].0 + if k == 0 { total_m } else { 0.0 };
+            let turn = theta(z1) - theta(z0);
+            let (cj, ck) = (value[j], value[k]);
+            if (cj - ck).abs() < 1e-9 {
+                0.5 * (z0 + z1)
+            } else {
+                (z0 + (turn - ck * (z1 - z0)) / (cj - ck)).clamp(z0, z1)
+            }
+        };
+        // The end of each run (rotated distance; a circuit's last ends past the length).
+        let ends: Vec<f64> = (0..m)
+            .map(|j| {
+                if j + 1 == m && !closed {
+                    total_m
+                } else {
+                    step_at(j)
+                }
+            })
+            .collect();
+        (ends, value)
     };
-    let core: Vec<(f64, f64)> = (0..m)
-        .map(|j| (runs[j].0 + excl(j, true), runs[j].1 - excl(j, false)))
-        .collect();
-    let value: Vec<f64> = core
-        .iter()
-        .map(|&(a, b)| (theta(b) - theta(a)) / (b - a))
-        .collect();
-    // The step between run j and the next, where it keeps the turning between the cores.
-    let step_at = |j: usize| -> f64 {
-        let k = (j + 1) % m;
-        let z0 = core[j].1;
-        let z1 = core[k].0 + if k == 0 { total_m } else { 0.0 };
-        let turn = theta(z1) - theta(z0);
-        let (cj, ck) = (value[j], value[k]);
-        if (cj - ck).abs() < 1e-9 {
-            0.5 * (z0 + z1)
-        } else {
-            (z0 + (turn - ck * (z1 - z0)) / (cj - ck)).clamp(z0, z1)
+    let (mut ends, mut value) = model(&cuts);
+    // Where the runs' line leaves the line it was cut from by more than `within_m` across
+    // it (a bend averaged into a straight), that run is cut again at a quarter of the
+    // price, up to four times.
+    if let Some(tol_m) = within_m {
+        let mut price = beta;
+        for _ in 0..4 {
+            let wide = wandering_runs(&s, &t, &cuts, &ends, &value, closed, total_m, tol_m);
+            if wide.is_empty() {
+                break;
+            }
+            price *= 0.25;
+            let mut next: Vec<usize> = Vec::with_capacity(cuts.len());
+            for j in 0..cuts.len() - 1 {
+                let sub = if wide.contains(&j) {
+                    partition(cuts[j], cuts[j + 1], price)
+                } else {
+                    None
+                };
+                match sub {
+                    Some(sub) => next.extend_from_slice(&sub[..sub.len() - 1]),
+                    None => next.push(cuts[j]),
+                }
+            }
+            next.push(n);
+            if next.len() == cuts.len() {
+                break;
+            }
+            cuts = next;
+            (ends, value) = model(&cuts);
         }
-    };
+    }
+    let m = value.len();
     // (distance along the original line where a run begins, its curvature)
     let mut starts: Vec<(f64, f64)> = Vec::with_capacity(m);
     for (j, &v) in value.iter().enumerate() {
         let begin = if j == 0 {
             if closed {
-                step_at(m - 1) - total_m
+                ends[m - 1] - total_m
             } else {
                 0.0
             }
         } else {
-            step_at(j - 1)
+            ends[j - 1]
         };
         starts.push(((begin + offset_m).rem_euclid(total_m), v));
     }
@@ -1246,6 +1324,72 @@ pub fn straights_and_arcs(
     }
 }
 
+/// The runs (by index) whose line leaves the line they were cut from by more than
+/// `tol_m` across it: the turning's difference integrated along the run (the offset
+/// across the line, to first order), less its straight-line trend (a run's ends may sit
+/// off as a whole). A bend averaged into a straight sets it off by metres; noise the fit
+/// left, by its own few centimetres.
+#[allow(clippy::too_many_arguments)]
+fn wandering_runs(
+    s: &[f64],
+    t: &[f64],
+    cuts: &[usize],
+    ends: &[f64],
+    value: &[f64],
+    closed: bool,
+    total_m: f64,
+    tol_m: f64,
+) -> Vec<usize> {
+    let m = value.len();
+    let model_at = |x: f64| -> f64 {
+        let r = ends.partition_point(|&e| e <= x);
+        if r == m {
+            value[0]
+        } else if r == 0 && closed && x < ends[m - 1] - total_m {
+            value[m - 1]
+        } else {
+            value[r]
+        }
+    };
+    let mut out = Vec::new();
+    for j in 0..cuts.len() - 1 {
+        let (lo, hi) = (cuts[j], cuts[j + 1]);
+        if hi - lo < 3 {
+            continue;
+        }
+        // (x, offset, weight) at each element's middle.
+        let mut pts: Vec<(f64, f64, f64)> = Vec::with_capacity(hi - lo);
+        let (mut offset, mut turned, mut last) = (0.0, 0.0, 0.0);
+        for k in lo..hi {
+            let len = s[k + 1] - s[k];
+            let mid = s[k] + 0.5 * len;
+            let data = 0.5 * (t[k] + t[k + 1]);
+            if k > lo {
+                turned += model_at(s[k]) * (mid - last);
+            } else {
+                turned = data;
+            }
+            offset += (data - turned) * len;
+            last = mid;
+            pts.push((mid, offset, len));
+        }
+        let w: f64 = pts.iter().map(|p| p.2).sum();
+        let xm = pts.iter().map(|p| p.0 * p.2).sum::<f64>() / w;
+        let ym = pts.iter().map(|p| p.1 * p.2).sum::<f64>() / w;
+        let sxx: f64 = pts.iter().map(|p| p.2 * (p.0 - xm).powi(2)).sum();
+        let sxy: f64 = pts.iter().map(|p| p.2 * (p.0 - xm) * (p.1 - ym)).sum();
+        let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+        let worst = pts
+            .iter()
+            .map(|p| (p.1 - ym - slope * (p.0 - xm)).abs())
+            .fold(0.0, f64::max);
+        if worst > tol_m {
+            out.push(j);
+        }
+    }
+    out
+}
+
 /// A run shorter than this many blurs whose curvature lies between its neighbours' is a
 /// piece of the spread step between them, not a run of its own (see [`merge_transitions`]).
 const TRANSITION_BLURS: f64 = 2.0;
@@ -1298,6 +1442,17 @@ pub const MAP_RUN_FLOOR_1PM2: f64 = 2e-3;
 /// R 25 m bend of 3 m (7°) beside straights is worth its own run (under the map's floor it
 /// was averaged into the straights around it, and the car took it flat out).
 pub const LEAST_RUN_FLOOR_1PM2: f64 = 5e-4;
+
+/// How many of a fit's position noise a run of straights and arcs may leave it by
+/// ([`Estimate::wander_tolerance_m`]; on the sweep's σ 0.3 m circuits, 2 and 4 alike, 8
+/// too loose to see a bend).
+pub const WANDER_NOISES: f64 = 4.0;
+
+/// The least of [`Estimate::wander_tolerance_m`], m: a clean log's fit is sure to a few
+/// millimetres, but its runs leave it by centimetres where a step is put back from its
+/// spread, and cutting those again makes the corners' entries a staircase (the sweep's
+/// noise-free circuits: median 0.17 → 0.37 % with no floor).
+pub const MIN_WANDER_M: f64 = 0.1;
 
 /// The cost of one more run on a fitted line, in units of the curvature noise variance the
 /// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]).
@@ -1475,6 +1630,7 @@ pub(crate) mod tests {
             e.bandwidth_m,
             e.bandwidth_m,
             e.run_floor_1pm2(e.bandwidth_m),
+            Some(e.wander_tolerance_m(e.bandwidth_m)),
         );
         // The middle 10 m of each arc (at 40 + 4π ± 5 m and 2·40 + 12π ± 5 m from the start).
         let arc = std::f64::consts::PI * 8.0;
@@ -1636,7 +1792,7 @@ pub(crate) mod tests {
                 .map(|e| e.curvature_1pm)
                 .fold(0.0, f64::max)
         };
-        let kept = straights_and_arcs(&track, 0.9, 0.9, LEAST_RUN_FLOOR_1PM2);
+        let kept = straights_and_arcs(&track, 0.9, 0.9, LEAST_RUN_FLOOR_1PM2, None);
         let peak = bend(&kept);
         assert!(
             peak * 25.0 > 0.8 && peak * 25.0 < 1.05,
@@ -1655,8 +1811,68 @@ pub(crate) mod tests {
             .iter()
             .filter(|e| e.end_distance_m < 55.0)
             .all(|e| e.curvature_1pm > 0.02 || e.curvature_1pm.abs() < 0.005));
-        let lost = bend(&straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2));
+        let lost = bend(&straights_and_arcs(
+            &track,
+            0.9,
+            0.9,
+            MAP_RUN_FLOOR_1PM2,
+            None,
+        ));
         assert!(lost < 0.01, "at the map's floor: R {:.1} m", 1.0 / lost);
+    }
+
+    #[test]
+    fn a_bend_averaged_into_a_straight_is_cut_back_out_where_the_line_leaves_its_fit() {
+        // The 7° bend of the test above, priced out (the map's floor): averaged into the
+        // 35 m and 32 m straights around it, the runs' line leaves the fitted one by about
+        // 0.12 rad × 35 m / 8 = 0.5 m across. Told the fit is sure to 0.1 m, the run that
+        // swallowed it is cut again and the bend is a run of its own where it was; the
+        // straights stay straight and the R 10 m corner is as it was.
+        let line = |s: f64| {
+            if (35.0..38.0).contains(&s) {
+                1.0 / 25.0
+            } else if (70.0..80.0).contains(&s) {
+                0.1
+            } else {
+                0.0
+            }
+        };
+        let track = blurred(line, 100.0, 0.9, 0.0015);
+        let lost = straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, None);
+        let back = straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, Some(0.1));
+        let bend = |t: &crate::track::Track| -> (f64, f64) {
+            let mut peak = (0.0, 0.0);
+            for e in t.elements.iter().filter(|e| e.end_distance_m < 55.0) {
+                if e.curvature_1pm > peak.0 {
+                    peak = (e.curvature_1pm, e.end_distance_m);
+                }
+            }
+            peak
+        };
+        assert!(bend(&lost).0 < 0.01, "R {:.1} m", 1.0 / bend(&lost).0);
+        let (k, at_m) = bend(&back);
+        assert!(k * 25.0 > 0.7 && k * 25.0 < 1.05, "R {:.1} m", 1.0 / k);
+        assert!((34.0..40.0).contains(&at_m), "at {at_m} m");
+        let turned: f64 = back
+            .elements
+            .iter()
+            .filter(|e| e.end_distance_m < 55.0)
+            .map(|e| e.length_m * e.curvature_1pm)
+            .sum();
+        assert!((turned - 3.0 / 25.0).abs() < 0.01, "{turned} rad");
+        let corner = |t: &crate::track::Track| -> f64 {
+            t.elements
+                .iter()
+                .filter(|e| e.end_distance_m > 60.0)
+                .map(|e| e.curvature_1pm)
+                .fold(0.0, f64::max)
+        };
+        assert!((corner(&back) - corner(&lost)).abs() < 1e-9);
+        assert!(back
+            .elements
+            .iter()
+            .filter(|e| e.end_distance_m < 55.0)
+            .all(|e| e.curvature_1pm > 0.02 || e.curvature_1pm.abs() < 0.005));
     }
 
     #[test]
@@ -1672,7 +1888,7 @@ pub(crate) mod tests {
                 .map(|e| e.curvature_1pm * e.length_m)
                 .sum()
         };
-        let sharp = straights_and_arcs(&track, 1.0, 1.0, LEAST_RUN_FLOOR_1PM2);
+        let sharp = straights_and_arcs(&track, 1.0, 1.0, LEAST_RUN_FLOOR_1PM2, None);
         assert!((turning(&sharp) - turning(&track)).abs() < 1e-6);
         for e in &sharp.elements {
             assert!(
@@ -1725,7 +1941,7 @@ pub(crate) mod tests {
             spread >= 2,
             "the spline spreads the steps ({spread} elements)"
         );
-        let sharp = straights_and_arcs(&built, 1.0, 1.0, MAP_RUN_FLOOR_1PM2);
+        let sharp = straights_and_arcs(&built, 1.0, 1.0, MAP_RUN_FLOOR_1PM2, None);
         assert!((sharp.length_m() - built.length_m()).abs() < 1e-9);
         assert!((turning(&sharp) - turning(&built)).abs() < 1e-6);
         let arc_m: f64 = sharp

@@ -765,6 +765,7 @@ fn logged_track(
             blur_m,
             blur_m,
             super::estimate::LEAST_RUN_FLOOR_1PM2,
+            None,
         )))
     };
     let track = make(&profile.curvature_1pm, blur_m)?;
@@ -958,9 +959,9 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                     .1
                                     .ok()
                             });
-                            // Straights and arcs where the noise is small: on noisier
-                            // logs it was measured to move the lap both ways (README),
-                            // so those are left as fitted.
+                            // Straights and arcs up to GPS-grade noise (σ ≤ 0.5 m); on
+                            // noisier logs they were measured to make circuits' laps
+                            // faster (README), so those are left as fitted.
                             let sharpen = e.noise_m <= super::estimate::SHARPEN_MAX_NOISE_M;
                             let wider = wider.map(|t| {
                                 if sharpen {
@@ -970,13 +971,18 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                         blur_m,
                                         blur_m,
                                         e.run_floor_1pm2(blur_m),
+                                        Some(e.wander_tolerance_m(blur_m)),
                                     )
                                 } else {
                                     t
                                 }
                             });
                             if sharpen {
-                                blur_m = Some((e.bandwidth_m, e.run_floor_1pm2(e.bandwidth_m)));
+                                blur_m = Some((
+                                    e.bandwidth_m,
+                                    e.run_floor_1pm2(e.bandwidth_m),
+                                    Some(e.wander_tolerance_m(e.bandwidth_m)),
+                                ));
                             }
                             refit = Some((e.wider_m.clone(), e.bandwidth_m));
                             fit = Some(GeometryFit {
@@ -1003,6 +1009,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 super::estimate::sample_spacing_m(&points, closed)
                                     .max(super::estimate::MIN_BLUR_M),
                                 super::estimate::LEAST_RUN_FLOOR_1PM2,
+                                None,
                             ));
                             points
                         }
@@ -1048,8 +1055,8 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             })
                             .map(|(w, further_m)| {
                                 let w = match blur_m {
-                                    Some((b, floor)) => {
-                                        super::estimate::straights_and_arcs(&w, b, b, floor)
+                                    Some((b, floor, within)) => {
+                                        super::estimate::straights_and_arcs(&w, b, b, floor, within)
                                     }
                                     None => w,
                                 };
@@ -1112,7 +1119,9 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 other => other,
             })?;
             let track = match blur_m {
-                Some((b, floor)) => super::estimate::straights_and_arcs(&track, b, b, floor),
+                Some((b, floor, within)) => {
+                    super::estimate::straights_and_arcs(&track, b, b, floor, within)
+                }
                 None => track,
             };
             (track, resampled)

@@ -805,7 +805,7 @@ fn circuit(seed: u64, sigma_m: f64, drift_m: f64) -> Case {
 
 /// Three laps at 10 Hz, noise-free to σ = 1 m with a drift, at the default settings:
 /// within issue 13's 0.5 % noise-free (measured −0.01 and +0.17 %), 4 and 5 % at σ 0.3 and
-/// 1 m (measured 1.1–2.2 % and 1.4–3.1 %; it asks 1 and 2 %: not reached), its
+/// 1 m (measured −3.1 and −0.7 %, and 1.4–3.1 %; it asks 1 and 2 %: not reached), its
 /// length within 0.5 %, never refused, and the reported geometry error bar covers the
 /// error. (Before the estimator these logs were +190 % at σ = 0.3 m and refused at
 /// σ = 1 m.)
@@ -880,6 +880,29 @@ fn gps_open_courses_come_out_near_the_true_lap() {
             let o = measure(&case, "geometry_open");
             assert_outcome(&case, &o, bound, length_bound, false);
         }
+    }
+}
+
+/// Open courses logged at 25 Hz with σ = 0.3 m of noise (seeds 1000–1003 of the sweep):
+/// the fit leaves curvature noise of about 0.06 /m, which the car, driven on it as it
+/// was, took for corners all along its straights (+14.3, +6.3, +5.0, +3.1 %). Cut into
+/// straights and arcs (now up to σ = 0.5 m), they are +1.9, +1.7, +1.0, −0.1 %: within
+/// 2.5 % here (issue 13 asks 1 %: two of four reach it), the error bar covering.
+#[test]
+fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
+    for seed in 1000..1004 {
+        let case = Case {
+            kind: Kind::Open,
+            seed,
+            rate_hz: 25.0,
+            sigma_m: 0.3,
+            drift_m: 0.3,
+            quantum_deg: 1e-7,
+            speed_column: seed.is_multiple_of(2),
+            channel: Channel::None,
+        };
+        let o = measure(&case, "geometry_noisy_open");
+        assert_outcome(&case, &o, 0.025, 0.006, true);
     }
 }
 
