@@ -166,10 +166,16 @@ impl Estimate {
 
     /// How far across the line a fit of bandwidth `bandwidth_m` is sure of, m:
     /// [`WANDER_NOISES`] times its position noise, σ / √(ρ h) (the noise averaged over the
-    /// points within a bandwidth). [`straights_and_arcs`] cuts again a run that leaves the
-    /// fit by more.
-    pub fn wander_tolerance_m(&self, bandwidth_m: f64) -> f64 {
-        (WANDER_NOISES * self.noise_m / (self.points_per_m * bandwidth_m).sqrt()).max(MIN_WANDER_M)
+    /// points within a bandwidth), [`MIN_WANDER_M`] at least. [`straights_and_arcs`] cuts
+    /// again a run that leaves the fit by more. None for noise of the place (at most
+    /// [`PLACE_NOISE_MAX_M`]: a logger's rounding), whose run price is already at its
+    /// floor: there the check moved the sweep's 1e-6° circuits both ways (12 seeds: three
+    /// 0.5–1.1 % further off, one 0.9 % nearer).
+    pub fn wander_tolerance_m(&self, bandwidth_m: f64) -> Option<f64> {
+        (self.noise_m > PLACE_NOISE_MAX_M).then(|| {
+            (WANDER_NOISES * self.noise_m / (self.points_per_m * bandwidth_m).sqrt())
+                .max(MIN_WANDER_M)
+        })
     }
 
     /// One line for the user: what was chosen and why.
@@ -1448,10 +1454,10 @@ pub const LEAST_RUN_FLOOR_1PM2: f64 = 5e-4;
 /// too loose to see a bend).
 pub const WANDER_NOISES: f64 = 4.0;
 
-/// The least of [`Estimate::wander_tolerance_m`], m: a clean log's fit is sure to a few
-/// millimetres, but its runs leave it by centimetres where a step is put back from its
-/// spread, and cutting those again makes the corners' entries a staircase (the sweep's
-/// noise-free circuits: median 0.17 → 0.37 % with no floor).
+/// The least of [`Estimate::wander_tolerance_m`], m: runs leave even a sure fit by
+/// centimetres where a step is put back from its spread, and cutting those again makes
+/// the corners' entries a staircase (the sweep's noise-free circuits, checked with no
+/// floor: median 0.17 → 0.37 %).
 pub const MIN_WANDER_M: f64 = 0.1;
 
 /// The cost of one more run on a fitted line, in units of the curvature noise variance the
@@ -1630,7 +1636,7 @@ pub(crate) mod tests {
             e.bandwidth_m,
             e.bandwidth_m,
             e.run_floor_1pm2(e.bandwidth_m),
-            Some(e.wander_tolerance_m(e.bandwidth_m)),
+            e.wander_tolerance_m(e.bandwidth_m),
         );
         // The middle 10 m of each arc (at 40 + 4π ± 5 m and 2·40 + 12π ± 5 m from the start).
         let arc = std::f64::consts::PI * 8.0;

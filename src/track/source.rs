@@ -971,7 +971,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                         blur_m,
                                         blur_m,
                                         e.run_floor_1pm2(blur_m),
-                                        Some(e.wander_tolerance_m(blur_m)),
+                                        e.wander_tolerance_m(blur_m),
                                     )
                                 } else {
                                     t
@@ -981,7 +981,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                                 blur_m = Some((
                                     e.bandwidth_m,
                                     e.run_floor_1pm2(e.bandwidth_m),
-                                    Some(e.wander_tolerance_m(e.bandwidth_m)),
+                                    e.wander_tolerance_m(e.bandwidth_m),
                                 ));
                             }
                             refit = Some((e.wider_m.clone(), e.bandwidth_m));
