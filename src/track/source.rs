@@ -785,13 +785,122 @@ fn logged_track(
     ))
 }
 
+/// A log's distances (along its own fixes, from its first; the first `from_m` of them
+/// dropped by the circuit's join) laid on the built line: each of `fixes` (the points the
+/// line was built from, in order) is projected on the line, and each logged distance takes
+/// the projected distance of where it lies among them (one metre along the fixes is one
+/// along the line beyond them). Never decreasing. A noisy log's polyline is longer than the
+/// line it measures — σ 0.3 m at 25 Hz, half as long again — and its speeds read against
+/// their own distance drift off the line's.
+fn on_the_line_m(
+    distance_m: &[f64],
+    fixes: &[Point2<f64>],
+    from_m: f64,
+    track: &Track,
+) -> Vec<f64> {
+    let line = track.points();
+    let total_m = track.length_m();
+    if fixes.len() < 2 || line.len() < 2 || total_m.is_nan() || total_m <= 0.0 {
+        return distance_m.to_vec();
+    }
+    let closed = track.closed;
+    let segs = if closed { line.len() } else { line.len() - 1 };
+    let mut at_m = Vec::with_capacity(line.len() + 1);
+    at_m.push(0.0);
+    for e in &track.elements {
+        at_m.push(at_m.last().copied().unwrap_or(0.0) + e.length_m);
+    }
+    let project = |q: &Point2<f64>, j: usize| -> (f64, f64) {
+        let (a, b) = (line[j], line[(j + 1) % line.len()]);
+        let ab = b - a;
+        let l2 = ab.norm_squared();
+        let t = if l2 > 0.0 {
+            ((q - a).dot(&ab) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (
+            (a + ab * t - q).norm(),
+            at_m[j] + t * (at_m[j + 1] - at_m[j]),
+        )
+    };
+    // Each fix near where the last one was (a window of 30 m either way), the first
+    // anywhere.
+    let mean_m = total_m / segs as f64;
+    let reach = ((30.0 / mean_m).ceil() as usize).clamp(2, segs);
+    let mut along: Vec<f64> = Vec::with_capacity(fixes.len());
+    let mut j_last: Option<usize> = None;
+    let mut turns = 0.0;
+    for q in fixes {
+        let candidates: Vec<usize> = match j_last {
+            None => (0..segs).collect(),
+            Some(j) => (0..=2 * reach)
+                .filter_map(|k| {
+                    let i = j as isize + k as isize - reach as isize;
+                    if closed {
+                        Some(i.rem_euclid(segs as isize) as usize)
+                    } else {
+                        (0..segs as isize).contains(&i).then_some(i as usize)
+                    }
+                })
+                .collect(),
+        };
+        let Some((j, s_m)) = candidates
+            .into_iter()
+            .map(|j| (j, project(q, j)))
+            .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+            .map(|(j, (_, s_m))| (j, s_m))
+        else {
+            return distance_m.to_vec();
+        };
+        // A circuit's distance runs on past its length rather than back to 0 (and its
+        // first fix, at the start, is at 0, not at the length).
+        if along.is_empty() && closed && s_m > 0.5 * total_m {
+            turns -= total_m;
+        }
+        if let Some(&prev) = along.last() {
+            let here: f64 = s_m + turns;
+            if closed && here < prev - 0.5 * total_m {
+                turns += total_m;
+            }
+        }
+        along.push((s_m + turns).max(along.last().copied().unwrap_or(f64::NEG_INFINITY)));
+        j_last = Some(j);
+    }
+    // Where each fix lies along the fixes themselves, as the log counts.
+    let mut own_m = Vec::with_capacity(fixes.len());
+    own_m.push(from_m);
+    for w in fixes.windows(2) {
+        own_m.push(own_m.last().copied().unwrap_or(from_m) + (w[1] - w[0]).norm());
+    }
+    let n = fixes.len();
+    let mut out: Vec<f64> = distance_m
+        .iter()
+        .map(|&d| {
+            let k = own_m.partition_point(|&x| x <= d);
+            if k == 0 {
+                along[0] - (own_m[0] - d)
+            } else if k >= n {
+                along[n - 1] + (d - own_m[n - 1])
+            } else {
+                let f = (d - own_m[k - 1]) / (own_m[k] - own_m[k - 1]).max(1e-12);
+                along[k - 1] + f * (along[k] - along[k - 1])
+            }
+        })
+        .collect();
+    for i in 1..out.len() {
+        out[i] = out[i].max(out[i - 1]);
+    }
+    out
+}
+
 /// Smooth, resample and build the track (MODEL.md §2).
 pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
     let TrackSource {
         name,
         geometry,
         closed,
-        log,
+        mut log,
         mut notes,
         position_noise_m,
         surface,
@@ -926,6 +1035,9 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             let mut noise_note = None;
             let mut blur_m = None;
             let mut refit: Option<(Vec<Point2<f64>>, f64)> = None;
+            // The fixes the log's speeds were logged at, to lay those speeds on the built
+            // line's distance (a noisy log's polyline is longer than its line).
+            let fixes = log.as_ref().map(|_| (points.clone(), dropped_start_m));
             let smoothed = match p.smoothing {
                 Smoothing::Auto => {
                     let mut lines: Vec<&[Point2<f64>]> = vec![&points];
@@ -1124,6 +1236,9 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 }
                 None => track,
             };
+            if let (Some(log), Some((fixes, from_m))) = (log.as_mut(), fixes) {
+                log.distance_m = on_the_line_m(&log.distance_m, &fixes, from_m, &track);
+            }
             (track, resampled)
         }
         Geometry::Logged { .. } => unreachable!("turned into points above"),

@@ -906,6 +906,65 @@ fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
     }
 }
 
+/// A log's speeds lie on the built line where they were logged. The σ 0.3 m open course
+/// at 25 Hz of the test above (its speed column is the car's true speed): its polyline is
+/// longer than the course (each fix's noise adds to the path, most where the car is slow
+/// or stands), so before this build its speeds, read against their own distance, ran to
+/// 559 m on the line's 264 m and a corner's slow logged speed lay far from the corner. Now
+/// the log ends at the line's length (within 1 %), its distance never falls, and the
+/// logged speed is within 1 m/s RMS (0.38) of the speed the solver finds on the exact
+/// course at the same distance (the generator drove that profile).
+#[test]
+fn a_noisy_logs_speeds_are_laid_on_the_line_where_they_were_logged() {
+    let case = Case {
+        kind: Kind::Open,
+        seed: 1000,
+        rate_hz: 25.0,
+        sigma_m: 0.3,
+        drift_m: 0.3,
+        quantum_deg: 1e-7,
+        speed_column: true,
+        channel: Channel::None,
+    };
+    let g = generate(&case, "geometry_log_on_line");
+    let loaded = load(&g.path, &TrackOptions::default()).unwrap();
+    let track = &loaded.built.track;
+    let log = loaded.built.log.as_ref().expect("a speed column");
+    let last_m = log.distance_m[log.len() - 1];
+    assert!(
+        rel(last_m, track.length_m()) < 0.01,
+        "log ends at {last_m} m"
+    );
+    assert!(log.distance_m.windows(2).all(|w| w[1] >= w[0]));
+    let truth = exact(&g.spec, 0.5);
+    let lap = lapsim::simulate(&my20(), &truth, &run_options(false)).unwrap();
+    let scale = truth.length_m() / track.length_m();
+    let speed_at = |d_m: f64| {
+        let i = truth
+            .elements
+            .partition_point(|e| e.end_distance_m < d_m)
+            .min(truth.elements.len() - 1);
+        lap.elements[i].v_ave_mps
+    };
+    let moving: Vec<(f64, f64)> = log
+        .distance_m
+        .iter()
+        .zip(&log.speed_mps)
+        .filter(|(_, &v)| v > 1.0)
+        .map(|(&d, &v)| (d * scale, v))
+        .collect();
+    let rms = (moving
+        .iter()
+        .map(|&(d, v)| (v - speed_at(d)).powi(2))
+        .sum::<f64>()
+        / moving.len() as f64)
+        .sqrt();
+    assert!(
+        rms < 1.0,
+        "logged against simulated speed: {rms:.2} m/s RMS"
+    );
+}
+
 /// Noise-free logs at 5 Hz (a fix every 3 m or so, rounded to 1e-7°): the points are far
 /// apart for their noise, so the fit follows them instead of holding its bandwidth at one
 /// and a half spacings, which spread an open course's corners (−3.25, +0.18, −2.72 and
