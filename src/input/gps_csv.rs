@@ -1075,16 +1075,27 @@ fn lap_list(lengths_m: &[f64], complete: &[usize]) -> String {
     if n <= LISTED_LAPS {
         return (0..n).map(item).collect::<Vec<_>>().join(", ");
     }
-    let (lo, hi) = lengths_m
+    // The spread of the complete laps' lengths (an out-lap or in-lap is partial and short).
+    let spread: Vec<f64> = if complete.is_empty() {
+        lengths_m.to_vec()
+    } else {
+        complete.iter().map(|&i| lengths_m[i]).collect()
+    };
+    let (lo, hi) = spread
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| {
             (a.min(l), b.max(l))
         });
     format!(
-        "{}, … {} (complete laps {} of {n}, lengths {lo:.1}–{hi:.1} m; --lap N picks one)",
+        "{}, … {} (complete laps {} of {n}, {} {lo:.1}–{hi:.1} m; --lap N picks one)",
         (0..3).map(item).collect::<Vec<_>>().join(", "),
         item(n - 1),
         complete.len(),
+        if complete.is_empty() {
+            "lengths"
+        } else {
+            "their lengths"
+        },
     )
 }
 
@@ -1103,7 +1114,7 @@ mod tests {
         assert_eq!(
             note,
             "1: 620.0 m, 2: 621.0 m, 3: 622.0 m, … 249: 100.0 m (incomplete) \
-             (complete laps 248 of 249, lengths 100.0–626.0 m; --lap N picks one)"
+             (complete laps 248 of 249, their lengths 620.0–626.0 m; --lap N picks one)"
         );
     }
 

@@ -77,7 +77,8 @@ pub const MIN_BANDWIDTH_M: f64 = 0.5;
 /// RTK, a surveyed line, and GPS of σ 0.3 m (on the sweep's σ 0.3 m logs the fit's
 /// curvature noise, taken as corners, made open courses 5 % slow in median, 1.5 % cut;
 /// at σ 1 and 2 m cutting made circuits faster than the truth, median 3.1 → 3.7 and
-/// 3.1 → 4.4 %, so those are left as fitted).
+/// 3.1 → 4.4 %, so those are left as fitted). Nothing was measured between: 0.5 m is a
+/// boundary between the two, not a finding.
 pub const SHARPEN_MAX_NOISE_M: f64 = 0.5;
 
 /// Narrowest blur assumed of a line used as it is (the spline through its points), m.
@@ -1052,11 +1053,14 @@ pub fn implausible(
 /// between two others is merged into one of them ([`merge_transitions`]); each run takes
 /// the mean of its core (its ends, within the blur of a neighbour, left out), and the step
 /// between two runs is placed where it keeps the turning of the stretch between their
-/// cores. A run's turning and the whole line's are kept, the length is unchanged, and a
-/// change of curvature slower than the blur (a clothoid) is kept as a staircase of runs.
-/// With `within_m` (a fit's [`Estimate::wander_tolerance_m`]), a run whose line leaves
+/// cores. A run's turning and the whole line's are kept (but where a step's place is
+/// clamped between its cores: on a 20 km course of 40 000 elements the whole turning
+/// moves by 1e-4 rad, 2e-3 rad with `within_m`, whose short runs clamp more), the length
+/// is unchanged, and a change of curvature slower than the blur (a clothoid) is kept as a
+/// staircase of runs. With `within_m` (a fit's [`Estimate::wander_tolerance_m`]), a run whose line leaves
 /// the given one by more than that across it ([`wandering_runs`]: a bend priced out and
-/// averaged into a straight) is cut again at a quarter of the price, up to four times.
+/// averaged into a straight) is cut again at a quarter of the price, then a sixteenth, …,
+/// four rounds at most, the new cuts on a blurred ramp merged as the first ones are.
 pub fn straights_and_arcs(
     track: &super::Track,
     blur_m: f64,
@@ -1167,7 +1171,7 @@ pub fn straights_and_arcs(
         return track.clone();
     };
     merge_transitions(&mut cuts, &s, &t, TRANSITION_BLURS * blur_m);
-    if cuts.len() < 3 {
+    if cuts.len() < 3 && within_m.is_none() {
         return track.clone();
     }
     // Turning from the (rotated) start to x, exact within elements; x may pass the end on
@@ -1230,7 +1234,7 @@ pub fn straights_and_arcs(
     let (mut ends, mut value) = model(&cuts);
     // Where the runs' line leaves the line it was cut from by more than `within_m` across
     // it (a bend averaged into a straight), that run is cut again at a quarter of the
-    // price, up to four times.
+    // price, then a sixteenth, …, four rounds at most.
     if let Some(tol_m) = within_m {
         let mut price = beta;
         for _ in 0..4 {
@@ -1239,9 +1243,11 @@ pub fn straights_and_arcs(
                 break;
             }
             price *= 0.25;
+            let mut is_wide = vec![false; cuts.len()];
+            wide.iter().for_each(|&j| is_wide[j] = true);
             let mut next: Vec<usize> = Vec::with_capacity(cuts.len());
             for j in 0..cuts.len() - 1 {
-                let sub = if wide.contains(&j) {
+                let sub = if is_wide[j] {
                     partition(cuts[j], cuts[j + 1], price)
                 } else {
                     None
@@ -1252,14 +1258,20 @@ pub fn straights_and_arcs(
                 }
             }
             next.push(n);
-            if next.len() == cuts.len() {
-                break;
+            // (A cut at the lower price on a blurred ramp is a piece of the spread step,
+            // as in the first partition; where nothing new is kept, the next round tries
+            // a lower price still.)
+            merge_transitions(&mut next, &s, &t, TRANSITION_BLURS * blur_m);
+            if next != cuts {
+                cuts = next;
+                (ends, value) = model(&cuts);
             }
-            cuts = next;
-            (ends, value) = model(&cuts);
         }
     }
     let m = value.len();
+    if m < 2 {
+        return track.clone();
+    }
     // (distance along the original line where a run begins, its curvature)
     let mut starts: Vec<(f64, f64)> = Vec::with_capacity(m);
     for (j, &v) in value.iter().enumerate() {
@@ -1879,6 +1891,43 @@ pub(crate) mod tests {
             .iter()
             .filter(|e| e.end_distance_m < 55.0)
             .all(|e| e.curvature_1pm > 0.02 || e.curvature_1pm.abs() < 0.005));
+        // The corner's entry is one step, not a terrace left by the cut at the lower price
+        // on its blurred ramp.
+        assert!(
+            back.elements
+                .iter()
+                .filter(|e| e.end_distance_m > 60.0 && e.end_distance_m < 70.0)
+                .all(|e| e.curvature_1pm < 0.005 || e.curvature_1pm > 0.09),
+            "a terrace at the corner's entry"
+        );
+        // A line the first cut leaves as one run is checked too: a 1.1° bend (2 m at
+        // R 100 m) alone on a 120 m straight, 0.15 m off it at its middle if averaged in.
+        let alone = blurred(
+            |s: f64| {
+                if (60.0..62.0).contains(&s) {
+                    1.0 / 100.0
+                } else {
+                    0.0
+                }
+            },
+            120.0,
+            0.9,
+            0.0015,
+        );
+        let one = straights_and_arcs(&alone, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, None);
+        let found = straights_and_arcs(&alone, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, Some(0.1));
+        let peak = |t: &crate::track::Track| {
+            t.elements
+                .iter()
+                .map(|e| e.curvature_1pm)
+                .fold(0.0, f64::max)
+        };
+        assert!(peak(&one) < 0.01, "R {:.1} m", 1.0 / peak(&one));
+        assert!(
+            peak(&found) * 100.0 > 0.7 && peak(&found) * 100.0 < 1.05,
+            "R {:.1} m",
+            1.0 / peak(&found)
+        );
     }
 
     #[test]

@@ -726,7 +726,7 @@ fn gps_accuracy_sweep() {
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
     // driven; it covers 97 % (155 of 160 at 4 seeds), missing on two clean circuits
     // rounded to 1e-6°, one 5 Hz noise-free circuit (its corners have two or three
-    // points) and two σ 0.3 m circuits (fast by 3.7–3.8 %, bars of 2.8–3.0 %).
+    // points) and two σ 0.3 m circuits (fast by 3.6–3.8 %, bars of 2.4–2.8 %).
     let driven: Vec<&Outcome> = r
         .iter()
         .map(|x| &x.1)
@@ -805,7 +805,9 @@ fn circuit(seed: u64, sigma_m: f64, drift_m: f64) -> Case {
 
 /// Three laps at 10 Hz, noise-free to σ = 1 m with a drift, at the default settings:
 /// within issue 13's 0.5 % noise-free (measured −0.01 and +0.17 %), 4 and 5 % at σ 0.3 and
-/// 1 m (measured −3.1 and −0.7 %, and 1.4–3.1 %; it asks 1 and 2 %: not reached), its
+/// 1 m (measured −3.0 and −0.7 %, and 1.4–3.1 %; it asks 1 and 2 %: not reached; at
+/// σ 0.3 m, seed 1000 is −4.8 % where a bend averaged into a straight is not cut back
+/// out, `straights_and_arcs`' `within_m`), its
 /// length within 0.5 %, never refused, and the reported geometry error bar covers the
 /// error. (Before the estimator these logs were +190 % at σ = 0.3 m and refused at
 /// σ = 1 m.)
@@ -887,7 +889,9 @@ fn gps_open_courses_come_out_near_the_true_lap() {
 /// the fit leaves curvature noise of about 0.06 /m, which the car, driven on it as it
 /// was, took for corners all along its straights (+14.3, +6.3, +5.0, +3.1 %). Cut into
 /// straights and arcs (now up to σ = 0.5 m), they are +1.9, +1.7, +1.0, −0.1 %: within
-/// 2.5 % here (issue 13 asks 1 %: two of four reach it), the error bar covering.
+/// 2.5 % here (issue 13 asks 1 %: two of four reach it), the error bar covering. (This
+/// holds the threshold; the check that cuts an averaged bend back out is held by
+/// `gps_circuits_of_three_laps_come_out_near_the_true_lap`.)
 #[test]
 fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
     for seed in 1000..1004 {
