@@ -1784,15 +1784,9 @@ pub(crate) mod tests {
         crate::track::Track::from_curvature("blurred", &d, &k, length_m, false, 0.5).unwrap()
     }
 
-    #[test]
-    fn straights_and_arcs_keep_a_short_gentle_bend() {
-        // A 7° bend at R 25 m (3 m of arc) between straights, then an R 10 m corner, as a
-        // 0.9 m fit of a clean log leaves them (with a ripple of 0.0015 /m): at the floor of
-        // a fit held at its narrowest bandwidth the bend is a run of its own over about its
-        // length, its radius up to 20 % wide (a run this short takes its value from a core
-        // still under the blur: R 28.6 m here); at a map's floor it is averaged into the
-        // straights around it and the car would take it flat out (seed 1001 of the GPS
-        // sweep, `geometry::gps_circuits_of_three_laps_come_out_near_the_true_lap`).
+    /// A 7° bend at R 25 m (35–38 m) between straights, then an R 10 m corner (70–80 m),
+    /// under a 0.9 m blur with a ripple of 0.0015 /m.
+    fn bend_then_corner() -> crate::track::Track {
         let line = |s: f64| {
             if (35.0..38.0).contains(&s) {
                 1.0 / 25.0
@@ -1802,7 +1796,19 @@ pub(crate) mod tests {
                 0.0
             }
         };
-        let track = blurred(line, 100.0, 0.9, 0.0015);
+        blurred(line, 100.0, 0.9, 0.0015)
+    }
+
+    #[test]
+    fn straights_and_arcs_keep_a_short_gentle_bend() {
+        // A 7° bend at R 25 m (3 m of arc) between straights, then an R 10 m corner, as a
+        // 0.9 m fit of a clean log leaves them (with a ripple of 0.0015 /m): at the floor of
+        // a fit held at its narrowest bandwidth the bend is a run of its own over about its
+        // length, its radius up to 20 % wide (a run this short takes its value from a core
+        // still under the blur: R 28.6 m here); at a map's floor it is averaged into the
+        // straights around it and the car would take it flat out (seed 1001 of the GPS
+        // sweep, `geometry::gps_circuits_of_three_laps_come_out_near_the_true_lap`).
+        let track = bend_then_corner();
         let bend = |t: &crate::track::Track| -> f64 {
             t.elements
                 .iter()
@@ -1846,16 +1852,7 @@ pub(crate) mod tests {
         // 0.12 rad × 35 m / 8 = 0.5 m across. Told the fit is sure to 0.1 m, the run that
         // swallowed it is cut again and the bend is a run of its own where it was; the
         // straights stay straight and the R 10 m corner is as it was.
-        let line = |s: f64| {
-            if (35.0..38.0).contains(&s) {
-                1.0 / 25.0
-            } else if (70.0..80.0).contains(&s) {
-                0.1
-            } else {
-                0.0
-            }
-        };
-        let track = blurred(line, 100.0, 0.9, 0.0015);
+        let track = bend_then_corner();
         let lost = straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, None);
         let back = straights_and_arcs(&track, 0.9, 0.9, MAP_RUN_FLOOR_1PM2, Some(0.1));
         let bend = |t: &crate::track::Track| -> (f64, f64) {
