@@ -790,8 +790,8 @@ fn logged_track(
 /// line was built from, in order) is projected on the line, and each logged distance takes
 /// the projected distance of where it lies among them (one metre along the fixes is one
 /// along the line beyond them). Never decreasing. A noisy log's polyline is longer than the
-/// line it measures — σ 0.3 m at 25 Hz, half as long again — and its speeds read against
-/// their own distance drift off the line's.
+/// line it measures — σ 0.3 m at 25 Hz with a standstill at each end: 559 m of fixes on a
+/// 264 m course — and its speeds read against their own distance drift off the line's.
 fn on_the_line_m(
     distance_m: &[f64],
     fixes: &[Point2<f64>],

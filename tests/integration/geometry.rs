@@ -894,17 +894,8 @@ fn gps_open_courses_come_out_near_the_true_lap() {
 /// `gps_circuits_of_three_laps_come_out_near_the_true_lap`.)
 #[test]
 fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
-    for seed in 1000..1004 {
-        let case = Case {
-            kind: Kind::Open,
-            seed,
-            rate_hz: 25.0,
-            sigma_m: 0.3,
-            drift_m: 0.3,
-            quantum_deg: 1e-7,
-            speed_column: seed.is_multiple_of(2),
-            channel: Channel::None,
-        };
+    for seed in 0..4 {
+        let case = sweep_case(Kind::Open, seed, 25.0, (0.3, 0.3, 1e-7));
         let o = measure(&case, "geometry_noisy_open");
         assert_outcome(&case, &o, 0.025, 0.006, true);
     }
@@ -920,16 +911,8 @@ fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
 /// course at the same distance (the generator drove that profile).
 #[test]
 fn a_noisy_logs_speeds_are_laid_on_the_line_where_they_were_logged() {
-    let case = Case {
-        kind: Kind::Open,
-        seed: 1000,
-        rate_hz: 25.0,
-        sigma_m: 0.3,
-        drift_m: 0.3,
-        quantum_deg: 1e-7,
-        speed_column: true,
-        channel: Channel::None,
-    };
+    let case = sweep_case(Kind::Open, 0, 25.0, (0.3, 0.3, 1e-7));
+    assert!(case.speed_column);
     let g = generate(&case, "geometry_log_on_line");
     let loaded = load(&g.path, &TrackOptions::default()).unwrap();
     let track = &loaded.built.track;
