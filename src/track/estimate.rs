@@ -1239,15 +1239,13 @@ pub fn straights_and_arcs(
         let mut price = beta;
         for _ in 0..4 {
             let wide = wandering_runs(&s, &t, &cuts, &ends, &value, closed, total_m, tol_m);
-            if wide.is_empty() {
+            if !wide.contains(&true) {
                 break;
             }
             price *= 0.25;
-            let mut is_wide = vec![false; cuts.len()];
-            wide.iter().for_each(|&j| is_wide[j] = true);
             let mut next: Vec<usize> = Vec::with_capacity(cuts.len());
             for j in 0..cuts.len() - 1 {
-                let sub = if is_wide[j] {
+                let sub = if wide[j] {
                     partition(cuts[j], cuts[j + 1], price)
                 } else {
                     None
@@ -1342,7 +1340,7 @@ pub fn straights_and_arcs(
     }
 }
 
-/// The runs (by index) whose line leaves the line they were cut from by more than
+/// Whether each run's line leaves the line it was cut from by more than
 /// `tol_m` across it: the turning's difference integrated along the run (the offset
 /// across the line, to first order), less its straight-line trend (a run's ends may sit
 /// off as a whole). A bend averaged into a straight sets it off by metres; noise the fit
@@ -1357,7 +1355,7 @@ fn wandering_runs(
     closed: bool,
     total_m: f64,
     tol_m: f64,
-) -> Vec<usize> {
+) -> Vec<bool> {
     let m = value.len();
     let model_at = |x: f64| -> f64 {
         let r = ends.partition_point(|&e| e <= x);
@@ -1369,7 +1367,7 @@ fn wandering_runs(
             value[r]
         }
     };
-    let mut out = Vec::new();
+    let mut out = vec![false; cuts.len() - 1];
     for j in 0..cuts.len() - 1 {
         let (lo, hi) = (cuts[j], cuts[j + 1]);
         if hi - lo < 3 {
@@ -1401,9 +1399,7 @@ fn wandering_runs(
             .iter()
             .map(|p| (p.1 - ym - slope * (p.0 - xm)).abs())
             .fold(0.0, f64::max);
-        if worst > tol_m {
-            out.push(j);
-        }
+        out[j] = worst > tol_m;
     }
     out
 }

@@ -787,85 +787,39 @@ fn logged_track(
 
 /// A log's distances (along its own fixes, from its first; the first `from_m` of them
 /// dropped by the circuit's join) laid on the built line: each of `fixes` (the points the
-/// line was built from, in order) is projected on the line, and each logged distance takes
-/// the projected distance of where it lies among them (one metre along the fixes is one
-/// along the line beyond them). Never decreasing. A noisy log's polyline is longer than the
-/// line it measures — σ 0.3 m at 25 Hz with a standstill at each end: 559 m of fixes on a
-/// 264 m course — and its speeds read against their own distance drift off the line's.
+/// line was built from, in order) is projected on the line
+/// ([`super::surface::distances_along`]), and each logged distance takes the projected
+/// distance of where it lies among them (one metre along the fixes is one along the line
+/// beyond them). Never decreasing. A noisy log's polyline is longer than the line it
+/// measures — σ 0.3 m at 25 Hz with a standstill at each end: 559 m of fixes on a 264 m
+/// course — and its speeds read against their own distance drift off the line's.
 fn on_the_line_m(
     distance_m: &[f64],
     fixes: &[Point2<f64>],
     from_m: f64,
     track: &Track,
 ) -> Vec<f64> {
-    let line = track.points();
     let total_m = track.length_m();
-    if fixes.len() < 2 || line.len() < 2 || total_m.is_nan() || total_m <= 0.0 {
+    if fixes.len() < 2 || track.elements.is_empty() || total_m.is_nan() || total_m <= 0.0 {
         return distance_m.to_vec();
     }
     let closed = track.closed;
-    let segs = if closed { line.len() } else { line.len() - 1 };
-    let mut at_m = Vec::with_capacity(line.len() + 1);
-    at_m.push(0.0);
-    for e in &track.elements {
-        at_m.push(at_m.last().copied().unwrap_or(0.0) + e.length_m);
-    }
-    let project = |q: &Point2<f64>, j: usize| -> (f64, f64) {
-        let (a, b) = (line[j], line[(j + 1) % line.len()]);
-        let ab = b - a;
-        let l2 = ab.norm_squared();
-        let t = if l2 > 0.0 {
-            ((q - a).dot(&ab) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        (
-            (a + ab * t - q).norm(),
-            at_m[j] + t * (at_m[j + 1] - at_m[j]),
-        )
-    };
-    // Each fix near where the last one was (a window of 30 m either way), the first
-    // anywhere.
-    let mean_m = total_m / segs as f64;
-    let reach = ((30.0 / mean_m).ceil() as usize).clamp(2, segs);
-    let mut along: Vec<f64> = Vec::with_capacity(fixes.len());
-    let mut j_last: Option<usize> = None;
+    let n = fixes.len();
+    // A circuit's distance runs on past its length rather than back to 0 (its first fix,
+    // at the start, at 0, not at the length); a fix beyond an open line's end is at it.
+    let mut along: Vec<f64> = Vec::with_capacity(n);
     let mut turns = 0.0;
-    for q in fixes {
-        let candidates: Vec<usize> = match j_last {
-            None => (0..segs).collect(),
-            Some(j) => (0..=2 * reach)
-                .filter_map(|k| {
-                    let i = j as isize + k as isize - reach as isize;
-                    if closed {
-                        Some(i.rem_euclid(segs as isize) as usize)
-                    } else {
-                        (0..segs as isize).contains(&i).then_some(i as usize)
-                    }
-                })
-                .collect(),
-        };
-        let Some((j, s_m)) = candidates
-            .into_iter()
-            .map(|j| (j, project(q, j)))
-            .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
-            .map(|(j, (_, s_m))| (j, s_m))
-        else {
-            return distance_m.to_vec();
-        };
-        // A circuit's distance runs on past its length rather than back to 0 (and its
-        // first fix, at the start, is at 0, not at the length).
-        if along.is_empty() && closed && s_m > 0.5 * total_m {
-            turns -= total_m;
-        }
-        if let Some(&prev) = along.last() {
-            let here: f64 = s_m + turns;
-            if closed && here < prev - 0.5 * total_m {
-                turns += total_m;
-            }
+    for (i, d) in super::surface::distances_along(track, fixes)
+        .into_iter()
+        .enumerate()
+    {
+        let s_m = d.unwrap_or(if 2 * i < n { 0.0 } else { total_m });
+        match along.last().copied() {
+            None if closed && s_m > 0.5 * total_m => turns -= total_m,
+            Some(prev) if closed && s_m + turns < prev - 0.5 * total_m => turns += total_m,
+            _ => {}
         }
         along.push((s_m + turns).max(along.last().copied().unwrap_or(f64::NEG_INFINITY)));
-        j_last = Some(j);
     }
     // Where each fix lies along the fixes themselves, as the log counts.
     let mut own_m = Vec::with_capacity(fixes.len());
@@ -873,7 +827,6 @@ fn on_the_line_m(
     for w in fixes.windows(2) {
         own_m.push(own_m.last().copied().unwrap_or(from_m) + (w[1] - w[0]).norm());
     }
-    let n = fixes.len();
     let mut out: Vec<f64> = distance_m
         .iter()
         .map(|&d| {
