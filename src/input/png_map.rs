@@ -8,7 +8,7 @@ use super::tracks::{
     check_color_tolerance, named, processing, Loaded, MapImage, Scale, TrackOptions,
 };
 use crate::error::{Error, Result};
-use crate::track::estimate::{straights_and_arcs, MAP_RUN_FLOOR_1PM2};
+use crate::track::estimate::{map_wander_tolerance_m, straights_and_arcs, MAP_RUN_FLOOR_1PM2};
 use crate::track::raster::{self, Image, RasterOptions};
 use crate::track::resample::{length_m, resample_spline};
 use crate::track::smooth::gaussian;
@@ -188,8 +188,13 @@ pub fn from_bytes(
             // Runs of at least twice the blur (measured on the 302 maps of
             // examples/map_accuracy.rs: within 1 % 216 -> 250, median 0.57 % -> 0.17 %,
             // against runs of one blur; shorter runs can leave a terrace beside a step).
-            built.track =
-                straights_and_arcs(&built.track, blur_m, 2.0 * blur_m, MAP_RUN_FLOOR_1PM2, None);
+            built.track = straights_and_arcs(
+                &built.track,
+                blur_m,
+                2.0 * blur_m,
+                MAP_RUN_FLOOR_1PM2,
+                Some(map_wander_tolerance_m(m_per_px)),
+            );
         }
         Ok(built)
     };
@@ -235,7 +240,7 @@ pub fn from_bytes(
                 wider_blur_m,
                 2.0 * wider_blur_m,
                 MAP_RUN_FLOOR_1PM2,
-                None,
+                Some(map_wander_tolerance_m(m_per_px)),
             )
         });
         built.fit = Some(GeometryFit {

@@ -1051,13 +1051,15 @@ pub fn implausible(
 /// course map, [`Estimate::run_floor_1pm2`] for a fit, [`LEAST_RUN_FLOOR_1PM2`] for a clean
 /// line — runs no shorter than `min_run_m`: the blur, or more); a short run on the ramp
 /// between two others is merged into one of them ([`merge_transitions`]); each run takes
-/// the mean of its core (its ends, within the blur of a neighbour, left out), and the step
+/// the mean of its core (its ends, within the blur of a neighbour or a ramp merged into
+/// it, left out), and the step
 /// between two runs is placed where it keeps the turning of the stretch between their
 /// cores. A run's turning and the whole line's are kept (but where a step's place is
 /// clamped between its cores: on a 20 km course of 40 000 elements the whole turning
 /// moves by 1e-4 rad, 2e-3 rad with `within_m`, whose short runs clamp more), the length
 /// is unchanged, and a change of curvature slower than the blur (a clothoid) is kept as a
-/// staircase of runs. With `within_m` (a fit's [`Estimate::wander_tolerance_m`]), a run whose line leaves
+/// staircase of runs. With `within_m` (a fit's [`Estimate::wander_tolerance_m`], a
+/// course map's [`map_wander_tolerance_m`]), a run whose line leaves
 /// the given one by more than that across it ([`wandering_runs`]: a bend priced out and
 /// averaged into a straight) is cut again at a quarter of the price, then a sixteenth, …,
 /// four rounds at most, the new cuts on a blurred ramp merged as the first ones are.
@@ -1170,7 +1172,12 @@ pub fn straights_and_arcs(
     let Some(mut cuts) = partition(0, n, beta) else {
         return track.clone();
     };
-    merge_transitions(&mut cuts, &s, &t, TRANSITION_BLURS * blur_m);
+    // (A run on the ramp is at least `min_run_m` long: on a course map, whose runs are two
+    // blurs, a window of two blurs would merge none.)
+    let ramp_m = (TRANSITION_BLURS * blur_m).max(TRANSITION_RUNS * min_run_m);
+    // Per run, the ramp merged into its start and its end, m.
+    let mut pads = vec![[0.0; 2]; cuts.len() - 1];
+    merge_transitions(&mut cuts, &mut pads, &s, &t, ramp_m);
     if cuts.len() < 3 && within_m.is_none() {
         return track.clone();
     }
@@ -1189,14 +1196,17 @@ pub fn straights_and_arcs(
     };
     // Each run's curvature and where it ends (rotated distance; a circuit's last ends past
     // the length), from the cuts.
-    let model = |cuts: &[usize]| -> (Vec<f64>, Vec<f64>) {
+    let model = |cuts: &[usize], pads: &[[f64; 2]]| -> (Vec<f64>, Vec<f64>) {
         let runs: Vec<(f64, f64)> = cuts.windows(2).map(|w| (s[w[0]], s[w[1]])).collect();
         let m = runs.len();
         let excl = |j: usize, at_start: bool| -> f64 {
             if !closed && ((at_start && j == 0) || (!at_start && j == m - 1)) {
                 0.0
             } else {
-                blur_m.min(0.25 * (runs[j].1 - runs[j].0))
+                // (Or the ramp merged into it there: the ramp's mean is the spread step's,
+                // and left in the core it bent a course map's 40 m straight to R 440 m.)
+                let ramp_m = pads[j][usize::from(!at_start)];
+                blur_m.max(ramp_m).min(0.25 * (runs[j].1 - runs[j].0))
             }
         };
         let core: Vec<(f64, f64)> = (0..m)
@@ -1231,7 +1241,7 @@ pub fn straights_and_arcs(
             .collect();
         (ends, value)
     };
-    let (mut ends, mut value) = model(&cuts);
+    let (mut ends, mut value) = model(&cuts, &pads);
     // Where the runs' line leaves the line it was cut from by more than `within_m` across
     // it (a bend averaged into a straight), that run is cut again at a quarter of the
     // price, then a sixteenth, …, four rounds at most.
@@ -1244,6 +1254,7 @@ pub fn straights_and_arcs(
             }
             price *= 0.25;
             let mut next: Vec<usize> = Vec::with_capacity(cuts.len());
+            let mut next_pads: Vec<[f64; 2]> = Vec::with_capacity(cuts.len());
             for j in 0..cuts.len() - 1 {
                 let sub = if wide[j] {
                     partition(cuts[j], cuts[j + 1], price)
@@ -1251,18 +1262,30 @@ pub fn straights_and_arcs(
                     None
                 };
                 match sub {
-                    Some(sub) => next.extend_from_slice(&sub[..sub.len() - 1]),
-                    None => next.push(cuts[j]),
+                    Some(sub) => {
+                        // (The run's merged ramps stay at its first and last pieces.)
+                        let first = next_pads.len();
+                        next.extend_from_slice(&sub[..sub.len() - 1]);
+                        next_pads.resize(first + sub.len() - 1, [0.0; 2]);
+                        next_pads[first][0] = pads[j][0];
+                        let last = next_pads.len() - 1;
+                        next_pads[last][1] = pads[j][1];
+                    }
+                    None => {
+                        next.push(cuts[j]);
+                        next_pads.push(pads[j]);
+                    }
                 }
             }
             next.push(n);
             // (A cut at the lower price on a blurred ramp is a piece of the spread step,
             // as in the first partition; where nothing new is kept, the next round tries
             // a lower price still.)
-            merge_transitions(&mut next, &s, &t, TRANSITION_BLURS * blur_m);
+            merge_transitions(&mut next, &mut next_pads, &s, &t, ramp_m);
             if next != cuts {
                 cuts = next;
-                (ends, value) = model(&cuts);
+                pads = next_pads;
+                (ends, value) = model(&cuts, &pads);
             }
         }
     }
@@ -1408,6 +1431,13 @@ fn wandering_runs(
 /// piece of the spread step between them, not a run of its own (see [`merge_transitions`]).
 const TRANSITION_BLURS: f64 = 2.0;
 
+/// … or shorter than this many of the least run length, where that is longer (a course
+/// map's runs of two blurs): the DP can find a ramp run of just the least length, which a
+/// window of two blurs would keep. Measured on the 302 maps of `examples/map_accuracy.rs`:
+/// laps within 0.5 % at ≤ 0.2 m/px 214 → 231 of 248 (the R 4.6 m ovals −1.0…−1.9 % →
+/// −0.4…+0.1 %); 1.25 and 1.75 are alike (230, 228), 2 is worse (227).
+const TRANSITION_RUNS: f64 = 1.5;
+
 /// Merge into a neighbour each run (between `cuts`, indices into the prefix sums of
 /// length `s` and turning `t`) shorter than `within_m` whose mean curvature lies between
 /// its two neighbours': a blurred step of curvature is a ramp about two blurs wide, and
@@ -1415,12 +1445,19 @@ const TRANSITION_BLURS: f64 = 2.0;
 /// (the corner's entry is then faster than the truth). The step between the merged
 /// neighbours is placed by the turning as any other. The line's first and last runs stay
 /// (on a circuit, a ramp at the seam is not merged: the seam is at the straightest place).
-/// On a course map, whose runs are at least two blurs long, it never applies.
-fn merge_transitions(cuts: &mut Vec<usize>, s: &[f64], t: &[f64], within_m: f64) {
+/// `pads` holds, per run, the length of ramp merged into its start and into its end, m,
+/// which its core then leaves out.
+fn merge_transitions(
+    cuts: &mut Vec<usize>,
+    pads: &mut Vec<[f64; 2]>,
+    s: &[f64],
+    t: &[f64],
+    within_m: f64,
+) {
     let value = |c: &[usize], j: usize| (t[c[j + 1]] - t[c[j]]) / (s[c[j + 1]] - s[c[j]]);
     loop {
         let m = cuts.len() - 1;
-        let mut best: Option<(f64, usize)> = None;
+        let mut best: Option<(f64, usize, usize)> = None;
         for j in 1..m.saturating_sub(1) {
             let len = s[cuts[j + 1]] - s[cuts[j]];
             let (a, v, b) = (value(cuts, j - 1), value(cuts, j), value(cuts, j + 1));
@@ -1431,11 +1468,20 @@ fn merge_transitions(cuts: &mut Vec<usize>, s: &[f64], t: &[f64], within_m: f64)
                 } else {
                     j + 1
                 };
-                best = Some((len, cut));
+                best = Some((len, j, cut));
             }
         }
         match best {
-            Some((_, cut)) => {
+            Some((len, j, cut)) => {
+                // The ramp (run j) joins run j − 1 (cut j goes) or run j + 1 (cut j + 1
+                // goes): it is that run's end or start now, left out of its core with the
+                // ramp that run already held there.
+                if cut == j {
+                    pads[j - 1][1] += len;
+                } else {
+                    pads[j + 1][0] += len;
+                }
+                pads.remove(j);
                 cuts.remove(cut);
             }
             None => return,
@@ -1451,6 +1497,22 @@ const RUN_COST: f64 = 8.0;
 /// is not worth its own. (The pixel staircase leaves a ripple the running median does not
 /// see; measured on the maps of `examples/map_accuracy.rs`.)
 pub const MAP_RUN_FLOOR_1PM2: f64 = 2e-3;
+
+/// How far a course map's runs of straights and arcs may leave its extracted line across
+/// it before a run is cut again ([`straights_and_arcs`]' `within_m`): 0.2 m, or a pixel
+/// where that is more. The map's floor prices out a short straight between two arcs
+/// turning the same way (5.6 m between R 22 and R 18 m, made one R 24 m arc of 40 m:
+/// −0.8 % on the lap), which leaves the line by a few tenths of a metre. Measured on the
+/// 302 maps of `examples/map_accuracy.rs`: laps within 0.5 % at ≤ 0.2 m/px 235 → 238 of
+/// 248, within 1 % 288 → 291 of 302; 0.15 and 0.3 m alike (238, 237); without the pixel
+/// floor 0.5 m/px maps lose their tightest radius (within 5 %: 44 → 40 of 54), and
+/// 0.1 m or less takes the pixel staircase for bends.
+pub fn map_wander_tolerance_m(m_per_px: f64) -> f64 {
+    MAP_WANDER_M.max(m_per_px)
+}
+
+/// See [`map_wander_tolerance_m`].
+const MAP_WANDER_M: f64 = 0.2;
 
 /// The least cost of one more run on a fitted or clean line, 1/m² (times the blur): an
 /// R 25 m bend of 3 m (7°) beside straights is worth its own run (under the map's floor it
@@ -1946,6 +2008,110 @@ pub(crate) mod tests {
                 e.end_distance_m
             );
         }
+    }
+
+    #[test]
+    fn a_course_maps_blurred_corner_keeps_no_ramp_at_its_entry() {
+        // An R 4.6 m half turn (14.45 m) between straights of 30 and 45.55 m under a 1 m
+        // blur, cut as a course map's line is (runs of at least two blurs, the map's
+        // floor): a run of just two blurs can sit on the ramp, and before the merge window
+        // was widened past the least run the entry kept 0.5 m at R 9 m.
+        // Every element is straight or the arc's (within 10 %: the core's mean under
+        // this plain Gaussian's tails is 5 % low; a map's twiced kernel has none), and
+        // the arc keeps the half turn.
+        let arc_1pm = 1.0 / 4.6;
+        let half_turn = std::f64::consts::PI * 4.6;
+        let corner = |s: f64| {
+            if (30.0..30.0 + half_turn).contains(&s) {
+                arc_1pm
+            } else {
+                0.0
+            }
+        };
+        let track = blurred(corner, 90.0, 1.0, 0.0);
+        let sharp = straights_and_arcs(&track, 1.0, 2.0, MAP_RUN_FLOOR_1PM2, None);
+        let (mut arc_m, mut arc_rad) = (0.0, 0.0);
+        for e in &sharp.elements {
+            assert!(
+                e.curvature_1pm.abs() < 0.003 || (e.curvature_1pm / arc_1pm - 1.0).abs() < 0.1,
+                "{:.4} /m at {:.1} m",
+                e.curvature_1pm,
+                e.end_distance_m
+            );
+            if e.curvature_1pm > 0.1 {
+                arc_m += e.length_m;
+                arc_rad += e.length_m * e.curvature_1pm;
+            }
+        }
+        assert!(
+            (arc_rad - std::f64::consts::PI).abs() < 0.01,
+            "arc {arc_m:.2} m, {arc_rad:.4} rad"
+        );
+    }
+
+    #[test]
+    fn a_ramp_merged_into_a_straight_leaves_the_straight_straight() {
+        // An R 6 m half turn under a 0.2 m/px hard map's 1.7 m blur, cut as a map's line
+        // is: the ramp runs found at its ends merge into the straights (their curvature is
+        // nearer the straight's), and a straight's mean over its core then took in the
+        // ramp's spread curvature unless the merged ramp is left out too: its straights
+        // read 0.0022 /m (R 450 m, as the shipped map's 40 m straight after its R 6 m
+        // hairpin did); now under 0.001 /m.
+        let turn = std::f64::consts::PI * 6.0;
+        let corner = |s: f64| {
+            if (30.0..30.0 + turn).contains(&s) {
+                1.0 / 6.0
+            } else {
+                0.0
+            }
+        };
+        let track = blurred(corner, 100.0, 1.7, 0.0);
+        let sharp = straights_and_arcs(&track, 1.7, 3.4, MAP_RUN_FLOOR_1PM2, None);
+        let straight_1pm = sharp
+            .elements
+            .iter()
+            .filter(|e| e.curvature_1pm < 0.1)
+            .map(|e| e.curvature_1pm.abs())
+            .fold(0.0f64, f64::max);
+        assert!(straight_1pm < 1e-3, "{straight_1pm:.5} /m");
+    }
+
+    #[test]
+    fn a_course_maps_short_straight_between_two_arcs_is_cut_back_out() {
+        // R 22 m for 23 m, a 5.6 m straight, R 18 m for 11 m, between straights, under a
+        // 0.2 m/px hard map's 1.7 m blur: the map's floor prices the short straight out
+        // and the two arcs become one of about R 24 m, whose line leaves the map's by
+        // some tenths of a metre across the straight (−0.8 % on the lap of a drawn
+        // course). Held within the map's tolerance, the straight is cut back out: 0.041
+        // → 0.008 /m there.
+        let line = |s: f64| {
+            if (30.0..53.0).contains(&s) {
+                1.0 / 22.0
+            } else if (58.6..69.6).contains(&s) {
+                1.0 / 18.0
+            } else {
+                0.0
+            }
+        };
+        let track = blurred(line, 100.0, 1.7, 0.0);
+        let gap = |t: &crate::track::Track| -> f64 {
+            t.elements
+                .iter()
+                .filter(|e| (54.5..57.5).contains(&e.end_distance_m))
+                .map(|e| e.curvature_1pm.abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let priced_out = straights_and_arcs(&track, 1.7, 3.4, MAP_RUN_FLOOR_1PM2, None);
+        assert!(gap(&priced_out) > 0.03, "{:.4} /m", gap(&priced_out));
+        let kept = straights_and_arcs(
+            &track,
+            1.7,
+            3.4,
+            MAP_RUN_FLOOR_1PM2,
+            Some(map_wander_tolerance_m(0.2)),
+        );
+        // (Not to zero: the short run's core still holds the arcs' blurred tails.)
+        assert!(gap(&kept) < 0.015, "{:.4} /m", gap(&kept));
     }
 
     #[test]

@@ -334,11 +334,13 @@ fn the_shipped_course_map_drives_like_the_pieces_it_was_drawn_from() {
         .unwrap()
         .summary
         .lap_time_s;
-    // Issue 13's target for a map at 0.2 m/px: 0.5 % of the pieces' lap (this hard-edged
-    // 10 px line reads 0.27 % fast with its steps of curvature put back; 1.1 % before;
-    // examples/map_accuracy.rs measures the sweep). Held at 0.3 %.
+    // Issue 13's target for a map at 0.2 m/px: 0.5 % of the pieces' lap. This hard-edged
+    // 10 px line reads within 0.01 % with its steps of curvature put back (0.27 % fast
+    // while a run on a blurred ramp was kept at its hairpins' entries and exits, 1.1 %
+    // before the steps were put back; examples/map_accuracy.rs measures the sweep).
+    // Held at 0.1 %.
     assert!(
-        crate::common::rel(t_map, t_truth) < 0.003,
+        crate::common::rel(t_map, t_truth) < 0.001,
         "map {t_map} s, pieces {t_truth} s"
     );
     // Start where the sidecar says and finish where the pieces end (metres from the

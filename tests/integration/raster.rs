@@ -972,6 +972,72 @@ fn drawn_maps_lap_like_the_pieces_they_are_drawn_from() {
     assert!(noise.iter().all(|&s| s > 0.0 && s < 0.3 * 0.1), "{noise:?}");
 }
 
+/// A line drawn thick ends in a round cap, where a cross-section is the cap's and not the
+/// line's: on this course (`random 5003` of `examples/map_accuracy.rs`), drawn 1–1.5 m wide
+/// at 0.05 m/px, the skeleton's end veered across the cap, the centring left the last
+/// points up to 5 px to one side, and the smoothing, which keeps the end point, bent them
+/// into a hook (R 5.8 m in the last 2 m of a 23 m straight: +2.4 % on the lap). The ends
+/// stay straight, and the lap is within issue 13's 0.5 %.
+#[test]
+fn a_thick_line_ending_on_a_straight_does_not_hook_in_its_end_cap() {
+    let pieces: [(f64, f64); 21] = [
+        (0.0, 11.438),
+        (7.769, -58.716),
+        (0.0, 28.479),
+        (23.848, -76.459),
+        (0.0, 23.537),
+        (14.508, -66.805),
+        (0.0, 14.611),
+        (6.486, -118.828),
+        (0.0, 5.272),
+        (16.082, 56.395),
+        (0.0, 7.646),
+        (13.612, 70.888),
+        (0.0, 6.349),
+        (5.299, 48.159),
+        (0.0, 5.923),
+        (6.727, 40.039),
+        (0.0, 12.078),
+        (8.430, 49.759),
+        (0.0, 6.138),
+        (9.544, -59.649),
+        (0.0, 23.339),
+    ];
+    let spec = TrackSpec {
+        name: "thick ends".into(),
+        closed: false,
+        piece: pieces
+            .iter()
+            .map(|&(radius_m, x)| {
+                if radius_m == 0.0 {
+                    spec_straight(x)
+                } else {
+                    spec_arc(radius_m, x)
+                }
+            })
+            .collect(),
+        points_m: None,
+    };
+    let t_truth = lap_s(&exact(&spec));
+    for width_px in [20.0, 30.0] {
+        let loaded = drawn_and_imported(&spec, 0.05, width_px, false);
+        let track = &loaded.built.track;
+        let k = 6;
+        let n = track.elements.len();
+        let end_r = track.elements[..k]
+            .iter()
+            .chain(&track.elements[n - k..])
+            .map(|e| e.radius_m().abs())
+            .fold(f64::INFINITY, f64::min);
+        let t = lap_s(track);
+        assert!(end_r > 50.0, "{width_px} px: R {end_r:.1} m at an end");
+        assert!(
+            crate::common::rel(t, t_truth) < 0.005,
+            "{width_px} px: lap {t:.3} s, pieces {t_truth:.3} s"
+        );
+    }
+}
+
 /// A course that crosses itself at 25° keeps the whole loop beyond the crossing (the
 /// walk goes straight through, twice) and says so in a note.
 #[test]

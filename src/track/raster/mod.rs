@@ -329,7 +329,14 @@ pub fn extract(img: &Image, opts: &RasterOptions) -> Result<Extraction, RasterEr
         looped,
         width_px,
     );
-    let line = walk::uniform(&line, looped, 1.0);
+    let mut line = walk::uniform(&line, looped, 1.0);
+    if !looped {
+        // (Within the cap of a stroke's end the cross-section is the cap's: the centring
+        // pulled the last points sideways by up to half a width, and the smoothing, which
+        // keeps the end point, bent them into a hook: +2.4 % on a lap ending on a straight
+        // drawn 1 m wide at 0.05 m/px.)
+        walk::straighten_ends(&mut line, width_px);
+    }
     let edge_px = edge_noise_px(width_px, anti_aliased);
     let sigma_px = smoothing_px(width_px, edge_px, opts.m_per_px);
     let mut pts = walk::smooth_twice(&line, looped, sigma_px);

@@ -247,6 +247,42 @@ pub(super) fn smooth(p: &[Px], closed: bool, sigma: f64) -> Vec<Px> {
         .collect()
 }
 
+/// An open line's points within its end caps (half a line width and two pixels of each
+/// end), where the cross-section is the cap's and not the line's, put on the straight line
+/// fitted through the next line width (ten pixels at least) of points, at their distance
+/// along it.
+pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
+    let cap = (0.5 * width_px + 2.0).ceil() as usize;
+    let fit = width_px.max(10.0).ceil() as usize;
+    if p.len() < 2 * (cap + fit) {
+        return;
+    }
+    for from_end in [false, true] {
+        if from_end {
+            p.reverse();
+        }
+        let seg = &p[cap..cap + fit];
+        let n = seg.len() as f64;
+        let mx = seg.iter().map(|q| q[0]).sum::<f64>() / n;
+        let my = seg.iter().map(|q| q[1]).sum::<f64>() / n;
+        let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+        for q in seg {
+            sxx += (q[0] - mx).powi(2);
+            syy += (q[1] - my).powi(2);
+            sxy += (q[0] - mx) * (q[1] - my);
+        }
+        let th = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+        let (dx, dy) = (th.cos(), th.sin());
+        for q in p[..cap].iter_mut() {
+            let along = (q[0] - mx) * dx + (q[1] - my) * dy;
+            *q = [mx + along * dx, my + along * dy];
+        }
+        if from_end {
+            p.reverse();
+        }
+    }
+}
+
 /// The line resampled to points `step_px` apart along it (linear between points).
 pub(super) fn uniform(p: &[Px], closed: bool, step_px: f64) -> Vec<Px> {
     let mut path = p.to_vec();
