@@ -9,6 +9,8 @@
 //! ```sh
 //! cargo run --release --example map_accuracy            # the whole sweep
 //! cargo run --release --example map_accuracy -- quick   # a few maps
+//! # only random courses, 12 a scale, from seeds the sweep does not use:
+//! MAP_SEEDS=12 MAP_SEED_OFFSET=100 cargo run --release --example map_accuracy -- random
 //! ```
 //!
 //! Prints one row per map and a summary per scale against the targets (issue 13: lap
@@ -305,6 +307,19 @@ fn measure(spec: &TrackSpec, scale: f64, width: f64, aa: bool, verbose: bool) ->
 
 fn main() {
     let quick = std::env::args().nth(1).as_deref() == Some("quick");
+    let only_random = std::env::args().nth(1).as_deref() == Some("random");
+    let env_u64 = |key: &str, default: u64| -> u64 {
+        match std::env::var(key) {
+            Ok(v) => v
+                .parse()
+                .unwrap_or_else(|_| panic!("{key}={v}: expected a whole number")),
+            Err(_) => default,
+        }
+    };
+    let (n_random, seed_offset) = (
+        env_u64("MAP_SEEDS", if quick { 1 } else { 4 }),
+        env_u64("MAP_SEED_OFFSET", 0),
+    );
     let autocross: TrackSpec = toml::from_str(
         &std::fs::read_to_string(
             Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/autocross.toml"),
@@ -339,16 +354,20 @@ fn main() {
             .collect();
         let mut courses: Vec<TrackSpec> = Vec::new();
         let box_m = if scale < 0.1 { 90.0 } else { 140.0 };
-        let n_random = if quick { 1 } else { 4 };
         for seed in 0..n_random {
-            courses.push(random_course(1000 * (scale * 100.0) as u64 + seed, box_m));
+            courses.push(random_course(
+                1000 * (scale * 100.0) as u64 + seed_offset + seed,
+                box_m,
+            ));
         }
-        courses.push(oval(4.6, 30.0));
-        courses.push(oval(15.0, 40.0));
-        courses.push(figure_eight(10.0, 35.0));
-        courses.push(crossing(25.0));
-        if scale >= 0.2 {
-            courses.push(autocross.clone());
+        if !only_random {
+            courses.push(oval(4.6, 30.0));
+            courses.push(oval(15.0, 40.0));
+            courses.push(figure_eight(10.0, 35.0));
+            courses.push(crossing(25.0));
+            if scale >= 0.2 {
+                courses.push(autocross.clone());
+            }
         }
         let (mut n, mut lap_ok, mut r_ok, mut len_ok, mut worst) = (0, 0, 0, 0, 0.0f64);
         let mut hooks = 0;
