@@ -1038,6 +1038,39 @@ fn a_thick_line_ending_on_a_straight_does_not_hook_in_its_end_cap() {
     }
 }
 
+/// The end cap's points are put on a quadratic through the points before them, not on a
+/// straight line: a course that ends in a corner keeps turning to its end (a straight
+/// line there read the last 2 m of an R 6 m turn drawn 1–1.5 m wide at 0.05 m/px as R 15
+/// and R 37 m).
+#[test]
+fn a_thick_line_ending_in_a_corner_keeps_turning_to_its_end() {
+    let spec = TrackSpec {
+        name: "corner end".into(),
+        closed: false,
+        piece: vec![
+            spec_straight(20.0),
+            spec_arc(8.0, 100.0),
+            spec_straight(15.0),
+            spec_arc(6.0, 90.0),
+        ],
+        points_m: None,
+    };
+    for width_px in [20.0, 30.0] {
+        let loaded = drawn_and_imported(&spec, 0.05, width_px, false);
+        let track = &loaded.built.track;
+        let n = track.elements.len();
+        for e in &track.elements[n - 6..] {
+            assert!(
+                (e.radius_m().abs() / 6.0 - 1.0).abs() < 0.1,
+                "{width_px} px: R {:.1} m at {:.1} m of {:.1} m",
+                e.radius_m(),
+                e.end_distance_m,
+                track.length_m()
+            );
+        }
+    }
+}
+
 /// A course that crosses itself at 25° keeps the whole loop beyond the crossing (the
 /// walk goes straight through, twice) and says so in a note.
 #[test]

@@ -248,12 +248,16 @@ pub(super) fn smooth(p: &[Px], closed: bool, sigma: f64) -> Vec<Px> {
 }
 
 /// An open line's points within its end caps (half a line width and two pixels of each
-/// end), where the cross-section is the cap's and not the line's, put on the straight line
-/// fitted through the next line width (ten pixels at least) of points, at their distance
-/// along it.
+/// end), where the cross-section is the cap's and not the line's, put on the curve fitted
+/// through the next three line widths (30 pixels at least) of points — across their
+/// principal axis a quadratic of the distance along it, so a line ending in a corner keeps
+/// turning — at their distance along that axis. (A straight line through one width, at
+/// least ten pixels, did as well on lines ending on straights and straightened the last
+/// 2 m of a line ending in an R 6 m turn; a quadratic through one width missed 0.5 % on
+/// 5 of the 302 maps of `examples/map_accuracy.rs` the others kept.)
 pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
     let cap = (0.5 * width_px + 2.0).ceil() as usize;
-    let fit = width_px.max(10.0).ceil() as usize;
+    let fit = (3.0 * width_px).max(30.0).ceil() as usize;
     if p.len() < 2 * (cap + fit) {
         return;
     }
@@ -273,14 +277,55 @@ pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
         }
         let th = 0.5 * (2.0 * sxy).atan2(sxx - syy);
         let (dx, dy) = (th.cos(), th.sin());
+        // Across the axis as a quadratic of the distance along it (least squares), so a
+        // line that ends in a corner keeps turning to its end.
+        let frame = |q: &Px| {
+            let (x, y) = (q[0] - mx, q[1] - my);
+            (x * dx + y * dy, -x * dy + y * dx)
+        };
+        let (mut a, mut b) = ([[0.0f64; 3]; 3], [0.0f64; 3]);
+        for q in seg {
+            let (u, v) = frame(q);
+            let pw = [1.0, u, u * u];
+            for r in 0..3 {
+                for c in 0..3 {
+                    a[r][c] += pw[r] * pw[c];
+                }
+                b[r] += pw[r] * v;
+            }
+        }
+        let coef = solve3(a, b).unwrap_or([0.0; 3]);
         for q in p[..cap].iter_mut() {
-            let along = (q[0] - mx) * dx + (q[1] - my) * dy;
-            *q = [mx + along * dx, my + along * dy];
+            let (u, _) = frame(q);
+            let v = coef[0] + coef[1] * u + coef[2] * u * u;
+            *q = [mx + u * dx - v * dy, my + u * dy + v * dx];
         }
         if from_end {
             p.reverse();
         }
     }
+}
+
+/// The solution of the 3 × 3 system `a x = b` (Cramer's rule); None where it is singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    if d.is_nan() || d.abs() <= 1e-12 {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        *xk = det(m) / d;
+    }
+    Some(x)
 }
 
 /// The line resampled to points `step_px` apart along it (linear between points).
