@@ -1176,8 +1176,8 @@ pub fn straights_and_arcs(
     // blurs, a window of two blurs would merge none.)
     let ramp_m = (TRANSITION_BLURS * blur_m).max(TRANSITION_RUNS * min_run_m);
     // Per run, the ramp merged into its start and its end, m.
-    let mut pads = vec![[0.0; 2]; cuts.len() - 1];
-    merge_transitions(&mut cuts, &mut pads, &s, &t, ramp_m);
+    let mut pads_m = vec![[0.0; 2]; cuts.len() - 1];
+    merge_transitions(&mut cuts, &mut pads_m, &s, &t, ramp_m);
     if cuts.len() < 3 && within_m.is_none() {
         return track.clone();
     }
@@ -1196,7 +1196,7 @@ pub fn straights_and_arcs(
     };
     // Each run's curvature and where it ends (rotated distance; a circuit's last ends past
     // the length), from the cuts.
-    let model = |cuts: &[usize], pads: &[[f64; 2]]| -> (Vec<f64>, Vec<f64>) {
+    let model = |cuts: &[usize], pads_m: &[[f64; 2]]| -> (Vec<f64>, Vec<f64>) {
         let runs: Vec<(f64, f64)> = cuts.windows(2).map(|w| (s[w[0]], s[w[1]])).collect();
         let m = runs.len();
         let excl = |j: usize, at_start: bool| -> f64 {
@@ -1205,7 +1205,7 @@ pub fn straights_and_arcs(
             } else {
                 // (Or the ramp merged into it there: the ramp's mean is the spread step's,
                 // and left in the core it bent a course map's 40 m straight to R 440 m.)
-                let ramp_m = pads[j][usize::from(!at_start)];
+                let ramp_m = pads_m[j][usize::from(!at_start)];
                 blur_m.max(ramp_m).min(0.25 * (runs[j].1 - runs[j].0))
             }
         };
@@ -1241,7 +1241,7 @@ pub fn straights_and_arcs(
             .collect();
         (ends, value)
     };
-    let (mut ends, mut value) = model(&cuts, &pads);
+    let (mut ends, mut value) = model(&cuts, &pads_m);
     // Where the runs' line leaves the line it was cut from by more than `within_m` across
     // it (a bend averaged into a straight), that run is cut again at a quarter of the
     // price, then a sixteenth, …, four rounds at most.
@@ -1263,17 +1263,24 @@ pub fn straights_and_arcs(
                 };
                 match sub {
                     Some(sub) => {
-                        // (The run's merged ramps stay at its first and last pieces.)
+                        // (The run's merged ramps stay at its ends: a ramp longer than
+                        // the piece at that end runs on into the next piece.)
                         let first = next_pads.len();
                         next.extend_from_slice(&sub[..sub.len() - 1]);
                         next_pads.resize(first + sub.len() - 1, [0.0; 2]);
-                        next_pads[first][0] = pads[j][0];
-                        let last = next_pads.len() - 1;
-                        next_pads[last][1] = pads[j][1];
+                        let piece_m = |k: usize| s[sub[k + 1]] - s[sub[k]];
+                        let (mut head_m, mut tail_m) = (pads_m[j][0], pads_m[j][1]);
+                        for k in 0..sub.len() - 1 {
+                            next_pads[first + k][0] = head_m;
+                            head_m = (head_m - piece_m(k)).max(0.0);
+                            let back = sub.len() - 2 - k;
+                            next_pads[first + back][1] = tail_m;
+                            tail_m = (tail_m - piece_m(back)).max(0.0);
+                        }
                     }
                     None => {
                         next.push(cuts[j]);
-                        next_pads.push(pads[j]);
+                        next_pads.push(pads_m[j]);
                     }
                 }
             }
@@ -1284,8 +1291,8 @@ pub fn straights_and_arcs(
             merge_transitions(&mut next, &mut next_pads, &s, &t, ramp_m);
             if next != cuts {
                 cuts = next;
-                pads = next_pads;
-                (ends, value) = model(&cuts, &pads);
+                pads_m = next_pads;
+                (ends, value) = model(&cuts, &pads_m);
             }
         }
     }
@@ -1445,11 +1452,11 @@ const TRANSITION_RUNS: f64 = 1.5;
 /// (the corner's entry is then faster than the truth). The step between the merged
 /// neighbours is placed by the turning as any other. The line's first and last runs stay
 /// (on a circuit, a ramp at the seam is not merged: the seam is at the straightest place).
-/// `pads` holds, per run, the length of ramp merged into its start and into its end, m,
+/// `pads_m` holds, per run, the length of ramp merged into its start and into its end, m,
 /// which its core then leaves out.
 fn merge_transitions(
     cuts: &mut Vec<usize>,
-    pads: &mut Vec<[f64; 2]>,
+    pads_m: &mut Vec<[f64; 2]>,
     s: &[f64],
     t: &[f64],
     within_m: f64,
@@ -1477,11 +1484,11 @@ fn merge_transitions(
                 // goes): it is that run's end or start now, left out of its core with the
                 // ramp that run already held there.
                 if cut == j {
-                    pads[j - 1][1] += len;
+                    pads_m[j - 1][1] += len;
                 } else {
-                    pads[j + 1][0] += len;
+                    pads_m[j + 1][0] += len;
                 }
-                pads.remove(j);
+                pads_m.remove(j);
                 cuts.remove(cut);
             }
             None => return,
@@ -1504,7 +1511,8 @@ pub const MAP_RUN_FLOOR_1PM2: f64 = 2e-3;
 /// turning the same way (5.6 m between R 22 and R 18 m, made one R 24 m arc of 40 m:
 /// −0.8 % on the lap), which leaves the line by a few tenths of a metre. Measured on the
 /// 302 maps of `examples/map_accuracy.rs`: laps within 0.5 % at ≤ 0.2 m/px 235 → 238 of
-/// 248, within 1 % 288 → 291 of 302; 0.15 and 0.3 m alike (238, 237); without the pixel
+/// 248, within 1 % 288 → 291 of 302 (before a merged ramp was left out of a run's mean;
+/// with it, 237 and 291); 0.15 and 0.3 m alike (238, 237); without the pixel
 /// floor 0.5 m/px maps lose their tightest radius (within 5 %: 44 → 40 of 54), and
 /// 0.1 m or less takes the pixel staircase for bends.
 pub fn map_wander_tolerance_m(m_per_px: f64) -> f64 {
@@ -2055,8 +2063,8 @@ pub(crate) mod tests {
         // is: the ramp runs found at its ends merge into the straights (their curvature is
         // nearer the straight's), and a straight's mean over its core then took in the
         // ramp's spread curvature unless the merged ramp is left out too: its straights
-        // read 0.0022 /m (R 450 m, as the shipped map's 40 m straight after its R 6 m
-        // hairpin did); now under 0.001 /m.
+        // read 0.0022 /m (R 450 m; the shipped map's 40 m straight after its R 6 m
+        // hairpin read R 440 m); now under 0.001 /m.
         let turn = std::f64::consts::PI * 6.0;
         let corner = |s: f64| {
             if (30.0..30.0 + turn).contains(&s) {

@@ -1041,9 +1041,38 @@ fn a_thick_line_ending_on_a_straight_does_not_hook_in_its_end_cap() {
 /// The end cap's points are put on a quadratic through the points before them, not on a
 /// straight line: a course that ends in a corner keeps turning to its end (a straight
 /// line there read the last 2 m of an R 6 m turn drawn 1–1.5 m wide at 0.05 m/px as R 15
-/// and R 37 m).
+/// and R 37 m). And where the quadratic does not fit the points before the cap (a 4 m
+/// corner ending the course, drawn 1–1.6 m wide at 0.2 m/px), the cap is left alone: put
+/// on a quadratic through 6 m, mostly of the straight before the corner, that corner read
+/// R 10–12 m and the lap was 4.4–5.5 % fast (it is 0.8–2.7 % fast without any change of
+/// the cap: the corner's 4 m is under three blurs).
 #[test]
 fn a_thick_line_ending_in_a_corner_keeps_turning_to_its_end() {
+    let short = TrackSpec {
+        name: "short corner end".into(),
+        closed: false,
+        piece: vec![
+            spec_straight(20.0),
+            spec_arc(8.0, 100.0),
+            spec_straight(15.0),
+            spec_arc(5.0, 45.0),
+        ],
+        points_m: None,
+    };
+    let t_truth = lap_s(&exact(&short));
+    for width_px in [5.0, 8.0] {
+        for anti_aliased in [false, true] {
+            let t = lap_s(
+                &drawn_and_imported(&short, 0.2, width_px, anti_aliased)
+                    .built
+                    .track,
+            );
+            assert!(
+                crate::common::rel(t, t_truth) < 0.03,
+                "{width_px} px, anti-aliased {anti_aliased}: lap {t:.3} s, pieces {t_truth:.3} s"
+            );
+        }
+    }
     let spec = TrackSpec {
         name: "corner end".into(),
         closed: false,

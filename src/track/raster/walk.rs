@@ -249,23 +249,63 @@ pub(super) fn smooth(p: &[Px], closed: bool, sigma: f64) -> Vec<Px> {
 
 /// An open line's points within its end caps (half a line width and two pixels of each
 /// end), where the cross-section is the cap's and not the line's, put on the curve fitted
-/// through the next three line widths (30 pixels at least) of points — across their
-/// principal axis a quadratic of the distance along it, so a line ending in a corner keeps
-/// turning — at their distance along that axis. (A straight line through one width, at
-/// least ten pixels, did as well on lines ending on straights and straightened the last
-/// 2 m of a line ending in an R 6 m turn; a quadratic through one width missed 0.5 % on
-/// 5 of the 302 maps of `examples/map_accuracy.rs` the others kept.)
+/// through the points before them — across their principal axis a quadratic of the
+/// distance along it, so a line ending in a corner keeps turning — evenly spaced from the
+/// first point before the cap to where the end was along that axis. The fit is taken over
+/// three line widths (30 pixels at least), or half that, a quarter, … down to one width
+/// (ten pixels), the longest over which the quadratic leaves the points by at most
+/// [`END_FIT_RMS_PX`]; where none fits (the line changes its turn within a few metres of
+/// its end), the cap is left as it was. (A straight line through one width did as well on
+/// lines ending on straights and straightened the last 2 m of a line ending in an R 6 m
+/// turn; a quadratic always over three widths read the last 4 m of a course ending in
+/// an R 5 m, 45° turn drawn 1–1.6 m wide at 0.2 m/px as R 10–12 m, −5 % on the lap. On
+/// the maps of `examples/map_accuracy.rs`, which end on straights, all three do alike:
+/// 237 of the 248 at ≤ 0.2 m/px within 0.5 %.)
 pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
     let cap = (0.5 * width_px + 2.0).ceil() as usize;
-    let fit = (3.0 * width_px).max(30.0).ceil() as usize;
-    if p.len() < 2 * (cap + fit) {
-        return;
-    }
+    let longest = (3.0 * width_px).max(30.0).ceil() as usize;
+    let shortest = width_px.max(10.0).ceil() as usize;
     for from_end in [false, true] {
         if from_end {
             p.reverse();
         }
-        let seg = &p[cap..cap + fit];
+        let mut fit = longest;
+        while fit >= shortest {
+            if p.len() >= 2 * (cap + fit) {
+                if let Some(curve) = EndCurve::fit(&p[cap..cap + fit]) {
+                    if curve.rms_px <= END_FIT_RMS_PX {
+                        let (u_cap, u_end) = (curve.along(&p[cap]), curve.along(&p[0]));
+                        for (i, q) in p[..cap].iter_mut().enumerate() {
+                            let u = u_cap + (u_end - u_cap) * (cap - i) as f64 / cap as f64;
+                            *q = curve.at(u);
+                        }
+                        break;
+                    }
+                }
+            }
+            fit /= 2;
+        }
+        if from_end {
+            p.reverse();
+        }
+    }
+}
+
+/// How far (RMS, px) the end curve of [`straighten_ends`] may leave the points it is
+/// fitted to: centred points of a drawn line lie within a few tenths of a pixel of it.
+const END_FIT_RMS_PX: f64 = 0.25;
+
+/// A quadratic across the principal axis of some points, as a function of the distance
+/// along it (least squares).
+struct EndCurve {
+    centre: Px,
+    axis: Px,
+    coef: [f64; 3],
+    rms_px: f64,
+}
+
+impl EndCurve {
+    fn fit(seg: &[Px]) -> Option<EndCurve> {
         let n = seg.len() as f64;
         let mx = seg.iter().map(|q| q[0]).sum::<f64>() / n;
         let my = seg.iter().map(|q| q[1]).sum::<f64>() / n;
@@ -276,16 +316,15 @@ pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
             sxy += (q[0] - mx) * (q[1] - my);
         }
         let th = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-        let (dx, dy) = (th.cos(), th.sin());
-        // Across the axis as a quadratic of the distance along it (least squares), so a
-        // line that ends in a corner keeps turning to its end.
-        let frame = |q: &Px| {
-            let (x, y) = (q[0] - mx, q[1] - my);
-            (x * dx + y * dy, -x * dy + y * dx)
+        let mut curve = EndCurve {
+            centre: [mx, my],
+            axis: [th.cos(), th.sin()],
+            coef: [0.0; 3],
+            rms_px: 0.0,
         };
         let (mut a, mut b) = ([[0.0f64; 3]; 3], [0.0f64; 3]);
         for q in seg {
-            let (u, v) = frame(q);
+            let (u, v) = curve.frame(q);
             let pw = [1.0, u, u * u];
             for r in 0..3 {
                 for c in 0..3 {
@@ -294,15 +333,40 @@ pub(super) fn straighten_ends(p: &mut [Px], width_px: f64) {
                 b[r] += pw[r] * v;
             }
         }
-        let coef = solve3(a, b).unwrap_or([0.0; 3]);
-        for q in p[..cap].iter_mut() {
-            let (u, _) = frame(q);
-            let v = coef[0] + coef[1] * u + coef[2] * u * u;
-            *q = [mx + u * dx - v * dy, my + u * dy + v * dx];
-        }
-        if from_end {
-            p.reverse();
-        }
+        curve.coef = solve3(a, b)?;
+        let sq: f64 = seg
+            .iter()
+            .map(|q| {
+                let (u, v) = curve.frame(q);
+                (v - curve.across(u)).powi(2)
+            })
+            .sum();
+        curve.rms_px = (sq / n).sqrt();
+        curve.rms_px.is_finite().then_some(curve)
+    }
+
+    /// (along, across) the axis from the centre.
+    fn frame(&self, q: &Px) -> (f64, f64) {
+        let (x, y) = (q[0] - self.centre[0], q[1] - self.centre[1]);
+        let [dx, dy] = self.axis;
+        (x * dx + y * dy, -x * dy + y * dx)
+    }
+
+    fn along(&self, q: &Px) -> f64 {
+        self.frame(q).0
+    }
+
+    fn across(&self, u: f64) -> f64 {
+        self.coef[0] + self.coef[1] * u + self.coef[2] * u * u
+    }
+
+    fn at(&self, u: f64) -> Px {
+        let v = self.across(u);
+        let [dx, dy] = self.axis;
+        [
+            self.centre[0] + u * dx - v * dy,
+            self.centre[1] + u * dy + v * dx,
+        ]
     }
 }
 
