@@ -904,6 +904,16 @@ fn lap_s(track: &lapsim::track::Track) -> f64 {
     .lap_time_s
 }
 
+/// The tightest radius within 3 m (six elements) of either end of an open course, m.
+fn tightest_end_radius_m(track: &lapsim::track::Track) -> f64 {
+    let (k, n) = (6, track.elements.len());
+    track.elements[..k]
+        .iter()
+        .chain(&track.elements[n - k..])
+        .map(|e| e.radius_m().abs())
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn exact(spec: &TrackSpec) -> lapsim::track::Track {
     spec.track(lapsim::DEFAULT_ELEMENT_LENGTH_M).unwrap()
 }
@@ -937,13 +947,7 @@ fn drawn_maps_lap_like_the_pieces_they_are_drawn_from() {
         );
         // No hook: the pieces start and end on straights; nothing tighter than the
         // tightest arc within 3 m of either end.
-        let k = 6;
-        let n = track.elements.len();
-        let end_r = track.elements[..k]
-            .iter()
-            .chain(&track.elements[n - k..])
-            .map(|e| e.radius_m().abs())
-            .fold(f64::INFINITY, f64::min);
+        let end_r = tightest_end_radius_m(track);
         assert!(end_r > 20.0, "{label}: R {end_r:.1} m at an end");
         // The geometry error bar (issue 13, item 5) covers the true error and, on a map
         // this good, is under 1 % of the lap.
@@ -1022,13 +1026,7 @@ fn a_thick_line_ending_on_a_straight_does_not_hook_in_its_end_cap() {
     for width_px in [20.0, 30.0] {
         let loaded = drawn_and_imported(&spec, 0.05, width_px, false);
         let track = &loaded.built.track;
-        let k = 6;
-        let n = track.elements.len();
-        let end_r = track.elements[..k]
-            .iter()
-            .chain(&track.elements[n - k..])
-            .map(|e| e.radius_m().abs())
-            .fold(f64::INFINITY, f64::min);
+        let end_r = tightest_end_radius_m(track);
         let t = lap_s(track);
         assert!(end_r > 50.0, "{width_px} px: R {end_r:.1} m at an end");
         assert!(
