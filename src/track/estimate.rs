@@ -1263,20 +1263,10 @@ pub fn straights_and_arcs(
                 };
                 match sub {
                     Some(sub) => {
-                        // (The run's merged ramps stay at its ends: a ramp longer than
-                        // the piece at that end runs on into the next piece.)
-                        let first = next_pads.len();
                         next.extend_from_slice(&sub[..sub.len() - 1]);
-                        next_pads.resize(first + sub.len() - 1, [0.0; 2]);
-                        let piece_m = |k: usize| s[sub[k + 1]] - s[sub[k]];
-                        let (mut head_m, mut tail_m) = (pads_m[j][0], pads_m[j][1]);
-                        for k in 0..sub.len() - 1 {
-                            next_pads[first + k][0] = head_m;
-                            head_m = (head_m - piece_m(k)).max(0.0);
-                            let back = sub.len() - 2 - k;
-                            next_pads[first + back][1] = tail_m;
-                            tail_m = (tail_m - piece_m(back)).max(0.0);
-                        }
+                        let pieces_m: Vec<f64> =
+                            sub.windows(2).map(|w| s[w[1]] - s[w[0]]).collect();
+                        next_pads.extend(pads_of_pieces(pads_m[j], &pieces_m));
                     }
                     None => {
                         next.push(cuts[j]);
@@ -1430,6 +1420,22 @@ fn wandering_runs(
             .map(|p| (p.1 - ym - slope * (p.0 - xm)).abs())
             .fold(0.0, f64::max);
         out[j] = worst > tol_m;
+    }
+    out
+}
+
+/// A run's merged ramps `pads_m` (at its start, at its end, m) handed to the pieces it is
+/// cut into, of lengths `pieces_m`: each stays at its end of the run, and a ramp longer
+/// than the piece there runs on into the next.
+fn pads_of_pieces(pads_m: [f64; 2], pieces_m: &[f64]) -> Vec<[f64; 2]> {
+    let mut out = vec![[0.0; 2]; pieces_m.len()];
+    let (mut head_m, mut tail_m) = (pads_m[0], pads_m[1]);
+    for k in 0..pieces_m.len() {
+        out[k][0] = head_m;
+        head_m = (head_m - pieces_m[k]).max(0.0);
+        let back = pieces_m.len() - 1 - k;
+        out[back][1] = tail_m;
+        tail_m = (tail_m - pieces_m[back]).max(0.0);
     }
     out
 }

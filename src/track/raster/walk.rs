@@ -4,6 +4,7 @@
 //! into a junction is cut off and replaced by a straight join.
 
 use super::graph::{between, dist, Graph, Px, Sizes};
+use nalgebra::{Matrix3, Vector3};
 
 /// One edge, walked forwards (`a` to `b`) or backwards.
 #[derive(Debug, Clone, Copy)]
@@ -322,18 +323,16 @@ impl EndCurve {
             coef: [0.0; 3],
             rms_px: 0.0,
         };
-        let (mut a, mut b) = ([[0.0f64; 3]; 3], [0.0f64; 3]);
+        // The normal equations of v = c0 + c1 u + c2 u².
+        let (mut a, mut b) = (Matrix3::<f64>::zeros(), Vector3::<f64>::zeros());
         for q in seg {
             let (u, v) = curve.frame(q);
-            let pw = [1.0, u, u * u];
-            for r in 0..3 {
-                for c in 0..3 {
-                    a[r][c] += pw[r] * pw[c];
-                }
-                b[r] += pw[r] * v;
-            }
+            let pw = Vector3::new(1.0, u, u * u);
+            a += pw * pw.transpose();
+            b += pw * v;
         }
-        curve.coef = solve3(a, b)?;
+        let c = a.lu().solve(&b)?;
+        curve.coef = [c[0], c[1], c[2]];
         let sq: f64 = seg
             .iter()
             .map(|q| {
@@ -368,28 +367,6 @@ impl EndCurve {
             self.centre[1] + u * dy + v * dx,
         ]
     }
-}
-
-/// The solution of the 3 × 3 system `a x = b` (Cramer's rule); None where it is singular.
-fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(a);
-    if d.is_nan() || d.abs() <= 1e-12 {
-        return None;
-    }
-    let mut x = [0.0; 3];
-    for (k, xk) in x.iter_mut().enumerate() {
-        let mut m = a;
-        for r in 0..3 {
-            m[r][k] = b[r];
-        }
-        *xk = det(m) / d;
-    }
-    Some(x)
 }
 
 /// The line resampled to points `step_px` apart along it (linear between points).
