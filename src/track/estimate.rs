@@ -1307,6 +1307,18 @@ pub fn straights_and_arcs(
     if !closed {
         starts[0].0 = 0.0;
     }
+    lay_runs(track, starts)
+}
+
+/// `track`'s elements cut where a run begins and given its curvature: `starts` holds each
+/// run's (distance along the track where it begins, curvature), the first at 0 on an
+/// open line; a circuit's last run runs on past its end into the first element. The
+/// positions stay the track's own (interpolated where an element is cut), so only the
+/// curvature and the lengths of the pieces change.
+pub(crate) fn lay_runs(track: &super::Track, mut starts: Vec<(f64, f64)>) -> super::Track {
+    let el = &track.elements;
+    let n = el.len();
+    let closed = track.closed;
     starts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let value_at = |x: f64| -> f64 {
         let k = starts.partition_point(|&(b, _)| b <= x);
@@ -1323,7 +1335,7 @@ pub fn straights_and_arcs(
             k
         }
     };
-    let mut out = Vec::with_capacity(n + m);
+    let mut out = Vec::with_capacity(n + starts.len());
     let mut from = track.start;
     const SLIVER_M: f64 = 1e-3;
     for e in el {

@@ -6,6 +6,7 @@
 //! that checks them and measures each element's length and radius.
 
 pub mod arcfit;
+pub mod bends;
 mod curvature;
 pub mod estimate;
 pub mod generate;
