@@ -13,8 +13,9 @@
 //! 1. **A bend found** (a run between two straights): its radius is fitted to every pass's
 //!    points near it (least squares, robust to a stray fix), its turning and its middle
 //!    kept, and used where it fits them better than the run's radius by more than noise
-//!    would and the points set it to a tenth ([`RADIUS_SHARE`]) — on clean and RTK-grade
-//!    logs; under GPS noise of 0.3 m they seldom do, and the run is kept.
+//!    would and the points set it to a tenth ([`RADIUS_SHARE`]) — on clean logs
+//!    ([`CLEAN_NOISE_M`]); under GPS noise the points seldom set it, and where they seem to
+//!    the lap was measured to come out worse.
 //! 2. **A bend lost** (a "straight" that turns by 3° or more): the vertex where two lines
 //!    fit its points best, either side, and the widest radius the points allow there
 //!    (they seldom set it, but the widest they allow is far tighter than the run's).
@@ -71,10 +72,17 @@ const RADIUS_SHARE: f64 = 0.1;
 /// variances of the least (χ² of one degree of freedom at 95 %).
 const CONSISTENT_NOISES2: f64 = 3.84;
 
-/// A logger's rounding above this noise, m, leaves the bends found alone (1e-6°, whose
-/// noise is about 3 cm: the refit put 21 of 48 clean circuits rounded so within 0.5 % of
-/// their lap, against 25 without it; 1e-7°, 3 mm, is below what a radius fit sees).
-const ROUNDING_SEEN_M: f64 = 0.01;
+/// Bends found are refitted only where the noise is at most this, m: a clean log (1e-7°
+/// rounding, 3 mm) or RTK. Above it the radius fit was measured to do harm: a logger's
+/// rounding to 1e-6° (3 cm) is a staircase along the line, the same on every lap, that
+/// biases it (21 of 48 clean circuits so rounded within 0.5 % of their lap, 25 without
+/// it); under σ 0.3 m the few radii the points seemed to set made laps worse (a circuit
+/// +1.84 → +3.59 %, an open course +0.50 → +0.67 %, 12 seeds).
+const CLEAN_NOISE_M: f64 = 0.01;
+
+/// A radius fitted within this share of the search's edges is not used (the least lies
+/// beyond them).
+const EDGE_SHARE: f64 = 1.05;
 
 /// Least points on each straight's line (a clean 5 Hz log has three on a short one).
 const MIN_POINTS: usize = 3;
@@ -95,8 +103,16 @@ const LOST_GAP_M: f64 = 2.0;
 /// Least length of each line either side of a lost bend, m.
 const LOST_LINE_M: f64 = 3.0;
 
-/// The vertex of a lost bend is sought every this many metres.
+/// The vertex of a lost bend is sought every this many metres (about a coarse least
+/// found at [`LOST_COARSE_STEPS`] steps along the run).
 const LOST_STEP_M: f64 = 0.5;
+
+/// See [`LOST_STEP_M`].
+const LOST_COARSE_STEPS: f64 = 48.0;
+
+/// A lost bend must fit its run's points better than one circle through them by this
+/// many noise variances (two lines and a radius against a circle: two more parameters).
+const LOST_ACCEPT_NOISES2: f64 = 8.0;
 
 /// Least points near a bend.
 const MIN_NEAR_POINTS: usize = 8;
@@ -181,6 +197,18 @@ fn line_through(points: &[Point2<f64>]) -> Option<Line> {
     })
 }
 
+/// [`line_through`] the points within `near_m` of the line through all of them (a stray
+/// fix does not tilt a straight's line).
+fn trimmed_line(points: &[Point2<f64>], near_m: f64) -> Option<Line> {
+    let first = line_through(points)?;
+    let kept: Vec<Point2<f64>> = points
+        .iter()
+        .filter(|p| cross(&first.dir, &(*p - first.at)).abs() <= near_m)
+        .copied()
+        .collect();
+    line_through(&kept)
+}
+
 fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
@@ -249,6 +277,39 @@ fn huber(d: f64, c: f64) -> f64 {
         d * d
     } else {
         c * (2.0 * d - c)
+    }
+}
+
+/// What [`refit_bends`] changed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Refitted {
+    /// Bends between two straights given the radius the points put them at.
+    pub radii: usize,
+    /// Bends put back into straights that turned.
+    pub lost: usize,
+}
+
+impl Refitted {
+    /// A line for the user, `None` where nothing changed.
+    pub fn note(&self) -> Option<String> {
+        let plural = |n: usize| if n == 1 { "" } else { "s" };
+        let mut parts = Vec::new();
+        if self.radii > 0 {
+            parts.push(format!(
+                "{} bend{} between straights given the radius the points put {} at",
+                self.radii,
+                plural(self.radii),
+                if self.radii == 1 { "it" } else { "them" }
+            ));
+        }
+        if self.lost > 0 {
+            parts.push(format!(
+                "{} bend{} averaged into a straight put back where the points turn",
+                self.lost,
+                plural(self.lost)
+            ));
+        }
+        (!parts.is_empty()).then(|| format!("smoothing auto: {}", parts.join("; ")))
     }
 }
 
@@ -424,23 +485,27 @@ fn reach_m(r: &Run) -> f64 {
 /// cut into two straights and the bend the points put between them (see the module's
 /// doc). `alike`: the noise is a logger's rounding, the same on every pass (its passes
 /// are not independent measurements). The rest of the line is unchanged.
-pub fn refit_bends(track: &Track, passes: &[&[Point2<f64>]], noise_m: f64, alike: bool) -> Track {
+pub fn refit_bends(
+    track: &Track,
+    passes: &[&[Point2<f64>]],
+    noise_m: f64,
+    alike: bool,
+) -> (Track, Refitted) {
     if !(noise_m.is_finite() && noise_m > 0.0) || track.elements.len() < 8 {
-        return track.clone();
+        return (track.clone(), Refitted::default());
     }
     let along = Along::new(track, passes, alike);
     if along.points.len() < MIN_NEAR_POINTS {
-        return track.clone();
+        return (track.clone(), Refitted::default());
     }
-    // (A logger's rounding coarser than [`ROUNDING_SEEN_M`] is a staircase along the line,
-    // the same on every lap, that biases a radius fitted through it: bends found are left
-    // as they are there.)
-    let found = if alike && noise_m > ROUNDING_SEEN_M {
-        track.clone()
+    // (Bends found are refitted on clean points only: see [`CLEAN_NOISE_M`].)
+    let (found, radii) = if noise_m > CLEAN_NOISE_M {
+        (track.clone(), 0)
     } else {
         refit_found(track, &along, noise_m)
     };
-    insert_lost(&found, &along, noise_m)
+    let (out, lost) = insert_lost(&found, &along, noise_m);
+    (out, Refitted { radii, lost })
 }
 
 /// The runs laid again on `track` from their curvatures and lengths, from `from_m`.
@@ -459,17 +524,29 @@ fn relaid(track: &Track, from_m: f64, runs: &[(f64, f64)]) -> Track {
 }
 
 /// Each bend between two straights refitted (see [`refit_bends`]).
-fn refit_found(track: &Track, along: &Along, noise_m: f64) -> Track {
+fn refit_found(track: &Track, along: &Along, noise_m: f64) -> (Track, usize) {
     let runs = runs_of(track);
     let m = runs.len();
     if m < 3 {
-        return track.clone();
+        return (track.clone(), 0);
     }
     let closed = track.closed;
     let near_m = (NEAR_NOISES * noise_m).max(1.0);
-    let mut lengths: Vec<f64> = runs.iter().map(Run::length_m).collect();
-    let mut curvatures: Vec<f64> = runs.iter().map(|r| r.k_1pm).collect();
-    let mut changed = false;
+    // Each run's start and turning as refitted (a run ends where the next starts; a
+    // circuit's last where the first starts, a lap on).
+    let total_m = track.length_m();
+    let mut starts_m: Vec<f64> = runs.iter().map(|r| r.from_m).collect();
+    let turnings: Vec<f64> = runs.iter().map(|r| r.k_1pm * r.length_m()).collect();
+    let length_of = |starts_m: &[f64], r: usize| -> f64 {
+        if r + 1 < m {
+            starts_m[r + 1] - starts_m[r]
+        } else if closed {
+            starts_m[0] + total_m - starts_m[r]
+        } else {
+            runs[r].to_m - starts_m[r]
+        }
+    };
+    let mut changed = 0;
     for j in 0..m {
         if !closed && (j == 0 || j + 1 == m) {
             continue;
@@ -490,8 +567,14 @@ fn refit_found(track: &Track, along: &Along, noise_m: f64) -> Track {
             continue;
         }
         let (Some(line_a), Some(line_b)) = (
-            line_through(&along.between(bend.from_m - reach_a, bend.from_m - margin_m)),
-            line_through(&along.between(bend.to_m + margin_m, bend.to_m + reach_b)),
+            trimmed_line(
+                &along.between(bend.from_m - reach_a, bend.from_m - margin_m),
+                near_m,
+            ),
+            trimmed_line(
+                &along.between(bend.to_m + margin_m, bend.to_m + reach_b),
+                near_m,
+            ),
         ) else {
             continue;
         };
@@ -521,44 +604,59 @@ fn refit_found(track: &Track, along: &Along, noise_m: f64) -> Track {
         ) else {
             continue;
         };
-        if fit.gain_m2 <= ACCEPT_NOISES2 * noise_m * noise_m || fit.sd_m > RADIUS_SHARE * fit.best_m
+        // (A least on the edge of the search is the search's, not the points'.)
+        let on_edge = fit.best_m < EDGE_SHARE * MIN_RADIUS_M || fit.best_m > r_hi / EDGE_SHARE;
+        if fit.gain_m2 <= ACCEPT_NOISES2 * noise_m * noise_m
+            || fit.sd_m > RADIUS_SHARE * fit.best_m
+            || on_edge
         {
             continue;
         }
-        let r_best = fit.best_m;
-        // The new length at the run's turning; the straights either side give or take
-        // half each (a bend longer than they allow is left alone).
-        let new_m = r_best * turn_rad.abs();
-        let give_m = 0.5 * (new_m - bend.length_m());
-        if lengths[ia] - give_m < 0.5 || lengths[ib] - give_m < 0.5 {
+        // The new length at the run's turning, about its middle; the straights either
+        // side give or take half each (a bend longer than they allow is left alone).
+        let give_m = 0.5 * (fit.best_m * turn_rad.abs() - bend.length_m());
+        if length_of(&starts_m, ia) - give_m < 0.5 || length_of(&starts_m, ib) - give_m < 0.5 {
             continue;
         }
-        lengths[ia] -= give_m;
-        lengths[ib] -= give_m;
-        lengths[j] = new_m;
-        curvatures[j] = turn_rad / new_m;
-        changed = true;
+        starts_m[j] -= give_m;
+        starts_m[ib] += give_m;
+        changed += 1;
     }
-    if !changed {
-        return track.clone();
+    if changed == 0 {
+        return (track.clone(), 0);
     }
-    let runs_now: Vec<(f64, f64)> = lengths.into_iter().zip(curvatures).collect();
-    relaid(track, runs[0].from_m, &runs_now)
+    // Each run keeps its turning over its new length (a straight's small curvature too).
+    let starts: Vec<(f64, f64)> = (0..m)
+        .map(|r| {
+            let len = length_of(&starts_m, r).max(1e-9);
+            let k = if runs[r].k_1pm == 0.0 {
+                0.0
+            } else {
+                turnings[r] / len
+            };
+            (starts_m[r].rem_euclid(total_m.max(1e-9)), k)
+        })
+        .collect();
+    let mut starts = starts;
+    if !closed {
+        starts[0].0 = 0.0;
+    }
+    (super::estimate::lay_runs(track, starts), changed)
 }
 
 /// Each "straight" that turns by more than [`LOST_TURN_RAD`] over at least
 /// [`LOST_MIN_M`] cut into two straights and the bend between them (see [`refit_bends`]):
 /// where the two lines fitted to its points either side of a vertex fit best, that
 /// vertex, and the radius the points put there.
-fn insert_lost(track: &Track, along: &Along, noise_m: f64) -> Track {
+fn insert_lost(track: &Track, along: &Along, noise_m: f64) -> (Track, usize) {
     let runs = runs_of(track);
     let m = runs.len();
     if m < 2 {
-        return track.clone();
+        return (track.clone(), 0);
     }
     let near_m = (NEAR_NOISES * noise_m).max(1.0);
     let mut out: Vec<(f64, f64)> = Vec::with_capacity(m + 4);
-    let mut changed = false;
+    let mut changed = 0;
     for run in &runs {
         let turn_rad = run.k_1pm * run.length_m();
         let keep = (run.length_m(), run.k_1pm);
@@ -578,15 +676,15 @@ fn insert_lost(track: &Track, along: &Along, noise_m: f64) -> Track {
                     continue;
                 }
                 out.extend([(before_m, 0.0), (arc_m, turn_rad / arc_m), (after_m, 0.0)]);
-                changed = true;
+                changed += 1;
             }
             None => out.push(keep),
         }
     }
-    if !changed {
-        return track.clone();
+    if changed == 0 {
+        return (track.clone(), 0);
     }
-    relaid(track, runs[0].from_m, &out)
+    (relaid(track, runs[0].from_m, &out), changed)
 }
 
 /// Where along `run` (a straight that turns) its bend lies and its radius, m; `None`
@@ -605,21 +703,36 @@ fn lost_bend(run: &Run, along: &Along, noise_m: f64, near_m: f64) -> Option<(f64
     let squares = |pts: &[Point2<f64>], l: &Line| -> f64 {
         pts.iter().map(|p| cross(&l.dir, &(p - l.at)).powi(2)).sum()
     };
-    let mut best: Option<(f64, f64, Line, Line)> = None;
-    let steps = ((hi_m - lo_m) / LOST_STEP_M).ceil().max(1.0) as usize;
-    for k in 0..=steps {
-        let u = lo_m + (hi_m - lo_m) * k as f64 / steps as f64;
-        let (pa, pb) = (
-            along.between(run.from_m, u - gap_m),
-            along.between(u + gap_m, run.to_m),
-        );
-        let (Some(a), Some(b)) = (line_through(&pa), line_through(&pb)) else {
-            continue;
-        };
-        let v = squares(&pa, &a) + squares(&pb, &b);
-        if best.as_ref().is_none_or(|x| v < x.1) {
-            best = Some((u, v, a, b));
+    let search = |lo_m: f64, hi_m: f64, step_m: f64, best: &mut Option<(f64, f64, Line, Line)>| {
+        let steps = ((hi_m - lo_m) / step_m).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let u = lo_m + (hi_m - lo_m) * k as f64 / steps as f64;
+            let (pa, pb) = (
+                along.between(run.from_m, u - gap_m),
+                along.between(u + gap_m, run.to_m),
+            );
+            let (Some(a), Some(b)) = (line_through(&pa), line_through(&pb)) else {
+                continue;
+            };
+            let v = squares(&pa, &a) + squares(&pb, &b);
+            if best.as_ref().is_none_or(|x| v < x.1) {
+                *best = Some((u, v, a, b));
+            }
         }
+    };
+    // Coarse, then fine about the coarse least (a long run is not searched at every
+    // half metre).
+    let coarse_m = ((hi_m - lo_m) / LOST_COARSE_STEPS).max(LOST_STEP_M);
+    let mut best = None;
+    search(lo_m, hi_m, coarse_m, &mut best);
+    if coarse_m > LOST_STEP_M {
+        let u = best.as_ref()?.0;
+        search(
+            (u - coarse_m).max(lo_m),
+            (u + coarse_m).min(hi_m),
+            LOST_STEP_M,
+            &mut best,
+        );
     }
     let (at_m, _, a, b) = best?;
     let corner = Corner::new(a, b)?;
@@ -646,8 +759,50 @@ fn lost_bend(run: &Run, along: &Along, noise_m: f64, near_m: f64) -> Option<(f64
     // (Its radius is often not set by the points — a 12° bend under σ 0.3 m fits as well
     // at R 2.5 m as at 40 — but the widest radius they allow is far tighter than the
     // run's: the bend is put at that, the fast side of what the points allow.)
-    (fit.gain_m2 > ACCEPT_NOISES2 * noise_m * noise_m && fit.widest_m < r_hi)
+    if !(fit.gain_m2 > ACCEPT_NOISES2 * noise_m * noise_m && fit.widest_m < r_hi) {
+        return None;
+    }
+    // A true sweeper fits its own arc: the bend must fit the points better than one
+    // circle through them, by more than its two more parameters would by chance.
+    let all = along.between(run.from_m, run.to_m);
+    let c = HUBER_NOISES * noise_m;
+    let split: f64 = all
+        .iter()
+        .map(|p| huber(corner.distance_m(p, fit.widest_m), c))
+        .sum();
+    let arc: f64 = circle_through(&all)
+        .map(|(centre, r_m)| {
+            all.iter()
+                .map(|p| huber(((p - centre).norm() - r_m).abs(), c))
+                .sum()
+        })
+        .unwrap_or(f64::INFINITY);
+    let var_m2 = along.repeat * noise_m * noise_m;
+    ((arc - split) / along.repeat > LOST_ACCEPT_NOISES2 * noise_m * noise_m && var_m2 > 0.0)
         .then_some((at_m, fit.widest_m))
+}
+
+/// The least-squares circle through `points` (Kåsa's algebraic fit, about their centroid):
+/// its centre and radius; `None` for fewer than three points or points on a line.
+fn circle_through(points: &[Point2<f64>]) -> Option<(Point2<f64>, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let c = points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / n;
+    // x² + y² + D x + E y + F = 0 about the centroid, by the normal equations.
+    let mut ata = nalgebra::Matrix3::<f64>::zeros();
+    let mut atb = nalgebra::Vector3::<f64>::zeros();
+    for p in points {
+        let d = p.coords - c;
+        let row = nalgebra::Vector3::new(d.x, d.y, 1.0);
+        ata += row * row.transpose();
+        atb += row * -(d.x * d.x + d.y * d.y);
+    }
+    let sol = ata.lu().solve(&atb)?;
+    let (cx, cy) = (-0.5 * sol[0], -0.5 * sol[1]);
+    let r2 = cx * cx + cy * cy - sol[2];
+    (r2.is_finite() && r2 > 0.0).then(|| (Point2::new(cx + c.x, cy + c.y), r2.sqrt()))
 }
 
 #[cfg(test)]
@@ -698,9 +853,10 @@ mod tests {
             &truth.track(0.5).unwrap(),
             vec![(0.0, 0.0), (35.5, turn_rad / 12.0), (47.5, 0.0)],
         );
-        let fixed = refit_bends(&spread, &[&points], 0.005, false);
+        let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
         let r = tightest_m(&fixed);
         assert!((r - 15.0).abs() < 0.5, "R {r:.2} m");
+        assert_eq!(refitted, Refitted { radii: 1, lost: 0 });
         assert!((fixed.length_m() - spread.length_m()).abs() < 1e-9);
     }
 
@@ -738,7 +894,7 @@ mod tests {
         starts.push((total_m - 0.5 * wide_m, 1.0 / 8.0));
         let model = crate::track::estimate::lay_runs(&exact, starts);
         let points = truth.points(0.5).unwrap();
-        let fixed = refit_bends(&model, &[&points], 0.005, false);
+        let fixed = refit_bends(&model, &[&points], 0.005, false).0;
         let at_start = fixed.elements[0].curvature_1pm;
         assert!(
             (1.0 / at_start - 5.0).abs() < 0.25,
@@ -754,6 +910,98 @@ mod tests {
         };
         assert!((turning(&fixed) - turning(&model)).abs() < 1e-6);
         assert!((tightest_m(&fixed) - 5.0).abs() < 0.25);
+        // The other corners stay where they were (their middles a side and a corner
+        // apart), and so does the refitted one's (the start).
+        let middles: Vec<f64> = {
+            let mut out = Vec::new();
+            let mut run: Option<(f64, f64)> = None;
+            for e in &fixed.elements {
+                let from = e.end_distance_m - e.length_m;
+                match (&mut run, e.curvature_1pm > 0.15) {
+                    (Some(r), true) => r.1 = e.end_distance_m,
+                    (None, true) => run = Some((from, e.end_distance_m)),
+                    (Some(r), false) => {
+                        out.push(0.5 * (r.0 + r.1));
+                        run = None;
+                    }
+                    (None, false) => {}
+                }
+            }
+            out
+        };
+        // (The first, cut by the start line, is its second half: 0 to 3.93 m.)
+        assert!((middles[0] - 0.25 * arc_m).abs() < 0.1, "{middles:?}");
+        for (c, &x) in middles[1..4].iter().enumerate() {
+            let want = (c + 1) as f64 * (arc_m + 30.0);
+            assert!(
+                (x - want).abs() < 0.05,
+                "corner {} at {x:.2} m, not {want:.2}",
+                c + 1
+            );
+        }
+    }
+
+    #[test]
+    fn a_true_sweeper_is_not_taken_for_a_bend_in_a_straight() {
+        // 60 m of R 150 m between two straights: a "straight" that turns 23°, but its
+        // points lie on one circle.
+        let truth = spec(vec![
+            Piece::Straight { length_m: 30.0 },
+            Piece::Arc {
+                radius_m: 150.0,
+                angle_deg: (60.0f64 / 150.0).to_degrees(),
+                turn: Turn::Left,
+            },
+            Piece::Straight { length_m: 30.0 },
+        ]);
+        let model = crate::track::estimate::lay_runs(
+            &truth.track(0.5).unwrap(),
+            vec![(0.0, 0.0), (30.0, 1.0 / 150.0), (90.0, 0.0)],
+        );
+        let points = truth.points(0.5).unwrap();
+        for noise_m in [0.005, 0.05] {
+            let (fixed, refitted) = refit_bends(&model, &[&points], noise_m, false);
+            assert_eq!(refitted, Refitted::default(), "noise {noise_m} m");
+            assert_eq!(fixed, model);
+        }
+    }
+
+    #[test]
+    fn a_stray_fix_on_a_straight_does_not_tilt_its_line() {
+        let turn_rad: f64 = 3.0 / 15.0;
+        let truth = kink(15.0, turn_rad.to_degrees());
+        let mut points = truth.points(0.5).unwrap();
+        points[40].y += 4.0; // 20 m along the first straight
+        let spread = crate::track::estimate::lay_runs(
+            &truth.track(0.5).unwrap(),
+            vec![(0.0, 0.0), (35.5, turn_rad / 12.0), (47.5, 0.0)],
+        );
+        let (fixed, _) = refit_bends(&spread, &[&points], 0.005, false);
+        let r = tightest_m(&fixed);
+        assert!((r - 15.0).abs() < 0.5, "R {r:.2} m");
+    }
+
+    #[test]
+    fn straights_with_a_little_curvature_keep_their_turning() {
+        let turn_rad: f64 = 3.0 / 15.0;
+        let truth = kink(15.0, turn_rad.to_degrees());
+        let points = truth.points(0.5).unwrap();
+        let model = crate::track::estimate::lay_runs(
+            &truth.track(0.5).unwrap(),
+            vec![(0.0, 0.0008), (35.5, turn_rad / 12.0), (47.5, 0.0008)],
+        );
+        let (fixed, refitted) = refit_bends(&model, &[&points], 0.005, false);
+        assert_eq!(refitted.radii, 1);
+        let turning = |t: &Track| -> f64 {
+            t.elements
+                .iter()
+                .map(|e| e.curvature_1pm * e.length_m)
+                .sum()
+        };
+        // (Within the slivers `lay_runs` leaves uncut, 1 mm at each step of curvature;
+        // the straights keeping their curvature over a new length moved it by 7e-3 rad.)
+        let moved = (turning(&fixed) - turning(&model)).abs();
+        assert!(moved < 2e-4, "{moved:e} rad");
     }
 
     #[test]
@@ -789,7 +1037,7 @@ mod tests {
                 })
                 .collect();
             let refs: Vec<&[Point2<f64>]> = passes.iter().map(Vec::as_slice).collect();
-            let fixed = refit_bends(&spread, &refs, 0.3, false);
+            let fixed = refit_bends(&spread, &refs, 0.3, false).0;
             assert!(fixed == spread, "refitted to R {:.1} m", tightest_m(&fixed));
         }
     }
@@ -805,9 +1053,14 @@ mod tests {
             &truth.track(0.5).unwrap(),
             vec![(0.0, 0.0), (20.0, turn_rad / 40.0), (60.0, 0.0)],
         );
-        let fixed = refit_bends(&spread, &[&points], 0.005, false);
+        let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
         let r = tightest_m(&fixed);
         assert!((r / 15.0 - 1.0).abs() < 0.1, "R {r:.2} m");
+        assert_eq!(refitted, Refitted { radii: 0, lost: 1 });
+        assert_eq!(
+            refitted.note().as_deref(),
+            Some("smoothing auto: 1 bend averaged into a straight put back where the points turn")
+        );
         // Where: the tight elements lie about the bend's middle, 41.5 m.
         let tight: Vec<f64> = fixed
             .elements

@@ -1216,7 +1216,10 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                     // (A noise of the place, a logger's rounding, is the same on every
                     // lap.)
                     let alike = noise_m <= super::estimate::PLACE_NOISE_MAX_M;
-                    super::bends::refit_bends(&track, &passes, noise_m, alike)
+                    let (track, refitted) =
+                        super::bends::refit_bends(&track, &passes, noise_m, alike);
+                    notes.extend(refitted.note());
+                    track
                 }
                 None => track,
             };

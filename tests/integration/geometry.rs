@@ -724,9 +724,8 @@ fn gps_accuracy_sweep() {
     report(&r);
     summarise(&r);
     // Issue 13 asks the geometry error bar to cover the true error in 90 % of the logs
-    // driven; it covers 97 % (155 of 160 at 4 seeds), missing on two clean circuits
-    // rounded to 1e-6°, one 5 Hz noise-free circuit (its corners have two or three
-    // points) and two σ 0.3 m circuits (fast by 3.6–3.8 %, bars of 2.4–2.8 %).
+    // driven; it covers 97 % (156 of 160 at 4 seeds), missing on two clean circuits
+    // rounded to 1e-6° and two σ 0.3 m circuits (fast by 3.5–3.8 %, bars of 1.8–2.0 %).
     let driven: Vec<&Outcome> = r
         .iter()
         .map(|x| &x.1)
