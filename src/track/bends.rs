@@ -843,16 +843,30 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
+    /// Total turning of a track, rad.
+    fn turning_rad(t: &Track) -> f64 {
+        t.elements
+            .iter()
+            .map(|e| e.curvature_1pm * e.length_m)
+            .sum()
+    }
+
+    /// The turning of 3 m of R 15 m, rad.
+    const KINK_TURN_RAD: f64 = 3.0 / 15.0;
+
+    /// The points (every 0.5 m) of 3 m of R 15 m at 40 m between two straights, and a line
+    /// through them whose runs are `runs` (start, curvature), as a fit's runs would be.
+    fn kink_and_runs(runs: Vec<(f64, f64)>) -> (Vec<Point2<f64>>, Track) {
+        let truth = kink(15.0, KINK_TURN_RAD.to_degrees());
+        let model = crate::track::estimate::lay_runs(&truth.track(0.5).unwrap(), runs);
+        (truth.points(0.5).unwrap(), model)
+    }
+
     #[test]
     fn a_spread_kink_gets_its_radius_back_from_clean_points() {
         // The truth: 3 m of R 15 m. The line: the same turning spread over 12 m.
-        let truth = kink(15.0, (3.0f64 / 15.0).to_degrees());
-        let points = truth.points(0.5).unwrap();
-        let turn_rad: f64 = 3.0 / 15.0;
-        let spread = crate::track::estimate::lay_runs(
-            &truth.track(0.5).unwrap(),
-            vec![(0.0, 0.0), (35.5, turn_rad / 12.0), (47.5, 0.0)],
-        );
+        let (points, spread) =
+            kink_and_runs(vec![(0.0, 0.0), (35.5, KINK_TURN_RAD / 12.0), (47.5, 0.0)]);
         let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
         let r = tightest_m(&fixed);
         assert!((r - 15.0).abs() < 0.5, "R {r:.2} m");
@@ -902,13 +916,7 @@ mod tests {
             1.0 / at_start
         );
         // The other corners were right and stay so; the turning is kept.
-        let turning = |t: &Track| -> f64 {
-            t.elements
-                .iter()
-                .map(|e| e.curvature_1pm * e.length_m)
-                .sum()
-        };
-        assert!((turning(&fixed) - turning(&model)).abs() < 1e-6);
+        assert!((turning_rad(&fixed) - turning_rad(&model)).abs() < 1e-6);
         assert!((tightest_m(&fixed) - 5.0).abs() < 0.25);
         // The other corners stay where they were (their middles a side and a corner
         // apart), and so does the refitted one's (the start).
@@ -968,14 +976,9 @@ mod tests {
 
     #[test]
     fn a_stray_fix_on_a_straight_does_not_tilt_its_line() {
-        let turn_rad: f64 = 3.0 / 15.0;
-        let truth = kink(15.0, turn_rad.to_degrees());
-        let mut points = truth.points(0.5).unwrap();
+        let (mut points, spread) =
+            kink_and_runs(vec![(0.0, 0.0), (35.5, KINK_TURN_RAD / 12.0), (47.5, 0.0)]);
         points[40].y += 4.0; // 20 m along the first straight
-        let spread = crate::track::estimate::lay_runs(
-            &truth.track(0.5).unwrap(),
-            vec![(0.0, 0.0), (35.5, turn_rad / 12.0), (47.5, 0.0)],
-        );
         let (fixed, _) = refit_bends(&spread, &[&points], 0.005, false);
         let r = tightest_m(&fixed);
         assert!((r - 15.0).abs() < 0.5, "R {r:.2} m");
@@ -983,24 +986,16 @@ mod tests {
 
     #[test]
     fn straights_with_a_little_curvature_keep_their_turning() {
-        let turn_rad: f64 = 3.0 / 15.0;
-        let truth = kink(15.0, turn_rad.to_degrees());
-        let points = truth.points(0.5).unwrap();
-        let model = crate::track::estimate::lay_runs(
-            &truth.track(0.5).unwrap(),
-            vec![(0.0, 0.0008), (35.5, turn_rad / 12.0), (47.5, 0.0008)],
-        );
+        let (points, model) = kink_and_runs(vec![
+            (0.0, 0.0008),
+            (35.5, KINK_TURN_RAD / 12.0),
+            (47.5, 0.0008),
+        ]);
         let (fixed, refitted) = refit_bends(&model, &[&points], 0.005, false);
         assert_eq!(refitted.radii, 1);
-        let turning = |t: &Track| -> f64 {
-            t.elements
-                .iter()
-                .map(|e| e.curvature_1pm * e.length_m)
-                .sum()
-        };
         // (Within the slivers `lay_runs` leaves uncut, 1 mm at each step of curvature;
         // the straights keeping their curvature over a new length moved it by 7e-3 rad.)
-        let moved = (turning(&fixed) - turning(&model)).abs();
+        let moved = (turning_rad(&fixed) - turning_rad(&model)).abs();
         assert!(moved < 2e-4, "{moved:e} rad");
     }
 
@@ -1020,13 +1015,9 @@ mod tests {
             let (a, b) = (uniform().max(1e-12), uniform());
             (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
         };
-        let turn_rad: f64 = 3.0 / 15.0;
-        let truth = kink(15.0, turn_rad.to_degrees());
-        let clean = truth.points(0.85).unwrap();
-        let spread = crate::track::estimate::lay_runs(
-            &truth.track(0.5).unwrap(),
-            vec![(0.0, 0.0), (35.5, turn_rad / 12.0), (47.5, 0.0)],
-        );
+        let (_, spread) =
+            kink_and_runs(vec![(0.0, 0.0), (35.5, KINK_TURN_RAD / 12.0), (47.5, 0.0)]);
+        let clean = kink(15.0, KINK_TURN_RAD.to_degrees()).points(0.85).unwrap();
         for _ in 0..20 {
             let passes: Vec<Vec<Point2<f64>>> = (0..3)
                 .map(|_| {
@@ -1046,13 +1037,8 @@ mod tests {
     fn a_bend_averaged_into_a_straight_is_put_back_where_the_points_turn() {
         // The truth: 3 m of R 15 m at 40 m. The runs: its turning spread over 40 m of
         // "straight" (R 200 m), as a smoothed line's runs leave a short bend.
-        let turn_rad: f64 = 3.0 / 15.0;
-        let truth = kink(15.0, turn_rad.to_degrees());
-        let points = truth.points(0.5).unwrap();
-        let spread = crate::track::estimate::lay_runs(
-            &truth.track(0.5).unwrap(),
-            vec![(0.0, 0.0), (20.0, turn_rad / 40.0), (60.0, 0.0)],
-        );
+        let (points, spread) =
+            kink_and_runs(vec![(0.0, 0.0), (20.0, KINK_TURN_RAD / 40.0), (60.0, 0.0)]);
         let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
         let r = tightest_m(&fixed);
         assert!((r / 15.0 - 1.0).abs() < 0.1, "R {r:.2} m");
@@ -1070,13 +1056,7 @@ mod tests {
             .collect();
         let middle_m = 0.5 * (tight[0] + tight[tight.len() - 1]);
         assert!((middle_m - 41.5).abs() < 1.0, "at {middle_m:.2} m");
-        let turning = |t: &Track| -> f64 {
-            t.elements
-                .iter()
-                .map(|e| e.curvature_1pm * e.length_m)
-                .sum()
-        };
-        assert!((turning(&fixed) - turn_rad).abs() < 1e-6);
+        assert!((turning_rad(&fixed) - KINK_TURN_RAD).abs() < 1e-6);
         assert!((fixed.length_m() - spread.length_m()).abs() < 1e-9);
     }
 }
