@@ -16,9 +16,10 @@
 //!    would and the points set it to a tenth ([`RADIUS_SHARE`]) — on clean logs
 //!    ([`CLEAN_NOISE_M`]); under GPS noise the points seldom set it, and where they seem to
 //!    the lap was measured to come out worse.
-//! 2. **A bend lost** (a "straight" that turns by 3° or more): the vertex where two lines
-//!    fit its points best, either side, and the widest radius the points allow there
-//!    (they seldom set it, but the widest they allow is far tighter than the run's).
+//! 2. **A bend lost** (a "straight" that turns by 3° or more, whose points a bend fits
+//!    better than one circle): the vertex where two lines fit its points best, either
+//!    side, and the widest radius the points allow there (they seldom set it, but the
+//!    widest they allow is far tighter than the run's).
 
 use super::surface::distances_along;
 use super::Track;
@@ -480,11 +481,13 @@ fn reach_m(r: &Run) -> f64 {
 
 /// `track` (a line cut into straights and arcs) with each bend between two straights
 /// refitted to the measured `passes` (in driving order, in the track's frame) whose
-/// position noise is `noise_m`: its radius set where the points put it, its turning and
-/// its middle kept; and each "straight" that turns (a bend the runs averaged into it)
-/// cut into two straights and the bend the points put between them (see the module's
-/// doc). `alike`: the noise is a logger's rounding, the same on every pass (its passes
-/// are not independent measurements). The rest of the line is unchanged.
+/// position noise is `noise_m` (on a clean log only, [`CLEAN_NOISE_M`]): its radius set
+/// where the points put it, its turning and its middle kept, the straights either side
+/// giving or taking its change of length at their own turning; and each "straight" that
+/// turns (a bend the runs averaged into it) cut into two straights and the bend the
+/// points put between them (see the module's doc). `alike`: the noise is a logger's
+/// rounding, the same on every pass (its passes are not independent measurements). The
+/// other runs, the total length and the positions are unchanged; with what changed.
 pub fn refit_bends(
     track: &Track,
     passes: &[&[Point2<f64>]],
