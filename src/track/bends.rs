@@ -85,6 +85,13 @@ const CLEAN_NOISE_M: f64 = 0.01;
 /// beyond them).
 const EDGE_SHARE: f64 = 1.05;
 
+/// A straight's line is fitted from this share of its bend's run (and half a metre)
+/// away from it: a fit's run is longer than its bend, so its ends lie on the straights.
+/// At half the run a short straight at 5 Hz kept too few points for a line, and a clean
+/// 5 Hz circuit stayed at −0.89 % (12 seeds: 47 of 48 clean circuits within 0.5 %, 48
+/// at a tenth).
+const LINE_MARGIN_SHARE: f64 = 0.1;
+
 /// Least points on each straight's line (a clean 5 Hz log has three on a short one).
 const MIN_POINTS: usize = 3;
 
@@ -565,7 +572,7 @@ fn refit_found(track: &Track, along: &Along, noise_m: f64) -> (Track, usize) {
         }
         let (reach_a, reach_b) = (reach_m(&a), reach_m(&b));
         // (The straights' lines from beyond a margin: the bend may be longer than its run.)
-        let margin_m = 0.5 * bend.length_m() + 0.5;
+        let margin_m = LINE_MARGIN_SHARE * bend.length_m() + 0.5;
         if reach_a <= margin_m + 1.0 || reach_b <= margin_m + 1.0 {
             continue;
         }
@@ -1039,12 +1046,14 @@ mod tests {
     #[test]
     fn a_bend_averaged_into_a_straight_is_put_back_where_the_points_turn() {
         // The truth: 3 m of R 15 m at 40 m. The runs: its turning spread over 40 m of
-        // "straight" (R 200 m), as a smoothed line's runs leave a short bend.
+        // "straight" (R 200 m), as a smoothed line's runs leave a short bend. At 2 cm of
+        // noise (over a clean log's, so not refitted as a bend found) it is put back at
+        // the widest radius the points allow: wider than the truth, far tighter than 200 m.
         let (points, spread) =
             kink_and_runs(vec![(0.0, 0.0), (20.0, KINK_TURN_RAD / 40.0), (60.0, 0.0)]);
-        let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
+        let (fixed, refitted) = refit_bends(&spread, &[&points], 0.02, false);
         let r = tightest_m(&fixed);
-        assert!((r / 15.0 - 1.0).abs() < 0.1, "R {r:.2} m");
+        assert!((15.0..22.0).contains(&r), "R {r:.2} m");
         assert_eq!(refitted, Refitted { radii: 0, lost: 1 });
         assert_eq!(
             refitted.note().as_deref(),
@@ -1054,12 +1063,18 @@ mod tests {
         let tight: Vec<f64> = fixed
             .elements
             .iter()
-            .filter(|e| e.curvature_1pm > 0.5 / 15.0)
+            .filter(|e| e.curvature_1pm > 0.5 / 22.0)
             .map(|e| e.end_distance_m - 0.5 * e.length_m)
             .collect();
         let middle_m = 0.5 * (tight[0] + tight[tight.len() - 1]);
         assert!((middle_m - 41.5).abs() < 1.0, "at {middle_m:.2} m");
         assert!((turning_rad(&fixed) - KINK_TURN_RAD).abs() < 1e-6);
         assert!((fixed.length_m() - spread.length_m()).abs() < 1e-9);
+        // On a clean log (5 mm) the same run is a bend found between two straights, and
+        // gets the radius the points put it at.
+        let (fixed, refitted) = refit_bends(&spread, &[&points], 0.005, false);
+        let r = tightest_m(&fixed);
+        assert!((r / 15.0 - 1.0).abs() < 0.05, "R {r:.2} m");
+        assert_eq!(refitted, Refitted { radii: 1, lost: 0 });
     }
 }
