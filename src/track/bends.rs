@@ -636,22 +636,18 @@ fn refit_found(track: &Track, along: &Along, noise_m: f64) -> (Track, usize) {
         return (track.clone(), 0);
     }
     // Each run keeps its turning over its new length (a straight's small curvature too).
-    let starts: Vec<(f64, f64)> = (0..m)
+    let runs_now: Vec<(f64, f64)> = (0..m)
         .map(|r| {
-            let len = length_of(&starts_m, r).max(1e-9);
+            let len = length_of(&starts_m, r);
             let k = if runs[r].k_1pm == 0.0 {
                 0.0
             } else {
-                turnings[r] / len
+                turnings[r] / len.max(1e-9)
             };
-            (starts_m[r].rem_euclid(total_m.max(1e-9)), k)
+            (len, k)
         })
         .collect();
-    let mut starts = starts;
-    if !closed {
-        starts[0].0 = 0.0;
-    }
-    (super::estimate::lay_runs(track, starts), changed)
+    (relaid(track, starts_m[0], &runs_now), changed)
 }
 
 /// Each "straight" that turns by more than [`LOST_TURN_RAD`] over at least

@@ -112,7 +112,7 @@ const END_STRAIGHT_NOISES: f64 = 2.0;
 const ROUNDS: usize = 5;
 
 /// Most points fitted: a longer log is thinned evenly (every k-th sample of every lap).
-const MAX_SAMPLES: usize = 100_000;
+pub(crate) const MAX_SAMPLES: usize = 100_000;
 
 /// Where the noise figure came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

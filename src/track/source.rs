@@ -329,10 +329,6 @@ pub struct GeometryFit {
 /// m: where most of the line is in such steps, a fold of its fit is put down to that.
 const SPARSE_STEP_M: f64 = 5.0;
 
-/// Most points a log's bends are refitted to ([`super::bends::refit_bends`]); a longer
-/// log is thinned evenly.
-const BEND_POINTS: usize = 100_000;
-
 /// A built track and what was noticed on the way.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Built {
@@ -992,18 +988,9 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
             let mut noise_note = None;
             let mut blur_m = None;
             let mut refit: Option<(Vec<Point2<f64>>, f64)> = None;
-            // The noise of a fit whose bends between straights are refitted to the points.
-            let mut bends_on: Option<f64> = None;
-            let mut bend_passes: Vec<Vec<Point2<f64>>> = if p.smoothing == Smoothing::Auto {
-                let count = points.len() + others.iter().map(Vec::len).sum::<usize>();
-                let every = count.div_ceil(BEND_POINTS).max(1);
-                std::iter::once(&points)
-                    .chain(others.iter())
-                    .map(|l| l.iter().step_by(every).copied().collect())
-                    .collect()
-            } else {
-                Vec::new()
-            };
+            // A fit whose bends between straights are refitted to the points: its noise
+            // and the passes it used (thinned as the estimator thins them).
+            let mut bends_on: Option<(f64, Vec<Vec<Point2<f64>>>)> = None;
             // The fixes the log's speeds were logged at, to lay those speeds on the built
             // line's distance (a noisy log's polyline is longer than its line).
             let fixes = log.as_ref().map(|_| (points.clone(), dropped_start_m));
@@ -1061,8 +1048,15 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                             if sharpen {
                                 // (The passes the fit used: the first alone where the
                                 // laps lie apart.)
-                                bend_passes.truncate(e.passes);
-                                bends_on = Some(e.noise_m);
+                                let used =
+                                    std::iter::once(&points).chain(others.iter()).take(e.passes);
+                                let count: usize = used.clone().map(Vec::len).sum();
+                                let every = count.div_ceil(super::estimate::MAX_SAMPLES).max(1);
+                                bends_on = Some((
+                                    e.noise_m,
+                                    used.map(|l| l.iter().step_by(every).copied().collect())
+                                        .collect(),
+                                ));
                                 blur_m = Some((
                                     e.bandwidth_m,
                                     e.run_floor_1pm2(e.bandwidth_m),
@@ -1210,7 +1204,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 None => track,
             };
             let track = match bends_on {
-                Some(noise_m) => {
+                Some((noise_m, bend_passes)) => {
                     let passes: Vec<&[Point2<f64>]> =
                         bend_passes.iter().map(Vec::as_slice).collect();
                     // (A noise of the place, a logger's rounding, is the same on every
