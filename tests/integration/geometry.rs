@@ -63,6 +63,9 @@ pub enum Channel {
 /// Shortest fillet of a generated circuit, m.
 const MIN_ARC_M: f64 = 3.0;
 
+/// Shortest straight of a generated circuit, m.
+const MIN_STRAIGHT_M: f64 = 3.0;
+
 /// A random FSAE-like circuit: a star-shaped polygon whose corners are filleted with arcs
 /// (R 5–20 m, the sharpest corner at 5 m, a shallow one wider so that no arc is shorter
 /// than [`MIN_ARC_M`]), joined by straights.
@@ -114,7 +117,7 @@ pub fn random_circuit(rng: &mut Rng) -> TrackSpec {
             for i in 0..n {
                 let j = (i + 1) % n;
                 let len = (v[j] - v[i]).norm();
-                if len - tangent(i, &radius) - tangent(j, &radius) < 3.0 {
+                if len - tangent(i, &radius) - tangent(j, &radius) < MIN_STRAIGHT_M {
                     ok = false;
                     radius[i] = (radius[i] * 0.8).max(least(i));
                     radius[j] = (radius[j] * 0.8).max(least(j));
@@ -1571,4 +1574,392 @@ fn gps_lap_time_information_bound() {
         }
     }
     println!("| course | noise | logs | bound: median \\|error\\| of the best unbiased estimate, median (range) | target | logs whose bound is over the target | default import, median \\|error\\| |\n|---|---|---|---|---|---|---|\n{out}");
+}
+
+/// The pose (position, heading) at the start of each run of `s`.
+fn run_poses(s: &ArcSpline) -> Vec<(Point2<f64>, f64)> {
+    let (mut p, mut psi) = (s.start, s.heading_rad);
+    let mut out = Vec::with_capacity(s.runs.len());
+    for r in &s.runs {
+        out.push((p, psi));
+        let turn = r.curvature_1pm * r.length_m;
+        let chord = if turn.abs() < 1e-12 {
+            r.length_m
+        } else {
+            2.0 * (0.5 * turn).sin() / r.curvature_1pm
+        };
+        p += Vector2::new((psi + 0.5 * turn).cos(), (psi + 0.5 * turn).sin()) * chord;
+        psi += turn;
+    }
+    out
+}
+
+/// A corner of a course: two lines meeting at `vertex`, filleted by an arc of any radius.
+struct Fillet {
+    vertex: Point2<f64>,
+    dir_in: Vector2<f64>,
+    dir_out: Vector2<f64>,
+    /// |turning|, rad.
+    turn_rad: f64,
+}
+
+impl Fillet {
+    /// Distance from `p` to the corner filleted at `radius_m` (the ray into the arc, the
+    /// arc, the ray out of it), m.
+    fn distance_m(&self, p: &Point2<f64>, radius_m: f64) -> f64 {
+        let cross = |a: &Vector2<f64>, b: &Vector2<f64>| a.x * b.y - a.y * b.x;
+        let tangent_m = radius_m * (0.5 * self.turn_rad).tan();
+        let a = self.vertex - self.dir_in * tangent_m;
+        let b = self.vertex + self.dir_out * tangent_m;
+        let side = cross(&self.dir_in, &self.dir_out).signum();
+        let centre = a + Vector2::new(-self.dir_in.y, self.dir_in.x) * side * radius_m;
+        let d_in = if (p - a).dot(&self.dir_in) <= 0.0 {
+            cross(&self.dir_in, &(p - a)).abs()
+        } else {
+            (p - a).norm()
+        };
+        let d_out = if (p - b).dot(&self.dir_out) >= 0.0 {
+            cross(&self.dir_out, &(p - b)).abs()
+        } else {
+            (p - b).norm()
+        };
+        let (ca, cp) = (a - centre, p - centre);
+        let phi = side * cross(&ca, &cp).atan2(ca.dot(&cp));
+        let d_arc = if (0.0..=self.turn_rad).contains(&phi) {
+            (cp.norm() - radius_m).abs()
+        } else {
+            f64::INFINITY
+        };
+        d_in.min(d_out).min(d_arc)
+    }
+}
+
+/// One arc of a course between two straights, and what its samples say of its radius.
+struct Bend {
+    /// The arc's run.
+    run: usize,
+    fillet: Fillet,
+    radius_m: f64,
+    /// Widest radius it can take with each straight kept at least half its length and
+    /// [`MIN_STRAIGHT_M`], m.
+    widest_m: f64,
+    /// Tightest radius of the courses the sweep draws: R 4.6 m (issue 13's tightest), no
+    /// arc shorter than [`MIN_ARC_M`]; never wider than its own, m.
+    tightest_m: f64,
+    /// The samples on it (within its widest fillet's reach of the vertex).
+    near: Vec<Point2<f64>>,
+}
+
+impl Bend {
+    /// Σ over its samples of the squared distance to the corner at `radius_m`, m².
+    fn moved_m2(&self, radius_m: f64) -> f64 {
+        self.near
+            .iter()
+            .map(|p| self.fillet.distance_m(p, radius_m).powi(2))
+            .sum()
+    }
+
+    /// The radius, wider (`wider`) or tighter, whose samples move by `budget_m2` in all
+    /// (or the end of its range, where they move less).
+    fn radius_at(&self, budget_m2: f64, wider: bool) -> f64 {
+        let r_end = if wider {
+            self.widest_m
+        } else {
+            self.tightest_m
+        };
+        if self.moved_m2(r_end) <= budget_m2 {
+            return r_end;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            let r = self.radius_m * (r_end / self.radius_m).powf(mid);
+            if self.moved_m2(r) <= budget_m2 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        self.radius_m * (r_end / self.radius_m).powf(lo)
+    }
+}
+
+/// The arcs of `s` that lie between two straights, with the samples `on` each; none
+/// widened past `widest_cap_m` (or what its shortest arc needs).
+fn bends_of(s: &ArcSpline, on: &[Point2<f64>], widest_cap_m: Option<f64>) -> Vec<Bend> {
+    let m = s.runs.len();
+    let poses = run_poses(s);
+    let dir = |psi: f64| Vector2::new(psi.cos(), psi.sin());
+    let neighbour = |j: usize, step: isize| -> Option<usize> {
+        let i = j as isize + step;
+        if s.closed {
+            Some(i.rem_euclid(m as isize) as usize)
+        } else {
+            (0..m as isize).contains(&i).then_some(i as usize)
+        }
+    };
+    let mut out = Vec::new();
+    for j in 0..m {
+        let r = s.runs[j];
+        let (Some(a), Some(b)) = (neighbour(j, -1), neighbour(j, 1)) else {
+            continue;
+        };
+        if r.curvature_1pm == 0.0
+            || s.runs[a].curvature_1pm != 0.0
+            || s.runs[b].curvature_1pm != 0.0
+        {
+            continue;
+        }
+        let turn = r.curvature_1pm * r.length_m;
+        let half_tan = (0.5 * turn.abs()).tan();
+        let radius_m = 1.0 / r.curvature_1pm.abs();
+        let (start, psi) = poses[j];
+        let fillet = Fillet {
+            vertex: start + dir(psi) * radius_m * half_tan,
+            dir_in: dir(psi),
+            dir_out: dir(psi + turn),
+            turn_rad: turn.abs(),
+        };
+        let room = |l: f64| (0.5 * l).min(l - MIN_STRAIGHT_M).max(0.0);
+        let room_m = room(s.runs[a].length_m).min(room(s.runs[b].length_m));
+        let mut widest_m = radius_m + room_m / half_tan;
+        if let Some(cap_m) = widest_cap_m {
+            widest_m = widest_m.min(cap_m.max(MIN_ARC_M / turn.abs()).max(radius_m));
+        }
+        let reach_m = widest_m * half_tan + 1.0;
+        let near = on
+            .iter()
+            .filter(|p| {
+                (*p - fillet.vertex).norm() <= reach_m && fillet.distance_m(p, radius_m) < 0.01
+            })
+            .copied()
+            .collect();
+        let tightest_m = (MIN_ARC_M / turn.abs()).max(4.6).min(radius_m);
+        out.push(Bend {
+            run: j,
+            fillet,
+            radius_m,
+            widest_m,
+            tightest_m,
+            near,
+        });
+    }
+    out
+}
+
+/// `s` with each bend `(bend, radius)` refilleted at that radius between the same two
+/// lines (its straights shortened or lengthened by the change of its tangent).
+fn refilleted(s: &ArcSpline, bends: &[Bend], radii: &[(usize, f64)]) -> ArcSpline {
+    let mut out = s.clone();
+    let m = s.runs.len();
+    for &(i, r_new) in radii {
+        let b = &bends[i];
+        let half_tan = (0.5 * b.fillet.turn_rad).tan();
+        let grow_m = (r_new - b.radius_m) * half_tan;
+        let sign = s.runs[b.run].curvature_1pm.signum();
+        out.runs[b.run].curvature_1pm = sign / r_new;
+        out.runs[b.run].length_m = r_new * b.fillet.turn_rad;
+        out.runs[(b.run + m - 1) % m].length_m -= grow_m;
+        out.runs[(b.run + 1) % m].length_m -= grow_m;
+        if b.run + 1 == m {
+            // (A circuit's last bend: its straight out is the first run, which begins
+            // later by as much — the start moves along it.)
+            out.start += Vector2::new(s.heading_rad.cos(), s.heading_rad.sin()) * grow_m;
+        }
+    }
+    out
+}
+
+/// Cross-check of [`Bend::moved_m2`] and [`refilleted`]: the course with every bend
+/// widened to move its samples by σ²/n, against the distance of each sample to that
+/// course's own polyline (points every 2 cm), found by brute force near it. The samples move by
+/// what the bends say (σ² in all, less where a bend is at its widest), and a circuit
+/// still closes.
+fn check_refilleted(g: &Generated, sigma_m: f64) {
+    let truth = runs_of(&g.spec);
+    let bends = bends_of(&truth, &g.clean_m, None);
+    let budget_m2 = sigma_m * sigma_m / bends.len() as f64;
+    let radii: Vec<(usize, f64)> = (0..bends.len())
+        .map(|i| (i, bends[i].radius_at(budget_m2, true)))
+        .collect();
+    let said_m2: f64 = radii.iter().map(|&(i, r)| bends[i].moved_m2(r)).sum();
+    let alt = refilleted(&truth, &bends, &radii);
+    let dense = alt.points(0.02);
+    let cell = |p: &Point2<f64>| ((p.x / 0.5).floor() as i64, (p.y / 0.5).floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, q) in dense.iter().enumerate() {
+        grid.entry(cell(q)).or_default().push(i);
+    }
+    let mut moved_m2 = 0.0;
+    for p in &g.clean_m {
+        let (cx, cy) = cell(p);
+        let mut d2 = f64::INFINITY;
+        for dx in -2..=2 {
+            for dy in -2..=2 {
+                for &i in grid.get(&(cx + dx, cy + dy)).map_or(&[][..], |v| v) {
+                    // The segment from this point to the next (a circuit's last to its
+                    // first).
+                    let (a, b) = (dense[i], dense[(i + 1) % dense.len()]);
+                    let ab = b - a;
+                    let t = ((p - a).dot(&ab) / ab.norm_squared().max(1e-18)).clamp(0.0, 1.0);
+                    d2 = d2.min((a + ab * t - p).norm_squared());
+                }
+            }
+        }
+        assert!(
+            d2 < 1.0,
+            "a sample {p} over a metre from the refilleted course"
+        );
+        moved_m2 += d2;
+    }
+    assert!(
+        said_m2 <= 1.001 * sigma_m * sigma_m && (moved_m2 / said_m2 - 1.0).abs() < 0.02,
+        "the samples moved {moved_m2} m², the bends say {said_m2} m² (σ² {})",
+        sigma_m * sigma_m
+    );
+    if alt.closed {
+        let end = run_poses(&ArcSpline {
+            runs: [
+                alt.runs.clone(),
+                vec![Run {
+                    length_m: 0.0,
+                    curvature_1pm: 0.0,
+                }],
+            ]
+            .concat(),
+            ..alt.clone()
+        });
+        let (p, psi) = end[end.len() - 1];
+        assert!(
+            (p - alt.start).norm() < 1e-6,
+            "open by {}",
+            (p - alt.start).norm()
+        );
+        let turns = (psi - alt.heading_rad) / std::f64::consts::TAU;
+        assert!((turns - turns.round()).abs() < 1e-9, "{turns}");
+    }
+}
+
+/// The Le Cam two-point bound of the lap time from `g`'s samples under white noise
+/// `sigma_m`, a share of the lap: courses of the same straights, their bends between
+/// straights refilleted, whose samples lie within one noise of the true course's in all
+/// (Σ d² ≤ σ²), and the largest half-difference of lap time among them and the truth.
+fn two_point_bound(g: &Generated, sigma_m: f64, widest_cap_m: Option<f64>) -> f64 {
+    let truth = runs_of(&g.spec);
+    let bends = bends_of(&truth, &g.clean_m, widest_cap_m);
+    let opts = run_options(truth.closed);
+    let lap = |s: &ArcSpline| {
+        lapsim::simulate(&my20(), &s.track("two point", 0.5), &opts)
+            .map(|l| l.summary.lap_time_s)
+            .unwrap_or(f64::NAN)
+    };
+    let lap0 = lap(&truth);
+    let var = sigma_m * sigma_m;
+    // Each pair's members' samples are at most one noise apart in all: the truth and a
+    // course one noise away, or two courses half a noise either side of it.
+    let mut best: f64 = 0.0;
+    let mut pair = |budget_m2: f64, chosen: &[usize]| {
+        let at = |budget_m2: f64, wider: bool| -> f64 {
+            let radii: Vec<(usize, f64)> = chosen
+                .iter()
+                .map(|&i| {
+                    (
+                        i,
+                        bends[i].radius_at(budget_m2 / chosen.len() as f64, wider),
+                    )
+                })
+                .collect();
+            lap(&refilleted(&truth, &bends, &radii))
+        };
+        let (fast, slow) = (at(budget_m2, true), at(budget_m2, false));
+        let (fast_half, slow_half) = (at(0.25 * budget_m2, true), at(0.25 * budget_m2, false));
+        for d in [lap0 - fast, slow - lap0, slow_half - fast_half] {
+            if d.is_finite() {
+                best = best.max(0.5 * d.abs());
+            }
+        }
+    };
+    let all: Vec<usize> = (0..bends.len()).collect();
+    pair(var, &all);
+    for i in 0..bends.len() {
+        pair(var, &[i]);
+    }
+    best / lap0
+}
+
+/// Issue 13: "if you can show a tighter bound is impossible, say so with the numbers".
+/// The Cramér–Rao figure above linearises the lap time, and a short bend's lap time is
+/// far from linear in its radius. This is a bound without that: for each noisy log of the
+/// sweep, two courses whose samples lie within one noise of each other in all (Σ d²/σ² ≤
+/// 1: white noise hardly tells them apart, their total variation is at most 2Φ(½) − 1 =
+/// 0.38) but whose laps differ by Δ. By Le Cam's two-point lemma, on one of the two any
+/// estimator is off by Δ/2 or more with a probability of at least (1 − 0.38)/2 = 31 %.
+/// The courses are the true one and the same with its bends between straights
+/// refilleted wider or tighter (the same two lines; all bends, or one). Where Δ/2 is
+/// over the target, no estimator can promise the target on that log. The table is the
+/// measurement; the test holds the samples' distances to a brute-force check on every
+/// log ([`check_refilleted`]) and the sweep's radii's bound under the wider class's.
+#[test]
+fn gps_lap_time_two_point_bound() {
+    let seeds = std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2);
+    let mut out = String::new();
+    for kind in [Kind::Circuit, Kind::Open] {
+        for &(sigma_m, drift_m, quantum_deg, target) in NOISE.iter().filter(|n| n.0 > 0.0) {
+            let mut bounds = Vec::new();
+            let mut errors = Vec::new();
+            let mut over_missed = (0, 0);
+            let (mut sweep_bounds, mut over_sweep) = (Vec::new(), 0);
+            for rate_hz in [5.0, 10.0, 20.0, 25.0] {
+                for seed in 0..seeds {
+                    let case = sweep_case(kind, seed, rate_hz, (sigma_m, drift_m, quantum_deg));
+                    let g = generate(&case, "geometry_two_point");
+                    let b = two_point_bound(&g, sigma_m, None);
+                    // The sweep's own courses: circuits' fillets R 5–20 m (wider only
+                    // where the shortest arc needs it), open courses' arcs R 5–25 m.
+                    let cap_m = if kind == Kind::Circuit { 20.0 } else { 25.0 };
+                    let b_sweep = two_point_bound(&g, sigma_m, Some(cap_m));
+                    assert!(b_sweep <= b + 1e-12, "{case:?}: {b_sweep} over {b}");
+                    check_refilleted(&g, sigma_m);
+                    assert!(b.is_finite() && b >= 0.0, "{case:?}: {b}");
+                    let o = measure(&case, "geometry_two_point");
+                    let err = o.lap_err.abs();
+                    if b > target {
+                        over_missed.0 += 1;
+                        if err > target {
+                            over_missed.1 += 1;
+                        }
+                    }
+                    if b_sweep > target {
+                        over_sweep += 1;
+                    }
+                    bounds.push(b);
+                    sweep_bounds.push(b_sweep);
+                    errors.push(err);
+                }
+            }
+            let n = bounds.len();
+            bounds.sort_by(f64::total_cmp);
+            sweep_bounds.sort_by(f64::total_cmp);
+            errors.sort_by(f64::total_cmp);
+            let within = errors.iter().filter(|&&e| e <= target).count();
+            let _ = writeln!(
+                out,
+                "| {kind:?} | σ {sigma_m} m | {n} | {:.0} % | {:.2} % ({:.2}–{:.2} %), {} of {n} | {:.2} % ({:.2}–{:.2} %), {over_sweep} of {n} | {within} of {n} ({} of the {} out of reach missed) |",
+                100.0 * target,
+                100.0 * bounds[n / 2],
+                100.0 * bounds[0],
+                100.0 * bounds[n - 1],
+                over_missed.0,
+                100.0 * sweep_bounds[n / 2],
+                100.0 * sweep_bounds[0],
+                100.0 * sweep_bounds[n - 1],
+                over_missed.1,
+                over_missed.0,
+            );
+        }
+    }
+    println!("| course | noise | logs | target | Δ/2, any R ≥ 4.6 m: median (range), logs over the target | Δ/2, the sweep's radii: median (range), logs over the target | default import within the target |\n|---|---|---|---|---|---|---|\n{out}");
 }
