@@ -1634,19 +1634,56 @@ impl Fillet {
     }
 }
 
-/// One arc of a course between two straights, and what its samples say of its radius.
+/// Which courses a bend may be widened to ([`bends_of`]).
+#[derive(Debug, Clone, Copy)]
+struct Class {
+    /// Widest radius, m (a bend whose shortest arc needs more may still have that):
+    /// `None`, any.
+    widest_m: Option<f64>,
+    /// Shortest straight left between two bends, m.
+    min_straight_m: f64,
+    /// Bends of exactly R 5 m kept as they are (the sweep puts its sharpest corner there).
+    keep_hairpin: bool,
+}
+
+impl Class {
+    /// Straights and arcs: any radius, arcs of [`MIN_ARC_M`] or more, straights of
+    /// [`MIN_STRAIGHT_M`] or more.
+    const ANY: Class = Class {
+        widest_m: None,
+        min_straight_m: MIN_STRAIGHT_M,
+        keep_hairpin: false,
+    };
+
+    /// The sweep's own draw of `kind`: circuits' fillets R 5–20 m, straights of 3 m or
+    /// more; open courses' arcs R 5–25 m, straights of 5 m or more; the R 5 m hairpin
+    /// fixed.
+    fn sweep(kind: Kind) -> Class {
+        match kind {
+            Kind::Circuit => Class {
+                widest_m: Some(20.0),
+                min_straight_m: MIN_STRAIGHT_M,
+                keep_hairpin: true,
+            },
+            Kind::Open => Class {
+                widest_m: Some(25.0),
+                min_straight_m: 5.0,
+                keep_hairpin: true,
+            },
+        }
+    }
+}
+
+/// One arc of a course between two straights, and the samples on it.
 struct Bend {
     /// The arc's run.
     run: usize,
     fillet: Fillet,
     radius_m: f64,
-    /// Widest radius it can take with each straight kept at least half its length and
-    /// [`MIN_STRAIGHT_M`], m.
+    /// Widest radius of its [`Class`], with each straight beside it keeping at least the
+    /// class's shortest straight when the bend at its other end is widened too, m.
     widest_m: f64,
-    /// Tightest radius of the courses the sweep draws: R 4.6 m (issue 13's tightest), no
-    /// arc shorter than [`MIN_ARC_M`]; never wider than its own, m.
-    tightest_m: f64,
-    /// The samples on it (within its widest fillet's reach of the vertex).
+    /// The samples within its widest fillet's reach of the vertex, on it.
     near: Vec<Point2<f64>>,
 }
 
@@ -1659,34 +1696,32 @@ impl Bend {
             .sum()
     }
 
-    /// The radius, wider (`wider`) or tighter, whose samples move by `budget_m2` in all
-    /// (or the end of its range, where they move less).
-    fn radius_at(&self, budget_m2: f64, wider: bool) -> f64 {
-        let r_end = if wider {
-            self.widest_m
-        } else {
-            self.tightest_m
-        };
-        if self.moved_m2(r_end) <= budget_m2 {
-            return r_end;
+    /// The widest radius, up to its class's widest, whose samples move by no more than
+    /// `budget_m2` in all (bisection on log R; it returns only radii it tried).
+    fn widened(&self, budget_m2: f64) -> f64 {
+        if self.widest_m <= self.radius_m {
+            return self.radius_m;
         }
+        if self.moved_m2(self.widest_m) <= budget_m2 {
+            return self.widest_m;
+        }
+        let ratio = self.widest_m / self.radius_m;
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..50 {
             let mid = 0.5 * (lo + hi);
-            let r = self.radius_m * (r_end / self.radius_m).powf(mid);
-            if self.moved_m2(r) <= budget_m2 {
+            if self.moved_m2(self.radius_m * ratio.powf(mid)) <= budget_m2 {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        self.radius_m * (r_end / self.radius_m).powf(lo)
+        self.radius_m * ratio.powf(lo)
     }
 }
 
-/// The arcs of `s` that lie between two straights, with the samples `on` each; none
-/// widened past `widest_cap_m` (or what its shortest arc needs).
-fn bends_of(s: &ArcSpline, on: &[Point2<f64>], widest_cap_m: Option<f64>) -> Vec<Bend> {
+/// The arcs of `s` that lie between two straights, with the samples `on` each, as
+/// `class` may widen them.
+fn bends_of(s: &ArcSpline, on: &[Point2<f64>], class: Class) -> Vec<Bend> {
     let m = s.runs.len();
     let poses = run_poses(s);
     let dir = |psi: f64| Vector2::new(psi.cos(), psi.sin());
@@ -1699,8 +1734,7 @@ fn bends_of(s: &ArcSpline, on: &[Point2<f64>], widest_cap_m: Option<f64>) -> Vec
         }
     };
     let mut out = Vec::new();
-    for j in 0..m {
-        let r = s.runs[j];
+    for (j, (r, &(start, psi))) in s.runs.iter().zip(&poses).enumerate() {
         let (Some(a), Some(b)) = (neighbour(j, -1), neighbour(j, 1)) else {
             continue;
         };
@@ -1713,20 +1747,24 @@ fn bends_of(s: &ArcSpline, on: &[Point2<f64>], widest_cap_m: Option<f64>) -> Vec
         let turn = r.curvature_1pm * r.length_m;
         let half_tan = (0.5 * turn.abs()).tan();
         let radius_m = 1.0 / r.curvature_1pm.abs();
-        let (start, psi) = poses[j];
         let fillet = Fillet {
             vertex: start + dir(psi) * radius_m * half_tan,
             dir_in: dir(psi),
             dir_out: dir(psi + turn),
             turn_rad: turn.abs(),
         };
-        let room = |l: f64| (0.5 * l).min(l - MIN_STRAIGHT_M).max(0.0);
+        // Half of what a straight can give, so that the bends at both its ends together
+        // leave it the class's shortest.
+        let room = |l: f64| (0.5 * (l - class.min_straight_m)).max(0.0);
         let room_m = room(s.runs[a].length_m).min(room(s.runs[b].length_m));
         let mut widest_m = radius_m + room_m / half_tan;
-        if let Some(cap_m) = widest_cap_m {
-            widest_m = widest_m.min(cap_m.max(MIN_ARC_M / turn.abs()).max(radius_m));
+        if let Some(cap_m) = class.widest_m {
+            widest_m = widest_m.min(cap_m.max(MIN_ARC_M / turn.abs()));
         }
-        let reach_m = widest_m * half_tan + 1.0;
+        if class.keep_hairpin && (radius_m - 5.0).abs() < 1e-9 {
+            widest_m = radius_m;
+        }
+        let reach_m = widest_m.max(radius_m) * half_tan + 1.0;
         let near = on
             .iter()
             .filter(|p| {
@@ -1734,13 +1772,11 @@ fn bends_of(s: &ArcSpline, on: &[Point2<f64>], widest_cap_m: Option<f64>) -> Vec
             })
             .copied()
             .collect();
-        let tightest_m = (MIN_ARC_M / turn.abs()).max(4.6).min(radius_m);
         out.push(Bend {
             run: j,
             fillet,
             radius_m,
             widest_m,
-            tightest_m,
             near,
         });
     }
@@ -1754,12 +1790,14 @@ fn refilleted(s: &ArcSpline, bends: &[Bend], radii: &[(usize, f64)]) -> ArcSplin
     let m = s.runs.len();
     for &(i, r_new) in radii {
         let b = &bends[i];
+        // (A bend at run 0 would move the start back along its line in.)
+        assert!(b.run > 0, "a course that begins on a bend");
         let half_tan = (0.5 * b.fillet.turn_rad).tan();
         let grow_m = (r_new - b.radius_m) * half_tan;
         let sign = s.runs[b.run].curvature_1pm.signum();
         out.runs[b.run].curvature_1pm = sign / r_new;
         out.runs[b.run].length_m = r_new * b.fillet.turn_rad;
-        out.runs[(b.run + m - 1) % m].length_m -= grow_m;
+        out.runs[b.run - 1].length_m -= grow_m;
         out.runs[(b.run + 1) % m].length_m -= grow_m;
         if b.run + 1 == m {
             // (A circuit's last bend: its straight out is the first run, which begins
@@ -1767,138 +1805,155 @@ fn refilleted(s: &ArcSpline, bends: &[Bend], radii: &[(usize, f64)]) -> ArcSplin
             out.start += Vector2::new(s.heading_rad.cos(), s.heading_rad.sin()) * grow_m;
         }
     }
+    assert!(
+        out.runs.iter().all(|r| r.length_m > 0.0),
+        "a run of no length"
+    );
     out
 }
 
-/// Cross-check of [`Bend::moved_m2`] and [`refilleted`]: the course with every bend
-/// widened to move its samples by σ²/n, against the distance of each sample to that
-/// course's own polyline (points every 2 cm), found by brute force near it. The samples move by
-/// what the bends say (σ² in all, less where a bend is at its widest), and a circuit
-/// still closes.
-fn check_refilleted(g: &Generated, sigma_m: f64) {
-    let truth = runs_of(&g.spec);
-    let bends = bends_of(&truth, &g.clean_m, None);
-    let budget_m2 = sigma_m * sigma_m / bends.len() as f64;
-    let radii: Vec<(usize, f64)> = (0..bends.len())
-        .map(|i| (i, bends[i].radius_at(budget_m2, true)))
-        .collect();
-    let said_m2: f64 = radii.iter().map(|&(i, r)| bends[i].moved_m2(r)).sum();
-    let alt = refilleted(&truth, &bends, &radii);
-    let dense = alt.points(0.02);
-    let cell = |p: &Point2<f64>| ((p.x / 0.5).floor() as i64, (p.y / 0.5).floor() as i64);
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-    for (i, q) in dense.iter().enumerate() {
-        grid.entry(cell(q)).or_default().push(i);
-    }
-    let mut moved_m2 = 0.0;
-    for p in &g.clean_m {
-        let (cx, cy) = cell(p);
-        let mut d2 = f64::INFINITY;
-        for dx in -2..=2 {
-            for dy in -2..=2 {
-                for &i in grid.get(&(cx + dx, cy + dy)).map_or(&[][..], |v| v) {
-                    // The segment from this point to the next (a circuit's last to its
-                    // first).
-                    let (a, b) = (dense[i], dense[(i + 1) % dense.len()]);
-                    let ab = b - a;
-                    let t = ((p - a).dot(&ab) / ab.norm_squared().max(1e-18)).clamp(0.0, 1.0);
-                    d2 = d2.min((a + ab * t - p).norm_squared());
-                }
-            }
-        }
-        assert!(
-            d2 < 1.0,
-            "a sample {p} over a metre from the refilleted course"
-        );
-        moved_m2 += d2;
-    }
-    assert!(
-        said_m2 <= 1.001 * sigma_m * sigma_m && (moved_m2 / said_m2 - 1.0).abs() < 0.02,
-        "the samples moved {moved_m2} m², the bends say {said_m2} m² (σ² {})",
-        sigma_m * sigma_m
-    );
-    if alt.closed {
+/// Σ d² of `samples` to the polyline of `s` (points every 5 cm), each found by brute
+/// force near it (an independent check of [`Bend::moved_m2`] and [`refilleted`]); a
+/// circuit's polyline also closes.
+fn moved_by_brute_force_m2(s: &ArcSpline, samples: &[Point2<f64>]) -> f64 {
+    let dense = s.points(0.05);
+    if s.closed {
         let end = run_poses(&ArcSpline {
             runs: [
-                alt.runs.clone(),
+                s.runs.clone(),
                 vec![Run {
                     length_m: 0.0,
                     curvature_1pm: 0.0,
                 }],
             ]
             .concat(),
-            ..alt.clone()
+            ..s.clone()
         });
         let (p, psi) = end[end.len() - 1];
         assert!(
-            (p - alt.start).norm() < 1e-6,
+            (p - s.start).norm() < 1e-6,
             "open by {}",
-            (p - alt.start).norm()
+            (p - s.start).norm()
         );
-        let turns = (psi - alt.heading_rad) / std::f64::consts::TAU;
+        let turns = (psi - s.heading_rad) / std::f64::consts::TAU;
         assert!((turns - turns.round()).abs() < 1e-9, "{turns}");
     }
+    let cell = |p: &Point2<f64>| (p.x.floor() as i64, p.y.floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, q) in dense.iter().enumerate() {
+        grid.entry(cell(q)).or_default().push(i);
+    }
+    let segments = if s.closed {
+        dense.len()
+    } else {
+        dense.len() - 1
+    };
+    // The squared distance to the segments from the points within `reach` cells (of 1 m).
+    let nearest_m2 = |p: &Point2<f64>, reach: i64| -> f64 {
+        let (cx, cy) = cell(p);
+        let mut d2 = f64::INFINITY;
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                for &i in grid.get(&(cx + dx, cy + dy)).map_or(&[][..], |v| v) {
+                    // The segments either side of this point (a circuit's last joins its
+                    // first).
+                    for k in [i.wrapping_sub(1), i] {
+                        if k >= segments {
+                            continue;
+                        }
+                        let (a, b) = (dense[k], dense[(k + 1) % dense.len()]);
+                        let ab = b - a;
+                        let t = ((p - a).dot(&ab) / ab.norm_squared().max(1e-18)).clamp(0.0, 1.0);
+                        d2 = d2.min((a + ab * t - p).norm_squared());
+                    }
+                }
+            }
+        }
+        d2
+    };
+    let mut moved_m2 = 0.0;
+    for p in samples {
+        // (Within a metre, the cells either side hold the nearest point; further, three.)
+        let mut d2 = nearest_m2(p, 1);
+        if d2 > 1.0 {
+            d2 = nearest_m2(p, 3);
+        }
+        assert!(
+            d2.is_finite(),
+            "a sample {p} over 3 m from the refilleted course"
+        );
+        moved_m2 += d2;
+    }
+    moved_m2
 }
 
+/// Share of its budget a course's samples are moved by in the construction: the check by
+/// brute force may find up to 2 % more (the chords of its polyline; and 0.1 % of σ² on
+/// a bend that hardly moves) and still be within it.
+const BUDGET_SHARE: f64 = 0.98;
+
 /// The Le Cam two-point bound of the lap time from `g`'s samples under white noise
-/// `sigma_m`, a share of the lap: courses of the same straights, their bends between
-/// straights refilleted, whose samples lie within one noise of the true course's in all
-/// (Σ d² ≤ σ²), and the largest half-difference of lap time among them and the truth.
-fn two_point_bound(g: &Generated, sigma_m: f64, widest_cap_m: Option<f64>) -> f64 {
+/// `sigma_m`, a share of the lap: the largest (lap − lap′)/2 over courses of `class`
+/// whose bends between straights are widened (all of them, the budget shared, or one)
+/// so that the samples move by at most σ² in all; with `checked`, each such course's
+/// move is checked by brute force.
+fn two_point_bound(g: &Generated, sigma_m: f64, class: Class, checked: bool) -> f64 {
     let truth = runs_of(&g.spec);
-    let bends = bends_of(&truth, &g.clean_m, widest_cap_m);
+    let bends = bends_of(&truth, &g.clean_m, class);
     let opts = run_options(truth.closed);
     let lap = |s: &ArcSpline| {
         lapsim::simulate(&my20(), &s.track("two point", 0.5), &opts)
-            .map(|l| l.summary.lap_time_s)
-            .unwrap_or(f64::NAN)
+            .expect("a course of straights and arcs drives")
+            .summary
+            .lap_time_s
     };
     let lap0 = lap(&truth);
-    let var = sigma_m * sigma_m;
-    // Each pair's members' samples are at most one noise apart in all: the truth and a
-    // course one noise away, or two courses half a noise either side of it.
+    let budget_m2 = BUDGET_SHARE * sigma_m * sigma_m;
+    let mut sets: Vec<Vec<usize>> = vec![(0..bends.len()).collect()];
+    sets.extend((0..bends.len()).map(|i| vec![i]));
     let mut best: f64 = 0.0;
-    let mut pair = |budget_m2: f64, chosen: &[usize]| {
-        let at = |budget_m2: f64, wider: bool| -> f64 {
-            let radii: Vec<(usize, f64)> = chosen
-                .iter()
-                .map(|&i| {
-                    (
-                        i,
-                        bends[i].radius_at(budget_m2 / chosen.len() as f64, wider),
-                    )
-                })
-                .collect();
-            lap(&refilleted(&truth, &bends, &radii))
-        };
-        let (fast, slow) = (at(budget_m2, true), at(budget_m2, false));
-        let (fast_half, slow_half) = (at(0.25 * budget_m2, true), at(0.25 * budget_m2, false));
-        for d in [lap0 - fast, slow - lap0, slow_half - fast_half] {
-            if d.is_finite() {
-                best = best.max(0.5 * d.abs());
-            }
+    for set in sets {
+        let radii: Vec<(usize, f64)> = set
+            .iter()
+            .map(|&i| (i, bends[i].widened(budget_m2 / set.len() as f64)))
+            .collect();
+        if radii.iter().all(|&(i, r)| r == bends[i].radius_m) {
+            continue;
         }
-    };
-    let all: Vec<usize> = (0..bends.len()).collect();
-    pair(var, &all);
-    for i in 0..bends.len() {
-        pair(var, &[i]);
+        let said_m2: f64 = radii.iter().map(|&(i, r)| bends[i].moved_m2(r)).sum();
+        let wider = refilleted(&truth, &bends, &radii);
+        let moved_m2 = if checked {
+            moved_by_brute_force_m2(&wider, &g.clean_m)
+        } else {
+            said_m2
+        };
+        assert!(
+            said_m2 <= budget_m2 * (1.0 + 1e-9)
+                && moved_m2 <= sigma_m * sigma_m
+                && (moved_m2 - said_m2).abs() < 0.02 * said_m2 + 1e-3 * sigma_m * sigma_m,
+            "the samples moved {moved_m2} m², the bends say {said_m2} m² (σ² {})",
+            sigma_m * sigma_m
+        );
+        best = best.max(0.5 * (lap0 - lap(&wider)));
     }
     best / lap0
 }
 
 /// Issue 13: "if you can show a tighter bound is impossible, say so with the numbers".
 /// The Cramér–Rao figure above linearises the lap time, and a short bend's lap time is
-/// far from linear in its radius. This is a bound without that: for each noisy log of the
-/// sweep, two courses whose samples lie within one noise of each other in all (Σ d²/σ² ≤
-/// 1: white noise hardly tells them apart, their total variation is at most 2Φ(½) − 1 =
-/// 0.38) but whose laps differ by Δ. By Le Cam's two-point lemma, on one of the two any
-/// estimator is off by Δ/2 or more with a probability of at least (1 − 0.38)/2 = 31 %.
-/// The courses are the true one and the same with its bends between straights
-/// refilleted wider or tighter (the same two lines; all bends, or one). Where Δ/2 is
-/// over the target, no estimator can promise the target on that log. The table is the
-/// measurement; the test holds the samples' distances to a brute-force check on every
-/// log ([`check_refilleted`]) and the sweep's radii's bound under the wider class's.
+/// far from linear in its radius. This is a bound without that. For each noisy log of
+/// the sweep: the true course, and the same with its bends between straights widened
+/// between the same two lines (all of them, or one), as far as keeps the log's samples
+/// within one noise of the truth's in all (Σ d²/σ² ≤ 1). A driver at or below the car's
+/// limit on the true course can drive the wider one at the same speeds, so its log
+/// differs only by those distances: white noise hardly tells the two apart (total
+/// variation at most 2Φ(½) − 1 = 0.383). By Le Cam's two-point lemma, whatever the
+/// estimator, on one of the two courses it is off by half their lap difference, Δ/2, or
+/// more with a probability of at least (1 − 0.383)/2 = 30.8 %. Where Δ/2 is over the
+/// target, no estimator can promise the target on both. The table is the measurement;
+/// the test holds each course built for any radius to a brute-force check of its
+/// samples' distances ([`moved_by_brute_force_m2`]; the sweep's own courses are built by
+/// the same code) and the sweep's own class's bound under the wider class's.
 #[test]
 fn gps_lap_time_two_point_bound() {
     let seeds = std::env::var("SWEEP_SEEDS")
@@ -1908,58 +1963,44 @@ fn gps_lap_time_two_point_bound() {
     let mut out = String::new();
     for kind in [Kind::Circuit, Kind::Open] {
         for &(sigma_m, drift_m, quantum_deg, target) in NOISE.iter().filter(|n| n.0 > 0.0) {
-            let mut bounds = Vec::new();
-            let mut errors = Vec::new();
-            let mut over_missed = (0, 0);
-            let (mut sweep_bounds, mut over_sweep) = (Vec::new(), 0);
+            let (mut any, mut sweep) = (Vec::new(), Vec::new());
+            let mut within = 0;
+            // Logs out of reach (any radius), and of those the import missed.
+            let (mut over, mut over_missed, mut over_sweep) = (0, 0, 0);
             for rate_hz in [5.0, 10.0, 20.0, 25.0] {
                 for seed in 0..seeds {
                     let case = sweep_case(kind, seed, rate_hz, (sigma_m, drift_m, quantum_deg));
                     let g = generate(&case, "geometry_two_point");
-                    let b = two_point_bound(&g, sigma_m, None);
-                    // The sweep's own courses: circuits' fillets R 5–20 m (wider only
-                    // where the shortest arc needs it), open courses' arcs R 5–25 m.
-                    let cap_m = if kind == Kind::Circuit { 20.0 } else { 25.0 };
-                    let b_sweep = two_point_bound(&g, sigma_m, Some(cap_m));
-                    assert!(b_sweep <= b + 1e-12, "{case:?}: {b_sweep} over {b}");
-                    check_refilleted(&g, sigma_m);
+                    let b = two_point_bound(&g, sigma_m, Class::ANY, true);
+                    let b_sweep = two_point_bound(&g, sigma_m, Class::sweep(kind), false);
                     assert!(b.is_finite() && b >= 0.0, "{case:?}: {b}");
-                    let o = measure(&case, "geometry_two_point");
-                    let err = o.lap_err.abs();
+                    assert!(b_sweep <= b + 1e-12, "{case:?}: {b_sweep} over {b}");
+                    let err = measure(&case, "geometry_two_point").lap_err.abs();
+                    within += usize::from(err <= target);
                     if b > target {
-                        over_missed.0 += 1;
-                        if err > target {
-                            over_missed.1 += 1;
-                        }
+                        over += 1;
+                        over_missed += usize::from(err > target);
                     }
-                    if b_sweep > target {
-                        over_sweep += 1;
-                    }
-                    bounds.push(b);
-                    sweep_bounds.push(b_sweep);
-                    errors.push(err);
+                    over_sweep += usize::from(b_sweep > target);
+                    any.push(b);
+                    sweep.push(b_sweep);
                 }
             }
-            let n = bounds.len();
-            bounds.sort_by(f64::total_cmp);
-            sweep_bounds.sort_by(f64::total_cmp);
-            errors.sort_by(f64::total_cmp);
-            let within = errors.iter().filter(|&&e| e <= target).count();
+            let n = any.len();
+            any.sort_by(f64::total_cmp);
+            sweep.sort_by(f64::total_cmp);
             let _ = writeln!(
                 out,
-                "| {kind:?} | σ {sigma_m} m | {n} | {:.0} % | {:.2} % ({:.2}–{:.2} %), {} of {n} | {:.2} % ({:.2}–{:.2} %), {over_sweep} of {n} | {within} of {n} ({} of the {} out of reach missed) |",
+                "| {kind:?} | σ {sigma_m} m | {n} | {:.0} % | {:.2} % ({:.2}–{:.2} %), {over} of {n} | {:.2} % ({:.2}–{:.2} %), {over_sweep} of {n} | {within} of {n} (of the {over} out of reach, {over_missed}) |",
                 100.0 * target,
-                100.0 * bounds[n / 2],
-                100.0 * bounds[0],
-                100.0 * bounds[n - 1],
-                over_missed.0,
-                100.0 * sweep_bounds[n / 2],
-                100.0 * sweep_bounds[0],
-                100.0 * sweep_bounds[n - 1],
-                over_missed.1,
-                over_missed.0,
+                100.0 * any[n / 2],
+                100.0 * any[0],
+                100.0 * any[n - 1],
+                100.0 * sweep[n / 2],
+                100.0 * sweep[0],
+                100.0 * sweep[n - 1],
             );
         }
     }
-    println!("| course | noise | logs | target | Δ/2, any R ≥ 4.6 m: median (range), logs over the target | Δ/2, the sweep's radii: median (range), logs over the target | default import within the target |\n|---|---|---|---|---|---|---|\n{out}");
+    println!("| course | noise | logs | target | Δ/2, any radius: median (range), logs over the target | Δ/2, the sweep's own draw: median (range), logs over the target | default import within the target (of those out of reach, how many it missed) |\n|---|---|---|---|---|---|---|\n{out}");
 }
