@@ -557,6 +557,14 @@ const NOISE: [(f64, f64, f64, f64); 5] = [
     (2.0, 0.5, 1e-7, 0.03),
 ];
 
+/// Seeds a sweep draws per rate: `SWEEP_SEEDS`, else `default`.
+fn sweep_seeds(default: u64) -> u64 {
+    std::env::var("SWEEP_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 /// The sweep's log of `seed` (from 0) at one rate and noise (σ, drift, quantum).
 fn sweep_case(kind: Kind, seed: u64, rate_hz: f64, noise: (f64, f64, f64)) -> Case {
     Case {
@@ -644,10 +652,7 @@ fn measure_xy(seed: u64, spacing_m: f64, sigma_m: f64) -> Outcome {
 /// none is refused.
 #[test]
 fn xy_accuracy_sweep() {
-    let seeds = std::env::var("SWEEP_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(4u64);
+    let seeds = sweep_seeds(4);
     for spacing_m in [0.5, 2.0] {
         for sigma_m in [0.0, 0.1, 0.3] {
             let o: Vec<Outcome> = (0..seeds)
@@ -710,10 +715,7 @@ fn report(results: &[(Case, Outcome, f64)]) {
 /// accuracy table (`-- --nocapture`) and holds the error bar's coverage.
 #[test]
 fn gps_accuracy_sweep() {
-    let seeds = std::env::var("SWEEP_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(4);
+    let seeds = sweep_seeds(4);
     let rates: Vec<f64> = std::env::var("SWEEP_RATES")
         .ok()
         .map(|s| s.split(',').filter_map(|v| v.parse().ok()).collect())
@@ -1166,10 +1168,7 @@ fn the_cli_reports_the_smoothing_and_the_geometry_error_bar() {
 /// `CH_ALL=1 SWEEP_SEEDS=4 CH_RATE=5,10,20,25 CH_SIGMA=1,2 … -- --nocapture`.
 #[test]
 fn channel_accuracy_sweep() {
-    let seeds = std::env::var("SWEEP_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1u64);
+    let seeds = sweep_seeds(1);
     let env_list = |k: &str, d: &str| -> Vec<f64> {
         std::env::var(k)
             .unwrap_or(d.into())
@@ -1512,10 +1511,7 @@ fn lap_time_bound(g: &Generated, sigma_m: f64) -> f64 {
 /// where the targets are out of reach of any estimator.
 #[test]
 fn gps_lap_time_information_bound() {
-    let seeds = std::env::var("SWEEP_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2);
+    let seeds = sweep_seeds(2);
     let mut out = String::new();
     for kind in [Kind::Circuit, Kind::Open] {
         for &(sigma_m, drift_m, quantum_deg, target) in &NOISE {
@@ -1956,10 +1952,7 @@ fn two_point_bound(g: &Generated, sigma_m: f64, class: Class, checked: bool) -> 
 /// the same code) and the sweep's own class's bound under the wider class's.
 #[test]
 fn gps_lap_time_two_point_bound() {
-    let seeds = std::env::var("SWEEP_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2);
+    let seeds = sweep_seeds(2);
     let mut out = String::new();
     for kind in [Kind::Circuit, Kind::Open] {
         for &(sigma_m, drift_m, quantum_deg, target) in NOISE.iter().filter(|n| n.0 > 0.0) {
