@@ -1808,11 +1808,43 @@ fn refilleted(s: &ArcSpline, bends: &[Bend], radii: &[(usize, f64)]) -> ArcSplin
     out
 }
 
-/// Σ d² of `samples` to the polyline of `s` (points every 5 cm), each found by brute
+/// Σ d² of `samples` to the polyline of `s` (points every 2 cm), each found by brute
 /// force near it (an independent check of [`Bend::moved_m2`] and [`refilleted`]); a
 /// circuit's polyline also closes.
 fn moved_by_brute_force_m2(s: &ArcSpline, samples: &[Point2<f64>]) -> f64 {
-    let dense = s.points(0.05);
+    // (Points on the runs themselves: `ArcSpline::points` interpolates between nodes
+    // 0.1 m apart, 0.2 mm inside an arc of R 5 m, more than a bend moves a sample at
+    // σ 0.1 m.)
+    let mut dense: Vec<Point2<f64>> = Vec::new();
+    for (r, &(p0, psi)) in s.runs.iter().zip(&run_poses(s)) {
+        let n = (r.length_m / 0.02).ceil().max(1.0) as usize;
+        for i in 0..n {
+            let u = r.length_m * i as f64 / n as f64;
+            let k = r.curvature_1pm;
+            dense.push(if k.abs() < 1e-12 {
+                p0 + Vector2::new(psi.cos(), psi.sin()) * u
+            } else {
+                p0 + Vector2::new(
+                    ((psi + k * u).sin() - psi.sin()) / k,
+                    (psi.cos() - (psi + k * u).cos()) / k,
+                )
+            });
+        }
+    }
+    if !s.closed {
+        let (p_end, _) = run_poses(&ArcSpline {
+            runs: [
+                s.runs.clone(),
+                vec![Run {
+                    length_m: 0.0,
+                    curvature_1pm: 0.0,
+                }],
+            ]
+            .concat(),
+            ..s.clone()
+        })[s.runs.len()];
+        dense.push(p_end);
+    }
     if s.closed {
         let end = run_poses(&ArcSpline {
             runs: [
