@@ -158,11 +158,16 @@ impl Estimate {
     }
 
     /// The least cost of one more run when [`straights_and_arcs`] cuts a fit of bandwidth
-    /// `bandwidth_m` (this one's, or its wider twin's): 4.1e-3 /m² at an unheld bandwidth,
-    /// down to [`LEAST_RUN_FLOOR_1PM2`] on a clean log.
+    /// `bandwidth_m` (this one's, or its wider twin's): 4.1e-3 /m² at an unheld bandwidth
+    /// (four times that under white GPS noise, [`GPS_NOISE_RUN_COST`]), down to
+    /// [`LEAST_RUN_FLOOR_1PM2`] on a clean log.
     pub fn run_floor_1pm2(&self, bandwidth_m: f64) -> f64 {
-        (FIT_NOISE_RUN_COST * self.curvature_noise_1pm(bandwidth_m).powi(2))
-            .max(LEAST_RUN_FLOOR_1PM2)
+        let cost = if self.noise_m > PLACE_NOISE_MAX_M {
+            GPS_NOISE_RUN_COST
+        } else {
+            FIT_NOISE_RUN_COST
+        };
+        (cost * self.curvature_noise_1pm(bandwidth_m).powi(2)).max(LEAST_RUN_FLOOR_1PM2)
     }
 
     /// How far across the line a fit of bandwidth `bandwidth_m` is sure of, m:
@@ -1557,8 +1562,18 @@ pub const WANDER_NOISES: f64 = 4.0;
 pub const MIN_WANDER_M: f64 = 0.1;
 
 /// The cost of one more run on a fitted line, in units of the curvature noise variance the
-/// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]).
+/// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]), where the noise is a
+/// logger's rounding ([`PLACE_NOISE_MAX_M`]) or the line is clean.
 const FIT_NOISE_RUN_COST: f64 = 1.0;
+
+/// The same under white GPS noise: 4, Akaike's price of a run's two parameters (its
+/// curvature and its length, two noise variances each). At 1 the fit's noise left spikes
+/// and wiggles of about one curvature noise in a single pass (an open course at 20 Hz,
+/// σ 0.3 m: R 8 m inside an arc of R 24 m, +0.6 s). Measured on the sweep's σ 0.3 m logs
+/// (24 seeds; seeds 12–23 were not looked at before the choice): open courses within 1 %
+/// 19 → 27 of 48 on seeds 12–23 (median 1.89 → 0.86 %), 18 → 23 on seeds 0–11; circuits
+/// 17 → 17 and 10 → 14; the error bar covering 180 → 176 of 192.
+const GPS_NOISE_RUN_COST: f64 = 4.0;
 
 #[cfg(test)]
 pub(crate) mod tests {
