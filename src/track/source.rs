@@ -627,6 +627,9 @@ fn smoothed_build(
     (again, t)
 }
 
+/// Element length a first lap's fit is built at to see whether it holds a line, m.
+const ELEMENT_CHECK_M: f64 = 0.5;
+
 /// The estimator's fit of `lines` (the first pass first) at `--smoothing auto`, with its
 /// notes:
 /// - laps that lie much further apart than the noise within each (over
@@ -650,6 +653,13 @@ fn auto_estimate(
         if let Some(one) = estimate(&lines[..1], closed, None) {
             let scatter_m = super::estimate::scatter_about_m(&one.points_m, closed, &lines[1..])
                 .filter(|&x| x > super::estimate::PASSES_APART * one.noise_m);
+            // (A first lap too sparse for its noise to be fitted alone — its fit folds —
+            // is no line to measure the others against: 5 Hz at σ 2 m put them "76 m"
+            // about it, and alone it could not be built.)
+            let scatter_m = scatter_m.filter(|_| {
+                let line = resample_spline(&one.points_m, closed, ELEMENT_CHECK_M);
+                Track::from_points("first lap", &line, closed).is_ok()
+            });
             if let Some(scatter_m) = scatter_m {
                 notes.push(format!(
                     "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",

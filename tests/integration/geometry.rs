@@ -911,6 +911,24 @@ fn noisy_open_courses_are_not_slowed_by_noise_on_their_straights() {
     assert!(sum / 4.0 < 0.02, "mean |error| {:.2} %", 25.0 * sum);
 }
 
+/// A circuit at 5 Hz with σ = 2 m (the sweep's seed 1023, beyond the README's 12): its
+/// first lap alone, 89 points 3.3 m apart, is too sparse for its noise to hold a line —
+/// its fit folds — so the other laps lay "76 m" about it, were taken for laps that are
+/// not measurements of one line, the first was fitted alone, and the log was refused.
+/// Fitted together, as laps are unless a first lap that holds a line says otherwise, it
+/// drives (−6.9 %), the error bar (31 %) covering.
+#[test]
+fn a_first_lap_too_sparse_to_fit_alone_does_not_part_the_laps() {
+    let case = sweep_case(Kind::Circuit, 23, 5.0, (2.0, 0.5, 1e-7));
+    let g = generate(&case, "geometry_sparse_first_lap");
+    let loaded = load(&g.path, &TrackOptions::default()).expect("drivable");
+    let notes = loaded.built.notes.join("\n");
+    assert!(notes.contains("3 passes of the line"), "{notes}");
+    assert!(!notes.contains("fitted alone"), "{notes}");
+    let o = measure(&case, "geometry_sparse_first_lap");
+    assert_outcome(&case, &o, 0.1, 0.01, true);
+}
+
 /// A single pass at 20 Hz with σ = 0.3 m (the sweep's open courses of seeds 1000 and
 /// 1001): the fit leaves its noise in spikes and wiggles of about one curvature noise (on
 /// seed 1000, R 8 m inside an arc of R 24 m, S-bends on a straight), which a run priced
