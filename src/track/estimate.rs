@@ -38,7 +38,8 @@
 //!    where it keeps the turning (also for lines used as they are, whose spline spreads
 //!    steps over a spacing of their points, and for course maps). A run must pay for
 //!    itself against the curvature noise the fit leaves (σ²/(ρh⁵): a constant at the
-//!    bandwidth law's h, lower where h is held at its floor), so a short gentle bend beside
+//!    bandwidth law's h, lower where h is held at its floor; four times that where the
+//!    noise is over a logger's rounding, `GPS_NOISE_RUN_COST`), so a short gentle bend beside
 //!    straights is kept on a clean log and noise is not cut into runs on a noisier one.
 //!    A bend that is still averaged into a straight shows in position: the runs' line
 //!    then leaves the fit by far more than the fit's own uncertainty across it
@@ -159,7 +160,7 @@ impl Estimate {
 
     /// The least cost of one more run when [`straights_and_arcs`] cuts a fit of bandwidth
     /// `bandwidth_m` (this one's, or its wider twin's): 4.1e-3 /m² at an unheld bandwidth
-    /// (four times that under white GPS noise, [`GPS_NOISE_RUN_COST`]), down to
+    /// (four times that where the noise is over a logger's rounding, 0.15 m), down to
     /// [`LEAST_RUN_FLOOR_1PM2`] on a clean log.
     pub fn run_floor_1pm2(&self, bandwidth_m: f64) -> f64 {
         let cost = if self.noise_m > PLACE_NOISE_MAX_M {
@@ -850,8 +851,10 @@ pub fn scatter_about_m(
 
 /// Laps that lie further apart than this many times the noise within each are not
 /// measurements of one line (a GPS whose error wanders from lap to lap, a driver who moves
-/// the line): the first is fitted alone. (The generated logs' laps: 1.1–3.1 times; the
-/// LHR drive day's 14 laps: 57 times, and fitted together they fold.)
+/// the line): the first is fitted alone — unless its own fit folds, as the build would
+/// mend it too (a first lap too sparse for its noise is no line to measure them against).
+/// (The generated logs' laps: 1.1–3.1 times; the LHR drive day's 14 laps: 57 times, and
+/// fitted together they fold.)
 pub const PASSES_APART: f64 = 10.0;
 
 /// The least spacing of points with noise `noise_m` that a line through them follows with
@@ -1562,17 +1565,22 @@ pub const WANDER_NOISES: f64 = 4.0;
 pub const MIN_WANDER_M: f64 = 0.1;
 
 /// The cost of one more run on a fitted line, in units of the curvature noise variance the
-/// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]), where the noise is a
-/// logger's rounding ([`PLACE_NOISE_MAX_M`]) or the line is clean.
+/// fit leaves (σ² / (ρ h⁵), [`Estimate::curvature_noise_1pm`]), where the noise is at most
+/// a logger's rounding ([`PLACE_NOISE_MAX_M`]; four, [`GPS_NOISE_RUN_COST`], was not kept
+/// there: the sweep's 1e-6° circuits went from 0.98 to 1.58 % median at 4 seeds, and with
+/// white noise of σ 0.1 m, a row added for the trial, circuits from 24 to 7 of 48 within
+/// 1 %).
 const FIT_NOISE_RUN_COST: f64 = 1.0;
 
-/// The same under white GPS noise: 4, Akaike's price of a run's two parameters (its
-/// curvature and its length, two noise variances each). At 1 the fit's noise left spikes
-/// and wiggles of about one curvature noise in a single pass (an open course at 20 Hz,
-/// σ 0.3 m: R 8 m inside an arc of R 24 m, +0.6 s). Measured on the sweep's σ 0.3 m logs
-/// (24 seeds; seeds 12–23 were not looked at before the choice): open courses within 1 %
-/// 19 → 27 of 48 on seeds 12–23 (median 1.89 → 0.86 %), 18 → 23 on seeds 0–11; circuits
-/// 17 → 17 and 10 → 14; the error bar covering 180 → 176 of 192.
+/// The same where the noise is over a logger's rounding (GPS noise, σ over
+/// [`PLACE_NOISE_MAX_M`]): 4, Akaike's price of a run's two parameters (its curvature and
+/// its length, two noise variances each). At 1 the fit's noise left spikes and wiggles of
+/// about one curvature noise in a single pass (an open course at 20 Hz, σ 0.3 m: R 8 m
+/// inside an arc of R 24 m, +0.6 s). Measured on the sweep's σ 0.3 m logs (24 seeds; 1, 3,
+/// 4, 6 and 8 were tried on seeds 0–11, and seeds 12–23 were not looked at before the
+/// choice): open courses within 1 % 17 → 23 of 48 on seeds 0–11, 19 → 27 on seeds 12–23
+/// (median 1.89 → 0.86 %); circuits 10 → 14 and 17 → 17; the error bar covering 180 → 176
+/// of the 192.
 const GPS_NOISE_RUN_COST: f64 = 4.0;
 
 #[cfg(test)]

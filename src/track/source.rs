@@ -627,14 +627,14 @@ fn smoothed_build(
     (again, t)
 }
 
-/// Element length a first lap's fit is built at to see whether it holds a line, m.
-const ELEMENT_CHECK_M: f64 = 0.5;
-
 /// The estimator's fit of `lines` (the first pass first) at `--smoothing auto`, with its
 /// notes:
 /// - laps that lie much further apart than the noise within each (over
 ///   [`super::estimate::PASSES_APART`] times, about the first lap's own fit) are not
-///   measurements of one line: the first is fitted alone;
+///   measurements of one line: the first is fitted alone — where it can be: a first lap
+///   too sparse for its noise, whose fit folds even as the build would mend it (its wider
+///   fit, then that under a Gaussian of one and two bandwidths, at `element_length_m`), is
+///   no line to measure the others against, and they are fitted together;
 /// - where the points were followed ([`super::estimate::SparsePoints`]), a stretch where
 ///   the car would corner harder than any car at its logged `speeds` is a jump of the GPS,
 ///   not a corner: it is fitted without its points (stretches padded by `pad_m`), and
@@ -645,6 +645,7 @@ fn auto_estimate(
     noise_m: Option<f64>,
     speeds: Option<&super::estimate::LoggedSpeed>,
     pad_m: f64,
+    element_length_m: f64,
     notes: &mut Vec<String>,
 ) -> Option<super::estimate::Estimate> {
     use super::estimate::{estimate, estimate_with, SparsePoints, Unreliable};
@@ -653,14 +654,28 @@ fn auto_estimate(
         if let Some(one) = estimate(&lines[..1], closed, None) {
             let scatter_m = super::estimate::scatter_about_m(&one.points_m, closed, &lines[1..])
                 .filter(|&x| x > super::estimate::PASSES_APART * one.noise_m);
-            // (A first lap too sparse for its noise to be fitted alone — its fit folds —
-            // is no line to measure the others against: 5 Hz at σ 2 m put them "76 m"
-            // about it, and alone it could not be built.)
-            let scatter_m = scatter_m.filter(|_| {
-                let line = resample_spline(&one.points_m, closed, ELEMENT_CHECK_M);
-                Track::from_points("first lap", &line, closed).is_ok()
-            });
-            if let Some(scatter_m) = scatter_m {
+            // (A first lap too sparse for its noise to be fitted alone — its fit folds,
+            // and so do the lines the build would mend it with — is no line to measure
+            // the others against: 5 Hz at σ 2 m put them "76 m" about it, and alone it
+            // could not be built.)
+            let holds = |line: &[Point2<f64>], sigma_m: f64| {
+                smoothed_build("first lap", line, closed, sigma_m, element_length_m)
+                    .1
+                    .is_ok()
+            };
+            let h = one.bandwidth_m;
+            let first_holds = scatter_m.is_some()
+                && (holds(&one.points_m, 0.0)
+                    || [0.0, h, 2.0 * h]
+                        .into_iter()
+                        .any(|s| holds(&one.wider_m, s)));
+            if let (Some(scatter_m), false) = (scatter_m, first_holds) {
+                notes.push(format!(
+                    "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first, whose own fit folds (too few points for their noise): the laps are fitted together",
+                    lines.len() - 1,
+                ));
+            }
+            if let (Some(scatter_m), true) = (scatter_m, first_holds) {
                 notes.push(format!(
                     "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",
                     lines.len() - 1,
@@ -1022,6 +1037,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                         position_noise_m,
                         speeds.as_ref(),
                         pad_m,
+                        p.element_length_m,
                         &mut notes,
                     );
                     match estimate {
