@@ -59,6 +59,18 @@ pub const BANDWIDTH_CONSTANT: f64 = 3.0;
 /// Narrowest bandwidth in sample spacings (of all passes together).
 pub const SPACING_FLOOR: f64 = 1.5;
 
+/// The same where the noise is over a logger's rounding ([`PLACE_NOISE_MAX_M`]): one
+/// spacing. The floor's reason, a fit narrower than the spacing follows each sample's
+/// rounding, is rounding's; GPS noise is drawn afresh at each sample and the bandwidth
+/// law calms it. Measured on the sweep's open courses (one pass, where the floor holds;
+/// 24 seeds, seeds 0–11 / 12–23; 1.0 was tried, then 0.75, no better): within the target
+/// at σ 0.3 m 23 → 26 / 27 → 27 of 48, at σ 1 m 11 → 16 / 9 → 14 (medians 4.28 → 2.82 %,
+/// 4.29 → 3.42 %), at σ 2 m 16 → 17 / 19 → 19; circuits (three passes, above the floor)
+/// and rounded logs unchanged; the error bar covering 936 of 960 either way. (At every
+/// noise, one spacing also put the open courses rounded to 1e-6° at 45 → 38 of 48 within
+/// 0.5 % on seeds 12–23: there the floor stays.)
+pub const GPS_SPACING_FLOOR: f64 = 1.0;
+
 /// Narrowest bandwidth in sample spacings where the samples are far apart for their noise
 /// (at least [`followed_spacing_m`]): the fit follows them. (On the GPS sweep's
 /// noise-free logs, 12 seeds: 0.3–0.7 spacings alike, 1.0 loses 5 Hz open courses.)
@@ -752,6 +764,8 @@ pub fn estimate_with(
     let followed = sparse == SparsePoints::Follow && 1.0 / rho >= followed_spacing_m(noise_m);
     let spacings = if followed {
         FOLLOWED_SPACING_FLOOR
+    } else if noise_m > PLACE_NOISE_MAX_M {
+        GPS_SPACING_FLOOR
     } else {
         SPACING_FLOOR
     };
@@ -1729,8 +1743,8 @@ pub(crate) mod tests {
     fn points_far_apart_for_their_noise_are_followed() {
         // A stadium of R 8 m and 40 m straights, a point every 3 m (a 5 Hz log): rounded
         // to 3 mm the points are far apart for their noise, and the fit follows them (half
-        // a spacing); at σ = 0.3 m the same points are not (one and a half spacings and
-        // more). Followed, the arcs' middle keeps 1/R within 2 % (7.96 and 7.99 m; at one
+        // a spacing); at σ = 0.3 m the same points are not (one spacing and more,
+        // [`GPS_SPACING_FLOOR`]). Followed, the arcs' middle keeps 1/R within 2 % (7.96 and 7.99 m; at one
         // and a half spacings, 8.19 and 7.98 m: the first arc is out).
         let truth = stadium(8.0, 40.0, 3.0);
         let clean = noisy(&truth, 0.003, 3);
@@ -1745,7 +1759,7 @@ pub(crate) mod tests {
         let noisy_points = noisy(&truth, 0.3, 3);
         let n = estimate(&[&noisy_points], true, None).unwrap();
         assert!(
-            n.bandwidth_m * n.points_per_m >= SPACING_FLOOR - 0.01,
+            n.bandwidth_m * n.points_per_m >= GPS_SPACING_FLOOR - 0.01,
             "{} m",
             n.bandwidth_m
         );

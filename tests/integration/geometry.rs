@@ -951,6 +951,18 @@ fn a_noisy_single_pass_keeps_no_spikes_of_its_noise() {
     }
 }
 
+/// A single pass at 5 Hz with σ = 0.3 m (the sweep's open courses of seeds 1000, 1002 and
+/// 1003): its fit was held at one and a half spacings, which spread its corners (−3.1,
+/// −3.2, −3.5 %); held at one (`track::estimate::GPS_SPACING_FLOOR`), −0.4, −1.7, −1.7 %.
+#[test]
+fn a_noisy_pass_at_5_hz_keeps_its_corners() {
+    for (seed, within) in [(0, 0.01), (2, 0.02), (3, 0.02)] {
+        let case = sweep_case(Kind::Open, seed, 5.0, (0.3, 0.3, 1e-7));
+        let o = measure(&case, "geometry_noisy_5_hz");
+        assert_outcome(&case, &o, within, 0.006, true);
+    }
+}
+
 /// A log's speeds lie on the built line where they were logged. The σ 0.3 m open course
 /// at 25 Hz of the test above (its speed column is the car's true speed): its polyline is
 /// longer than the course (each fix's noise adds to the path, most where the car is slow
