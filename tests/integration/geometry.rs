@@ -1648,6 +1648,17 @@ fn run_poses(s: &ArcSpline) -> Vec<(Point2<f64>, f64)> {
     out
 }
 
+/// The pose at the end of `s`'s last run.
+fn end_pose(s: &ArcSpline) -> (Point2<f64>, f64) {
+    let mut runs = s.runs.clone();
+    runs.push(Run {
+        length_m: 0.0,
+        curvature_1pm: 0.0,
+    });
+    let poses = run_poses(&ArcSpline { runs, ..s.clone() });
+    poses[poses.len() - 1]
+}
+
 /// A corner of a course: two lines meeting at `vertex`, filleted by an arc of any radius.
 struct Fillet {
     vertex: Point2<f64>,
@@ -1889,33 +1900,11 @@ fn moved_by_brute_force_m2(s: &ArcSpline, samples: &[Point2<f64>]) -> f64 {
             });
         }
     }
+    let (p, psi) = end_pose(s);
     if !s.closed {
-        let (p_end, _) = run_poses(&ArcSpline {
-            runs: [
-                s.runs.clone(),
-                vec![Run {
-                    length_m: 0.0,
-                    curvature_1pm: 0.0,
-                }],
-            ]
-            .concat(),
-            ..s.clone()
-        })[s.runs.len()];
-        dense.push(p_end);
+        dense.push(p);
     }
     if s.closed {
-        let end = run_poses(&ArcSpline {
-            runs: [
-                s.runs.clone(),
-                vec![Run {
-                    length_m: 0.0,
-                    curvature_1pm: 0.0,
-                }],
-            ]
-            .concat(),
-            ..s.clone()
-        });
-        let (p, psi) = end[end.len() - 1];
         assert!(
             (p - s.start).norm() < 1e-6,
             "open by {}",
