@@ -81,6 +81,12 @@ pub const FOLLOWED_SPACING_FLOOR: f64 = 0.5;
 /// every lap; RTK's error drifts slowly. (The regime of [`SHARPEN_MAX_NOISE_M`].)
 pub const PLACE_NOISE_MAX_M: f64 = 0.15;
 
+/// Whether noise of `noise_m` is of the place ([`PLACE_NOISE_MAX_M`]): a logger's
+/// rounding, the same on every lap, not GPS noise drawn afresh at each sample.
+pub fn of_the_place(noise_m: f64) -> bool {
+    noise_m <= PLACE_NOISE_MAX_M
+}
+
 /// Narrowest bandwidth, m: below it the fit follows the points. (1 m before the
 /// straights-and-arcs stage: 0.5 m takes noise-free circuits' median lap error from 0.57 %
 /// to 0.45 % and leaves noisy logs as they were.)
@@ -175,7 +181,7 @@ impl Estimate {
     /// (four times that where the noise is over a logger's rounding, 0.15 m), down to
     /// [`LEAST_RUN_FLOOR_1PM2`] on a clean log.
     pub fn run_floor_1pm2(&self, bandwidth_m: f64) -> f64 {
-        let cost = if self.noise_m > PLACE_NOISE_MAX_M {
+        let cost = if !of_the_place(self.noise_m) {
             GPS_NOISE_RUN_COST
         } else {
             FIT_NOISE_RUN_COST
@@ -191,7 +197,7 @@ impl Estimate {
     /// floor: there the check moved the sweep's 1e-6° circuits both ways (12 seeds: three
     /// 0.5–1.1 % further off, one 0.9 % nearer).
     pub fn wander_tolerance_m(&self, bandwidth_m: f64) -> Option<f64> {
-        (self.noise_m > PLACE_NOISE_MAX_M).then(|| {
+        (!of_the_place(self.noise_m)).then(|| {
             (WANDER_NOISES * self.noise_m / (self.points_per_m * bandwidth_m).sqrt())
                 .max(MIN_WANDER_M)
         })
@@ -749,7 +755,7 @@ pub fn estimate_with(
     // sweep's circuits rounded to 1e-6°, 12 seeds: 18 of 48 within 0.5 % with all laps'
     // density, 24 with one lap's). (The run cost of straights and arcs keeps all passes'
     // ρ: with one pass's, 15 of 48.)
-    let independent = if noise_m <= PLACE_NOISE_MAX_M {
+    let independent = if of_the_place(noise_m) {
         1.0 / spacing_m
     } else {
         rho
@@ -764,7 +770,7 @@ pub fn estimate_with(
     let followed = sparse == SparsePoints::Follow && 1.0 / rho >= followed_spacing_m(noise_m);
     let spacings = if followed {
         FOLLOWED_SPACING_FLOOR
-    } else if noise_m > PLACE_NOISE_MAX_M {
+    } else if !of_the_place(noise_m) {
         GPS_SPACING_FLOOR
     } else {
         SPACING_FLOOR

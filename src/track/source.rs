@@ -627,6 +627,10 @@ fn smoothed_build(
     (again, t)
 }
 
+/// The Gaussians, in bandwidths, that a fit which folds is mended with, in turn, on its
+/// wider twin (the wider fit itself, then smoothed by one and two bandwidths).
+const MEND_BANDWIDTHS: [f64; 3] = [0.0, 1.0, 2.0];
+
 /// The estimator's fit of `lines` (the first pass first) at `--smoothing auto`, with its
 /// notes:
 /// - laps that lie much further apart than the noise within each (over
@@ -663,27 +667,28 @@ fn auto_estimate(
                     .1
                     .is_ok()
             };
-            let h = one.bandwidth_m;
-            let first_holds = scatter_m.is_some()
-                && (holds(&one.points_m, 0.0)
-                    || [0.0, h, 2.0 * h]
+            let first_holds = || {
+                holds(&one.points_m, 0.0)
+                    || MEND_BANDWIDTHS
                         .into_iter()
-                        .any(|s| holds(&one.wider_m, s)));
-            if let (Some(scatter_m), false) = (scatter_m, first_holds) {
-                notes.push(format!(
+                        .any(|k| holds(&one.wider_m, k * one.bandwidth_m))
+            };
+            match scatter_m {
+                Some(scatter_m) if !first_holds() => notes.push(format!(
                     "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first, whose own fit folds (too few points for their noise): the laps are fitted together",
                     lines.len() - 1,
-                ));
-            }
-            if let (Some(scatter_m), true) = (scatter_m, first_holds) {
-                notes.push(format!(
+                )),
+                Some(scatter_m) => {
+                    notes.push(format!(
                     "smoothing auto: the other {} laps lie {scatter_m:.2} m about the first (a robust standard deviation), {:.0} times the noise within it ({:.2} m): they are not measurements of one line, and the first is fitted alone",
                     lines.len() - 1,
                     scatter_m / one.noise_m,
                     one.noise_m
                 ));
-                lines.truncate(1);
-                first_alone = Some(one);
+                    lines.truncate(1);
+                    first_alone = Some(one);
+                }
+                None => {}
             }
         }
     }
@@ -1149,7 +1154,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                 // smoothing moves the lap.
                 let chain =
                     |sigma_m: f64| smoothed_build(&name, wide, closed, sigma_m, p.element_length_m);
-                for (k, sigma_m) in [0.0, *h, 2.0 * h].into_iter().enumerate() {
+                for (k, sigma_m) in MEND_BANDWIDTHS.map(|k| k * h).into_iter().enumerate() {
                     let (again, t) = chain(sigma_m);
                     if let Ok(t) = t {
                         // (Further still where that folds too.)
@@ -1235,7 +1240,7 @@ pub fn build(source: TrackSource, p: &Processing) -> Result<Built> {
                         bend_passes.iter().map(Vec::as_slice).collect();
                     // (A noise of the place, a logger's rounding, is the same on every
                     // lap.)
-                    let alike = noise_m <= super::estimate::PLACE_NOISE_MAX_M;
+                    let alike = super::estimate::of_the_place(noise_m);
                     let (track, refitted) =
                         super::bends::refit_bends(&track, &passes, noise_m, alike);
                     notes.extend(refitted.note());
